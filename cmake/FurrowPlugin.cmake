@@ -1,0 +1,34 @@
+# furrow_add_plugin(<name> SOURCES <src>... [LIBRARIES <lib>...] [OUTPUT_DIRECTORY <dir>] [NO_INSTALL])
+#
+# Builds a Furrow plugin: a shared library named libfurrow_<name>.so that exports one
+# descriptor through FURROW_PLUGIN(...). The loader finds it by that file name, so <name>
+# must equal the type name the plugin declares and the `type = "<name>"` a config uses.
+function(furrow_add_plugin name)
+  cmake_parse_arguments(PLUGIN "NO_INSTALL" "OUTPUT_DIRECTORY" "SOURCES;LIBRARIES" ${ARGN})
+  if(NOT PLUGIN_SOURCES)
+    message(FATAL_ERROR "furrow_add_plugin(${name}): SOURCES is required")
+  endif()
+  set(target furrow_plugin_${name})
+  add_library(${target} MODULE ${PLUGIN_SOURCES})
+  if(TARGET Furrow::runtime)
+    target_link_libraries(${target} PRIVATE Furrow::runtime ${PLUGIN_LIBRARIES})
+  else()
+    target_link_libraries(${target} PRIVATE furrow::runtime ${PLUGIN_LIBRARIES})
+  endif()
+  if(NOT PLUGIN_OUTPUT_DIRECTORY)
+    if(DEFINED FURROW_PLUGIN_OUTPUT_DIR)
+      set(PLUGIN_OUTPUT_DIRECTORY "${FURROW_PLUGIN_OUTPUT_DIR}")
+    else()
+      set(PLUGIN_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+    endif()
+  endif()
+  set_target_properties(${target} PROPERTIES
+    OUTPUT_NAME furrow_${name}
+    PREFIX lib
+    LIBRARY_OUTPUT_DIRECTORY "${PLUGIN_OUTPUT_DIRECTORY}"
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  if(NOT PLUGIN_NO_INSTALL AND DEFINED FURROW_PLUGIN_INSTALL_DIR)
+    install(TARGETS ${target} LIBRARY DESTINATION "${FURROW_PLUGIN_INSTALL_DIR}")
+  endif()
+endfunction()

@@ -1,0 +1,1 @@
+#include "furrow/reference/reference.hpp"

@@ -1,0 +1,20 @@
+# core/runtime: plugin ABI and loader, strict config, scheduler, logging, metrics and the CLI.
+file(GLOB FURROW_RUNTIME_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+add_library(furrow_runtime SHARED ${FURROW_RUNTIME_SOURCES})
+add_library(Furrow::runtime ALIAS furrow_runtime)
+target_include_directories(furrow_runtime PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(furrow_runtime
+  PUBLIC Furrow::model Furrow::reference Boost::headers
+  PRIVATE Boost::filesystem tomlplusplus::tomlplusplus Threads::Threads ${CMAKE_DL_LIBS})
+target_compile_definitions(furrow_runtime PRIVATE
+  FURROW_VERSION="${PROJECT_VERSION}"
+  FURROW_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${FURROW_PLUGIN_INSTALL_DIR}")
+set_target_properties(furrow_runtime PROPERTIES
+  EXPORT_NAME runtime OUTPUT_NAME furrow_runtime VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+# The `furrow` binary: a thin main over the runtime's CLI.
+add_executable(furrow cli/main.cpp)
+target_link_libraries(furrow PRIVATE furrow_runtime)
+set_target_properties(furrow PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -1,0 +1,110 @@
+#pragma once
+// The plugin ABI: one descriptor per shared library, exported under a fixed alias with
+// Boost.DLL. The loader reads only this descriptor before trusting anything else in the
+// library, so its layout starts with its own size and an ABI fingerprint.
+//
+// A plugin writes, in one .cpp file:
+//   FURROW_PLUGIN(my_ns::MyController, furrow::runtime::PluginKind::controller,
+//                 "my_controller", "1.0.0", "One-line summary")
+// where MyController derives from furrow::runtime::Controller and has a static
+// `furrow::runtime::ParameterSchema schema()`. The type name must match the library's
+// name (libfurrow_my_controller.so, which furrow_add_plugin(my_controller ...) produces).
+
+#include <boost/dll/alias.hpp>
+#include <cstdint>
+#include <Eigen/Core>
+
+#include "furrow/runtime/plugin.hpp"
+
+#define FURROW_ABI_STRINGIFY_IMPL(x) #x
+#define FURROW_ABI_STRINGIFY(x) FURROW_ABI_STRINGIFY_IMPL(x)
+
+namespace furrow::runtime {
+
+/// Bumped whenever a public interface header changes incompatibly.
+inline constexpr std::uint32_t kAbiVersion = 1;
+
+#ifndef FURROW_ABI_FINGERPRINT
+/// What must match between core and plugin for C++ objects to cross the boundary:
+/// ABI version, compiler and its version, C++ standard, Eigen version and alignment.
+#define FURROW_ABI_FINGERPRINT                                                              \
+  "furrow-abi-" FURROW_ABI_STRINGIFY(1) ";gcc-" FURROW_ABI_STRINGIFY(__GNUC__) "." FURROW_ABI_STRINGIFY( \
+      __GNUC_MINOR__) ";cxx-" FURROW_ABI_STRINGIFY(__cplusplus) ";eigen-" FURROW_ABI_STRINGIFY(    \
+      EIGEN_WORLD_VERSION) "." FURROW_ABI_STRINGIFY(EIGEN_MAJOR_VERSION) "." FURROW_ABI_STRINGIFY(  \
+      EIGEN_MINOR_VERSION) ";align-" FURROW_ABI_STRINGIFY(EIGEN_MAX_STATIC_ALIGN_BYTES)
+#endif
+
+inline constexpr const char* kAbiFingerprint = FURROW_ABI_FINGERPRINT;
+
+/// The exported alias under which every plugin library publishes its descriptor function.
+inline constexpr const char* kDescriptorSymbol = "furrow_plugin_descriptor";
+
+struct PluginDescriptor {
+  std::uint32_t struct_size;     ///< sizeof(PluginDescriptor) as the plugin saw it.
+  std::uint32_t abi_version;     ///< kAbiVersion as the plugin saw it.
+  const char* abi_fingerprint;   ///< kAbiFingerprint as the plugin saw it.
+  PluginKind kind;
+  const char* type_name;         ///< "ekf", "nmpc", "sim", ...
+  const char* version;           ///< The plugin's own version, e.g. "1.0.0".
+  const char* summary;           ///< One line for `furrow plugins`.
+  ParameterSchema (*schema)();   ///< Declared parameters.
+  Plugin* (*create)();           ///< New instance of the kind above; may throw.
+  void (*destroy)(Plugin*) noexcept;
+};
+
+using DescriptorFunction = const PluginDescriptor*();
+
+namespace detail {
+template <class T>
+constexpr PluginKind kind_of() {
+  if constexpr (std::is_base_of_v<Estimator, T>) {
+    return PluginKind::estimator;
+  } else if constexpr (std::is_base_of_v<Controller, T>) {
+    return PluginKind::controller;
+  } else {
+    static_assert(std::is_base_of_v<Hardware, T>,
+                  "a Furrow plugin derives from Estimator, Controller or Hardware");
+    return PluginKind::hardware;
+  }
+}
+
+template <class T>
+Plugin* create_plugin() {
+  return new T();
+}
+
+template <class T>
+void destroy_plugin(Plugin* plugin) noexcept {
+  delete static_cast<T*>(plugin);
+}
+}  // namespace detail
+
+template <class T>
+PluginDescriptor make_descriptor(PluginKind kind, const char* type_name, const char* version,
+                                 const char* summary) {
+  static_assert(detail::kind_of<T>() != PluginKind{}, "unknown plugin kind");
+  return PluginDescriptor{sizeof(PluginDescriptor),
+                          kAbiVersion,
+                          kAbiFingerprint,
+                          kind,
+                          type_name,
+                          version,
+                          summary,
+                          &T::schema,
+                          &detail::create_plugin<T>,
+                          &detail::destroy_plugin<T>};
+}
+
+}  // namespace furrow::runtime
+
+#define FURROW_PLUGIN(PluginClass, Kind, TypeName, Version, Summary)                              \
+  namespace {                                                                                     \
+  static_assert(::furrow::runtime::detail::kind_of<PluginClass>() == (Kind),                    \
+                "FURROW_PLUGIN: the declared kind does not match the class's base");             \
+  const ::furrow::runtime::PluginDescriptor* furrow_descriptor_instance() {                      \
+    static const ::furrow::runtime::PluginDescriptor descriptor =                                \
+        ::furrow::runtime::make_descriptor<PluginClass>((Kind), (TypeName), (Version), (Summary)); \
+    return &descriptor;                                                                           \
+  }                                                                                               \
+  }                                                                                               \
+  BOOST_DLL_ALIAS(furrow_descriptor_instance, furrow_plugin_descriptor)

@@ -1,0 +1,94 @@
+#pragma once
+// The three plugin interfaces. A plugin implements hooks; the core owns the lifecycle
+//   configure(params, context) -> activate() -> [tick ...] -> deactivate() -> cleanup()
+// Setup hooks may allocate and fail with a message (or throw; the core turns an escaping
+// exception into an error naming the instance). Tick hooks are noexcept, never allocate,
+// and report through TickStatus.
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "furrow/model/vehicle_constants.hpp"
+#include "furrow/reference/reference.hpp"
+#include "furrow/runtime/parameters.hpp"
+#include "furrow/runtime/signals.hpp"
+#include "furrow/runtime/status.hpp"
+
+namespace furrow::runtime {
+
+enum class PluginKind : std::uint32_t { estimator = 1, controller = 2, hardware = 3 };
+
+std::string_view plugin_kind_name(PluginKind kind) noexcept;
+
+/// Everything the run shares with every plugin, fixed at configure time.
+struct PluginContext {
+  std::string instance_name;              ///< "estimator", "controller", "hardware".
+  model::VehicleConstants vehicle{};      ///< From the config's [vehicle] table.
+  double period_s = 0.2;                  ///< Control period.
+  std::uint64_t seed = 0;                 ///< Run seed, for anything random.
+  const reference::Reference* reference = nullptr;  ///< The run's reference; outlives plugins.
+  std::filesystem::path config_directory{};         ///< For resolving relative paths.
+};
+
+class Plugin {
+ public:
+  virtual ~Plugin() = default;
+
+  virtual Status configure(const ParameterSet& parameters, const PluginContext& context) = 0;
+  virtual Status activate() { return Status::ok(); }
+  virtual void deactivate() noexcept {}
+  virtual void cleanup() noexcept {}
+
+  /// Extra per-tick log columns (solver status, iterations, KKT residual, counters...).
+  /// Called once after configure; the core prefixes them with the slot ("est_", "ctl_", "hw_").
+  virtual std::vector<std::string> diagnostic_names() const { return {}; }
+  /// Fills one value per diagnostic name; called after every tick.
+  virtual void diagnostics(std::span<double> values) const noexcept { (void)values; }
+};
+
+class Estimator : public Plugin {
+ public:
+  /// Fuses the measurement y_k given the previous command u_{k-1} into an estimate of x_k, p_k.
+  /// Before the first call the estimator holds no state: it initialises from `measurement`.
+  virtual TickStatus feedback(const Measurement& measurement, const Command& previous_command,
+                              Estimate& estimate) noexcept = 0;
+  /// Work for the next tick that does not need the next measurement.
+  virtual TickStatus prepare() noexcept { return TickStatus::ok(); }
+};
+
+struct ControlRequest {
+  double time_s = 0.0;
+  const Estimate* estimate = nullptr;
+  const reference::Reference* reference = nullptr;
+  const Command* previous_command = nullptr;
+};
+
+class Controller : public Plugin {
+ public:
+  /// Computes u_k from the estimate at t_k; writes only finite values within actuator bounds.
+  virtual TickStatus feedback(const ControlRequest& request, Command& command) noexcept = 0;
+  /// Work for t_{k+1} = time_s + period that does not need the next estimate.
+  virtual TickStatus prepare(double next_time_s) noexcept {
+    (void)next_time_s;
+    return TickStatus::ok();
+  }
+};
+
+class Hardware : public Plugin {
+ public:
+  /// Returns the latest measurement at time_s (s since the run started). Simulated hardware
+  /// advances its plant to time_s under the last written command.
+  virtual TickStatus read(double time_s, Measurement& measurement) noexcept = 0;
+  virtual TickStatus write(const Command& command) noexcept = 0;
+  /// Ground truth, for simulated hardware only; returns false when there is none.
+  virtual bool truth(TruthSample& sample) const noexcept {
+    (void)sample;
+    return false;
+  }
+};
+
+}  // namespace furrow::runtime

@@ -1,0 +1,7 @@
+# hal: hardware drivers, each one shared library loaded by the core.
+file(GLOB FURROW_HAL_DIRS LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
+foreach(dir IN LISTS FURROW_HAL_DIRS)
+  if(IS_DIRECTORY "${dir}" AND EXISTS "${dir}/CMakeLists.txt")
+    add_subdirectory("${dir}")
+  endif()
+endforeach()

@@ -1,0 +1,51 @@
+# tests: unit/ and integration/ (GoogleTest through ctest), bench/ (Google Benchmark).
+if(FURROW_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# furrow_add_test(<name> SOURCES <src>... [LIBRARIES <lib>...] [LABELS <label>...])
+# One executable per contract; each GoogleTest case becomes its own ctest test.
+function(furrow_add_test name)
+  cmake_parse_arguments(TEST "" "TIMEOUT" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  if(NOT FURROW_BUILD_TESTS)
+    return()
+  endif()
+  add_executable(${name} ${TEST_SOURCES})
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${TEST_LIBRARIES})
+  target_compile_definitions(${name} PRIVATE
+    FURROW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FURROW_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    FURROW_PLUGIN_DIR="${FURROW_PLUGIN_OUTPUT_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/tests")
+  if(NOT TEST_TIMEOUT)
+    set(TEST_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY "${PROJECT_BINARY_DIR}"
+    PROPERTIES LABELS "${TEST_LABELS}" TIMEOUT ${TEST_TIMEOUT}
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# furrow_add_benchmark(<name> SOURCES <src>... [LIBRARIES <lib>...])
+function(furrow_add_benchmark name)
+  cmake_parse_arguments(BENCH "" "" "SOURCES;LIBRARIES" ${ARGN})
+  if(NOT FURROW_BUILD_BENCHMARKS)
+    return()
+  endif()
+  find_package(benchmark REQUIRED)
+  add_executable(${name} ${BENCH_SOURCES})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark ${BENCH_LIBRARIES})
+  target_compile_definitions(${name} PRIVATE
+    FURROW_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FURROW_PLUGIN_DIR="${FURROW_PLUGIN_OUTPUT_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bench")
+endfunction()
+
+foreach(area unit integration bench)
+  file(GLOB FURROW_TEST_DIRS LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/${area}/*")
+  foreach(dir IN LISTS FURROW_TEST_DIRS)
+    if(IS_DIRECTORY "${dir}" AND EXISTS "${dir}/CMakeLists.txt")
+      add_subdirectory("${dir}")
+    endif()
+  endforeach()
+endforeach()
