@@ -30,7 +30,8 @@ ParameterSchema& ParameterSchema::add(ParameterSpec spec) {
     throw std::invalid_argument("parameter '" + spec.key + "' declared twice");
   }
   if (spec.type == ParameterType::table_array && !spec.element_schema) {
-    throw std::invalid_argument("parameter '" + spec.key + "' is an array of tables without an element schema");
+    throw std::invalid_argument("parameter '" + spec.key +
+                                "' is an array of tables without an element schema");
   }
   specs_.push_back(std::move(spec));
   return *this;

@@ -10,9 +10,9 @@
 // `furrow::runtime::ParameterSchema schema()`. The type name must match the library's
 // name (libfurrow_my_controller.so, which furrow_add_plugin(my_controller ...) produces).
 
+#include <Eigen/Core>
 #include <boost/dll/alias.hpp>
 #include <cstdint>
-#include <Eigen/Core>
 
 #include "furrow/runtime/plugin.hpp"
 
@@ -27,7 +27,7 @@ inline constexpr std::uint32_t kAbiVersion = 1;
 #ifndef FURROW_ABI_FINGERPRINT
 /// What must match between core and plugin for C++ objects to cross the boundary:
 /// ABI version, compiler and its version, C++ standard, Eigen version and alignment.
-#define FURROW_ABI_FINGERPRINT                                                              \
+#define FURROW_ABI_FINGERPRINT \
   "furrow-abi-" FURROW_ABI_STRINGIFY(1) ";gcc-" FURROW_ABI_STRINGIFY(__GNUC__) "." FURROW_ABI_STRINGIFY( \
       __GNUC_MINOR__) ";cxx-" FURROW_ABI_STRINGIFY(__cplusplus) ";eigen-" FURROW_ABI_STRINGIFY(    \
       EIGEN_WORLD_VERSION) "." FURROW_ABI_STRINGIFY(EIGEN_MAJOR_VERSION) "." FURROW_ABI_STRINGIFY(  \
@@ -40,15 +40,15 @@ inline constexpr const char* kAbiFingerprint = FURROW_ABI_FINGERPRINT;
 inline constexpr const char* kDescriptorSymbol = "furrow_plugin_descriptor";
 
 struct PluginDescriptor {
-  std::uint32_t struct_size;     ///< sizeof(PluginDescriptor) as the plugin saw it.
-  std::uint32_t abi_version;     ///< kAbiVersion as the plugin saw it.
-  const char* abi_fingerprint;   ///< kAbiFingerprint as the plugin saw it.
+  std::uint32_t struct_size;    ///< sizeof(PluginDescriptor) as the plugin saw it.
+  std::uint32_t abi_version;    ///< kAbiVersion as the plugin saw it.
+  const char* abi_fingerprint;  ///< kAbiFingerprint as the plugin saw it.
   PluginKind kind;
-  const char* type_name;         ///< "ekf", "nmpc", "sim", ...
-  const char* version;           ///< The plugin's own version, e.g. "1.0.0".
-  const char* summary;           ///< One line for `furrow plugins`.
-  ParameterSchema (*schema)();   ///< Declared parameters.
-  Plugin* (*create)();           ///< New instance of the kind above; may throw.
+  const char* type_name;        ///< "ekf", "nmpc", "sim", ...
+  const char* version;          ///< The plugin's own version, e.g. "1.0.0".
+  const char* summary;          ///< One line for `furrow plugins`.
+  ParameterSchema (*schema)();  ///< Declared parameters.
+  Plugin* (*create)();          ///< New instance of the kind above; may throw.
   void (*destroy)(Plugin*) noexcept;
 };
 
@@ -97,14 +97,14 @@ PluginDescriptor make_descriptor(PluginKind kind, const char* type_name, const c
 
 }  // namespace furrow::runtime
 
-#define FURROW_PLUGIN(PluginClass, Kind, TypeName, Version, Summary)                              \
-  namespace {                                                                                     \
-  static_assert(::furrow::runtime::detail::kind_of<PluginClass>() == (Kind),                    \
-                "FURROW_PLUGIN: the declared kind does not match the class's base");             \
-  const ::furrow::runtime::PluginDescriptor* furrow_descriptor_instance() {                      \
-    static const ::furrow::runtime::PluginDescriptor descriptor =                                \
+#define FURROW_PLUGIN(PluginClass, Kind, TypeName, Version, Summary)                               \
+  namespace {                                                                                      \
+  static_assert(::furrow::runtime::detail::kind_of<PluginClass>() == (Kind),                       \
+                "FURROW_PLUGIN: the declared kind does not match the class's base");               \
+  const ::furrow::runtime::PluginDescriptor* furrow_descriptor_instance() {                        \
+    static const ::furrow::runtime::PluginDescriptor descriptor =                                  \
         ::furrow::runtime::make_descriptor<PluginClass>((Kind), (TypeName), (Version), (Summary)); \
-    return &descriptor;                                                                           \
-  }                                                                                               \
-  }                                                                                               \
+    return &descriptor;                                                                            \
+  }                                                                                                \
+  }                                                                                                \
   BOOST_DLL_ALIAS(furrow_descriptor_instance, furrow_plugin_descriptor)

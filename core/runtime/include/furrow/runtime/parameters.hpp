@@ -20,7 +20,7 @@ class ParameterSchema;
 enum class ParameterType {
   boolean,
   integer,
-  real,        ///< TOML float or integer.
+  real,  ///< TOML float or integer.
   string,
   real_array,  ///< TOML array of numbers.
   table_array  ///< TOML array of tables, each validated against `element_schema`.
@@ -28,8 +28,8 @@ enum class ParameterType {
 
 std::string_view parameter_type_name(ParameterType type) noexcept;
 
-using ParameterValue =
-    std::variant<bool, std::int64_t, double, std::string, std::vector<double>, std::vector<ParameterSet>>;
+using ParameterValue = std::variant<bool, std::int64_t, double, std::string, std::vector<double>,
+                                    std::vector<ParameterSet>>;
 
 /// One declared parameter. `key` is dotted relative to the plugin's table
 /// ("noise.position_m" is key `position_m` in sub-table `noise`).

@@ -26,10 +26,10 @@ std::string_view plugin_kind_name(PluginKind kind) noexcept;
 
 /// Everything the run shares with every plugin, fixed at configure time.
 struct PluginContext {
-  std::string instance_name;              ///< "estimator", "controller", "hardware".
-  model::VehicleConstants vehicle{};      ///< From the config's [vehicle] table.
-  double period_s = 0.2;                  ///< Control period.
-  std::uint64_t seed = 0;                 ///< Run seed, for anything random.
+  std::string instance_name;                        ///< "estimator", "controller", "hardware".
+  model::VehicleConstants vehicle{};                ///< From the config's [vehicle] table.
+  double period_s = 0.2;                            ///< Control period.
+  std::uint64_t seed = 0;                           ///< Run seed, for anything random.
   const reference::Reference* reference = nullptr;  ///< The run's reference; outlives plugins.
   std::filesystem::path config_directory{};         ///< For resolving relative paths.
 };

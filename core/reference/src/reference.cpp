@@ -1,1 +1,0 @@
-#include "furrow/reference/reference.hpp"

@@ -1,0 +1,43 @@
+#pragma once
+// Turns a config file into everything a run needs, validating all of it first: the core's
+// tables, each slot's plugin (found, opened, right kind) and its parameters against the
+// plugin's own schema. All problems of a file are collected before anything is created.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "furrow/runtime/config.hpp"
+#include "furrow/runtime/plugin_loader.hpp"
+#include "furrow/runtime/run_settings.hpp"
+
+namespace furrow::runtime {
+
+struct PluginSlot {
+  std::string instance_name;  ///< "estimator", "controller", "hardware".
+  PluginKind kind = PluginKind::estimator;
+  std::string type;  ///< As written in the config.
+  std::shared_ptr<const PluginLibrary> library;
+  ParameterSet parameters;
+};
+
+struct AssembledRun {
+  std::shared_ptr<const ConfigDocument> document;
+  RunSettings run;
+  model::VehicleConstants vehicle;
+  ReferenceSettings reference;
+  std::filesystem::path config_directory;
+  PluginSlot estimator, controller, hardware;
+};
+
+struct AssemblyResult {
+  std::unique_ptr<AssembledRun> assembled;  ///< Null when anything failed.
+  std::vector<std::string> errors;          ///< One line each, ready to print.
+  int exit_code = 0;                        ///< kExitConfig or kExitPluginLoad when failed.
+};
+
+AssemblyResult assemble_run(const std::filesystem::path& config_path,
+                            const std::vector<std::string>& overrides);
+
+}  // namespace furrow::runtime

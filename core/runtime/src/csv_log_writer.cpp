@@ -1,0 +1,103 @@
+#include "furrow/runtime/csv_log_writer.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <set>
+
+namespace furrow::runtime {
+
+namespace {
+// Shortest round-trip text of a double is at most 24 characters; text cells get a fixed cap.
+constexpr std::size_t kNumberWidth = 32;
+constexpr std::size_t kTextWidth = 32;
+
+bool write_all(int fd, const char* data, std::size_t size) noexcept {
+  while (size > 0) {
+    const ssize_t written = ::write(fd, data, size);
+    if (written < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    data += written;
+    size -= static_cast<std::size_t>(written);
+  }
+  return true;
+}
+}  // namespace
+
+CsvLogWriter::~CsvLogWriter() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+Status CsvLogWriter::open(const std::filesystem::path& path, std::vector<LogColumn> columns) {
+  std::set<std::string> seen;
+  for (const auto& column : columns) {
+    if (!seen.insert(column.name).second) {
+      return Status::error("log column '" + column.name + "' is defined twice");
+    }
+  }
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    return Status::error(path.string() + ": cannot create log file: " + std::strerror(errno));
+  }
+  columns_ = std::move(columns);
+  values_.assign(columns_.size(), std::numeric_limits<double>::quiet_NaN());
+  texts_.assign(columns_.size(), std::string_view{});
+  buffer_.resize(columns_.size() * (kNumberWidth + 1) + 2);
+
+  std::string header;
+  for (std::size_t i = 0; i < columns_.size(); ++i) {
+    header += (i ? "," : "") + columns_[i].name;
+  }
+  header += '\n';
+  if (!write_all(fd_, header.data(), header.size())) {
+    return Status::error(path.string() + ": cannot write log header: " + std::strerror(errno));
+  }
+  return Status::ok();
+}
+
+std::size_t CsvLogWriter::index_of(std::string_view name) const noexcept {
+  for (std::size_t i = 0; i < columns_.size(); ++i) {
+    if (columns_[i].name == name) return i;
+  }
+  return npos;
+}
+
+bool CsvLogWriter::commit() noexcept {
+  if (fd_ < 0) return false;
+  char* cursor = buffer_.data();
+  for (std::size_t i = 0; i < columns_.size(); ++i) {
+    if (i) *cursor++ = ',';
+    switch (columns_[i].kind) {
+      case ColumnKind::text: {
+        const std::size_t size = std::min(texts_[i].size(), kTextWidth);
+        std::memcpy(cursor, texts_[i].data(), size);
+        cursor += size;
+        break;
+      }
+      case ColumnKind::integer:
+        if (std::isfinite(values_[i])) {
+          cursor = std::to_chars(cursor, cursor + kNumberWidth,
+                                 static_cast<long long>(std::llround(values_[i])))
+                       .ptr;
+        }
+        break;
+      case ColumnKind::real:
+        if (std::isfinite(values_[i])) {
+          cursor = std::to_chars(cursor, cursor + kNumberWidth, values_[i]).ptr;
+        }
+        break;
+    }
+    values_[i] = std::numeric_limits<double>::quiet_NaN();
+    texts_[i] = {};
+  }
+  *cursor++ = '\n';
+  return write_all(fd_, buffer_.data(), static_cast<std::size_t>(cursor - buffer_.data()));
+}
+
+}  // namespace furrow::runtime

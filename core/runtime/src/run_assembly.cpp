@@ -1,0 +1,107 @@
+#include "furrow/runtime/run_assembly.hpp"
+
+#include <array>
+
+#include "furrow/runtime/cli.hpp"
+
+namespace furrow::runtime {
+
+namespace {
+
+constexpr std::array<std::string_view, 7> kTopLevelTables = {
+    "run", "vehicle", "reference", "estimator", "controller", "hardware", "plugins"};
+constexpr std::array<std::string_view, 1> kSlotReservedKeys = {"type"};
+
+/// Locates a slot's plugin and validates the slot's table against its schema. A slot whose
+/// plugin cannot be loaded still gets its load error reported with the config's location.
+void assemble_slot(const ConfigDocument& document, const PluginLoader& loader, PluginSlot& slot,
+                   std::vector<ConfigError>& config_errors, std::vector<std::string>& load_errors) {
+  const std::string type_key = slot.instance_name + ".type";
+  const std::optional<std::string> type = document.string_at(type_key);
+  if (!type || type->empty()) {
+    const SourceLocation where = document.location_of(slot.instance_name);
+    const bool present = document.contains(type_key);
+    config_errors.push_back(
+        {where, type_key,
+         present ? "expected string (the " + std::string(plugin_kind_name(slot.kind)) +
+                       " plugin's type name)"
+                 : "missing required key (string): the " +
+                       std::string(plugin_kind_name(slot.kind)) + " plugin's type name"});
+    return;
+  }
+  slot.type = *type;
+  auto opened = loader.open(slot.type, slot.kind);
+  if (!opened) {
+    const SourceLocation where = document.location_of(type_key);
+    ConfigError error{where, type_key, opened.error().message};
+    load_errors.push_back(error.to_string());
+    return;
+  }
+  slot.library = opened.value();
+  slot.parameters = document.validate(slot.instance_name, slot.library->descriptor().schema(),
+                                      config_errors, kSlotReservedKeys);
+}
+
+}  // namespace
+
+AssemblyResult assemble_run(const std::filesystem::path& config_path,
+                            const std::vector<std::string>& overrides) {
+  AssemblyResult result;
+  ConfigLoadResult loaded = ConfigDocument::load(config_path, overrides);
+  if (!loaded.document) {
+    for (const auto& error : loaded.errors) result.errors.push_back(error.to_string());
+    result.exit_code = kExitConfig;
+    return result;
+  }
+  const ConfigDocument& document = *loaded.document;
+  auto assembled = std::make_unique<AssembledRun>();
+  assembled->document = loaded.document;
+  assembled->config_directory = std::filesystem::absolute(config_path).parent_path();
+
+  std::vector<ConfigError> config_errors;
+  std::vector<std::string> load_errors;
+  document.check_top_level(kTopLevelTables, config_errors);
+
+  const ParameterSet run_values = document.validate("run", run_schema(), config_errors);
+  const ParameterSet vehicle_values = document.validate("vehicle", vehicle_schema(), config_errors);
+  const ParameterSet reference_values =
+      document.validate("reference", reference_schema(), config_errors);
+  const ParameterSet plugin_values = document.validate("plugins", plugins_schema(), config_errors);
+
+  const std::size_t core_errors = config_errors.size();
+  if (core_errors == 0) {
+    assembled->run = run_settings_from(run_values);
+    assembled->vehicle = vehicle_constants_from(vehicle_values);
+    assembled->reference =
+        reference_settings_from(reference_values, document.directory_of("reference.path"));
+    if (assembled->reference.type == "csv" && assembled->reference.csv_path.empty()) {
+      config_errors.push_back({document.location_of("reference.type"), "reference.path",
+                               "missing required key (string): a CSV reference needs a path"});
+    }
+  }
+  const auto config_paths =
+      core_errors == 0
+          ? plugin_paths_from(plugin_values, document.directory_of("plugins.search_paths"))
+          : std::vector<std::filesystem::path>{};
+  const PluginLoader loader(PluginLoader::standard_search_paths(config_paths));
+
+  assembled->hardware = {"hardware", PluginKind::hardware, {}, {}, {}};
+  assembled->estimator = {"estimator", PluginKind::estimator, {}, {}, {}};
+  assembled->controller = {"controller", PluginKind::controller, {}, {}, {}};
+  for (PluginSlot* slot : {&assembled->hardware, &assembled->estimator, &assembled->controller}) {
+    assemble_slot(document, loader, *slot, config_errors, load_errors);
+  }
+
+  for (const auto& error : config_errors) result.errors.push_back(error.to_string());
+  for (const auto& error : load_errors) result.errors.push_back(error);
+  if (!config_errors.empty()) {
+    result.exit_code = kExitConfig;
+  } else if (!load_errors.empty()) {
+    result.exit_code = kExitPluginLoad;
+  } else {
+    result.assembled = std::move(assembled);
+  }
+  return result;
+}
+
+}  // namespace furrow::runtime

@@ -1,0 +1,225 @@
+#include "furrow/runtime/run_settings.hpp"
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+namespace furrow::runtime {
+
+namespace {
+std::filesystem::path resolve(const std::string& text, const std::filesystem::path& base) {
+  const std::filesystem::path path(text);
+  return path.is_absolute() ? path : (base / path).lexically_normal();
+}
+}  // namespace
+
+ParameterSchema run_schema() {
+  ParameterSchema schema;
+  schema.add({.key = "period_s",
+              .type = ParameterType::real,
+              .default_value = 0.2,
+              .minimum = 0.001,
+              .maximum = 10.0,
+              .unit = "s",
+              .doc = "Control period (the paper: 0.2 s)."});
+  schema.add({.key = "duration_s",
+              .type = ParameterType::real,
+              .default_value = 0.0,
+              .minimum = 0.0,
+              .maximum = 86400.0,
+              .unit = "s",
+              .doc = "Run length; 0 runs to the end of the reference."});
+  schema.add({.key = "mode",
+              .type = ParameterType::string,
+              .default_value = std::string("fast"),
+              .choices = {"fast", "realtime"},
+              .doc = "fast: deterministic, as fast as possible; realtime: wall-clock periodic."});
+  schema.add({.key = "seed",
+              .type = ParameterType::integer,
+              .default_value = std::int64_t{1},
+              .minimum = 0.0,
+              .doc = "Seed handed to every plugin (noise, dropouts)."});
+  schema.add({.key = "progress",
+              .type = ParameterType::boolean,
+              .default_value = true,
+              .doc = "Show a progress bar on stderr when it is a terminal."});
+  schema.add({.key = "deadline_fraction",
+              .type = ParameterType::real,
+              .default_value = 1.0,
+              .minimum = 0.01,
+              .maximum = 1.0,
+              .doc = "Computation beyond this fraction of the period counts as a deadline miss."});
+  schema.add({.key = "fault_tolerance_ticks",
+              .type = ParameterType::integer,
+              .default_value = std::int64_t{5},
+              .minimum = 1.0,
+              .maximum = 1000.0,
+              .doc = "Consecutive failed hardware reads/writes after which the run stops."});
+  return schema;
+}
+
+ParameterSchema vehicle_schema() {
+  const model::VehicleConstants paper;
+  ParameterSchema schema;
+  schema.add({.key = "tractor_wheelbase_m",
+              .type = ParameterType::real,
+              .default_value = paper.tractor_wheelbase_m,
+              .minimum = 0.1,
+              .maximum = 20.0,
+              .unit = "m",
+              .doc = "L^t: tractor front to rear wheels."});
+  schema.add({.key = "trailer_length_m",
+              .type = ParameterType::real,
+              .default_value = paper.trailer_length_m,
+              .minimum = 0.1,
+              .maximum = 20.0,
+              .unit = "m",
+              .doc = "L^i: trailer joint RJ2 to the trailer's rear wheel."});
+  schema.add({.key = "hitch_offset_m",
+              .type = ParameterType::real,
+              .default_value = paper.hitch_offset_m,
+              .minimum = 0.0,
+              .maximum = 20.0,
+              .unit = "m",
+              .doc = "L^d: tractor rear wheel to RJ2 (drawbar length)."});
+  schema.add({.key = "speed_time_constant_s",
+              .type = ParameterType::real,
+              .default_value = paper.speed_time_constant_s,
+              .minimum = 0.01,
+              .maximum = 100.0,
+              .unit = "s",
+              .doc = "tau of the wheel-speed model."});
+  schema.add({.key = "hydrostat_gain_mps_per_pct",
+              .type = ParameterType::real,
+              .default_value = paper.hydrostat_gain_mps_per_pct,
+              .minimum = 1e-5,
+              .maximum = 1.0,
+              .unit = "m/s/%",
+              .doc = "K: steady-state speed per % hydrostat."});
+  return schema;
+}
+
+ParameterSchema reference_schema() {
+  const ReferenceSettings defaults;
+  ParameterSchema schema;
+  schema.add({.key = "type",
+              .type = ParameterType::string,
+              .default_value = defaults.type,
+              .choices = {"figure8", "csv"},
+              .doc = "Reference trajectory kind."});
+  schema.add({.key = "straight_length_m",
+              .type = ParameterType::real,
+              .default_value = defaults.straight_length_m,
+              .minimum = 1.0,
+              .maximum = 1000.0,
+              .unit = "m",
+              .doc = "figure8: length of each straight line."});
+  schema.add({.key = "curve_radius_m",
+              .type = ParameterType::real,
+              .default_value = defaults.curve_radius_m,
+              .minimum = 0.5,
+              .maximum = 500.0,
+              .unit = "m",
+              .doc = "figure8: radius of the two curves."});
+  schema.add({.key = "speed_mps",
+              .type = ParameterType::real,
+              .default_value = defaults.speed_mps,
+              .minimum = 0.05,
+              .maximum = 2.0,
+              .unit = "m/s",
+              .doc = "figure8: reference speed (the vehicle's maximum is 2 m/s)."});
+  schema.add({.key = "laps",
+              .type = ParameterType::integer,
+              .default_value = std::int64_t{1},
+              .minimum = 1.0,
+              .maximum = 1000.0,
+              .doc = "figure8: number of laps."});
+  schema.add({.key = "start_x_m",
+              .type = ParameterType::real,
+              .default_value = 0.0,
+              .unit = "m",
+              .doc = "figure8: x of the crossing point where the run starts."});
+  schema.add({.key = "start_y_m",
+              .type = ParameterType::real,
+              .default_value = 0.0,
+              .unit = "m",
+              .doc = "figure8: y of the crossing point where the run starts."});
+  schema.add({.key = "start_heading_rad",
+              .type = ParameterType::real,
+              .default_value = 0.0,
+              .minimum = -2.0 * std::numbers::pi,
+              .maximum = 2.0 * std::numbers::pi,
+              .unit = "rad",
+              .doc = "figure8: orientation of the figure's long axis."});
+  schema.add({.key = "path",
+              .type = ParameterType::string,
+              .default_value = std::string(),
+              .doc = "csv: trajectory file (t,xt,yt,psit,xi,yi,psii,v,segment), relative to "
+                     "the config file."});
+  return schema;
+}
+
+ParameterSchema plugins_schema() {
+  ParameterSchema schema;
+  schema.add({.key = "search_paths",
+              .type = ParameterType::string,
+              .default_value = std::string(),
+              .doc = "Extra plugin directories, ':'-separated, relative to the config file; "
+                     "searched before FURROW_PLUGIN_PATH and the built-in directories."});
+  return schema;
+}
+
+RunSettings run_settings_from(const ParameterSet& values) {
+  RunSettings settings;
+  settings.period_s = values.real("period_s");
+  settings.duration_s = values.real("duration_s");
+  settings.mode = values.string("mode") == "realtime" ? ClockMode::realtime : ClockMode::fast;
+  settings.seed = static_cast<std::uint64_t>(values.integer("seed"));
+  settings.progress = values.boolean("progress");
+  settings.deadline_fraction = values.real("deadline_fraction");
+  settings.fault_tolerance_ticks =
+      static_cast<std::uint64_t>(values.integer("fault_tolerance_ticks"));
+  return settings;
+}
+
+model::VehicleConstants vehicle_constants_from(const ParameterSet& values) {
+  model::VehicleConstants constants;
+  constants.tractor_wheelbase_m = values.real("tractor_wheelbase_m");
+  constants.trailer_length_m = values.real("trailer_length_m");
+  constants.hitch_offset_m = values.real("hitch_offset_m");
+  constants.speed_time_constant_s = values.real("speed_time_constant_s");
+  constants.hydrostat_gain_mps_per_pct = values.real("hydrostat_gain_mps_per_pct");
+  return constants;
+}
+
+ReferenceSettings reference_settings_from(const ParameterSet& values,
+                                          const std::filesystem::path& base_directory) {
+  ReferenceSettings settings;
+  settings.type = values.string("type");
+  settings.straight_length_m = values.real("straight_length_m");
+  settings.curve_radius_m = values.real("curve_radius_m");
+  settings.speed_mps = values.real("speed_mps");
+  settings.laps = static_cast<int>(values.integer("laps"));
+  settings.start_x_m = values.real("start_x_m");
+  settings.start_y_m = values.real("start_y_m");
+  settings.start_heading_rad = values.real("start_heading_rad");
+  if (!values.string("path").empty()) {
+    settings.csv_path = resolve(values.string("path"), base_directory);
+  }
+  return settings;
+}
+
+std::vector<std::filesystem::path> plugin_paths_from(const ParameterSet& values,
+                                                     const std::filesystem::path& base_directory) {
+  std::vector<std::filesystem::path> paths;
+  const std::string& text = values.string("search_paths");
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t end = std::min(text.find(':', begin), text.size());
+    if (end > begin) paths.push_back(resolve(text.substr(begin, end - begin), base_directory));
+    begin = end + 1;
+  }
+  return paths;
+}
+
+}  // namespace furrow::runtime

@@ -1,0 +1,187 @@
+#include "furrow/runtime/run_summary.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace furrow::runtime {
+
+namespace {
+
+std::string json_number(double value) {
+  if (!std::isfinite(value)) return "null";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", value);
+  return buffer;
+}
+
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char escaped[8];
+          std::snprintf(escaped, sizeof escaped, "\\u%04x", c);
+          out += escaped;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string tracking_json(const TrackingError& error) {
+  return "{\"straight_mean_m\": " + json_number(error.straight().mean()) +
+         ", \"curve_mean_m\": " + json_number(error.curve().mean()) +
+         ", \"mean_m\": " + json_number(error.all().mean()) +
+         ", \"max_m\": " + json_number(error.all().max()) +
+         ", \"samples\": " + std::to_string(error.all().count()) + "}";
+}
+
+std::string phase_json(const MeanMax& phase) {
+  return "{\"mean\": " + json_number(phase.mean()) + ", \"max\": " + json_number(phase.max()) + "}";
+}
+
+const char* outcome_name(RunOutcome outcome) {
+  switch (outcome) {
+    case RunOutcome::completed:
+      return "completed";
+    case RunOutcome::interrupted:
+      return "interrupted";
+    case RunOutcome::fault:
+      return "fault";
+  }
+  return "unknown";
+}
+
+}  // namespace
+
+Status write_summary_json(const std::filesystem::path& path, const RunIdentity& identity,
+                          const RunReport& report, int exit_code) {
+  const PhaseTimes& t = report.timing;
+  std::ostringstream json;
+  json << "{\n"
+       << "  \"furrow_version\": " << json_string(FURROW_VERSION) << ",\n"
+       << "  \"config\": " << json_string(identity.config_path) << ",\n"
+       << "  \"estimator\": " << json_string(identity.estimator_type) << ",\n"
+       << "  \"controller\": " << json_string(identity.controller_type) << ",\n"
+       << "  \"hardware\": " << json_string(identity.hardware_type) << ",\n"
+       << "  \"mode\": " << json_string(identity.mode) << ",\n"
+       << "  \"period_s\": " << json_number(identity.period_s) << ",\n"
+       << "  \"seed\": " << identity.seed << ",\n"
+       << "  \"outcome\": " << json_string(outcome_name(report.outcome)) << ",\n"
+       << "  \"message\": " << json_string(report.message) << ",\n"
+       << "  \"exit_code\": " << exit_code << ",\n"
+       << "  \"ticks\": " << report.ticks << ",\n"
+       << "  \"duration_s\": " << json_number(report.simulated_time_s) << ",\n"
+       << "  \"tracking\": {\n"
+       << "    \"source\": " << json_string(report.tracking_from_truth ? "truth" : "measured")
+       << ",\n"
+       << "    \"tractor\": " << tracking_json(report.tractor) << ",\n"
+       << "    \"trailer\": " << tracking_json(report.trailer) << "\n"
+       << "  },\n"
+       << "  \"timing_us\": {\n"
+       << "    \"hw_read\": " << phase_json(t.hw_read_us) << ",\n"
+       << "    \"est_feedback\": " << phase_json(t.est_feedback_us) << ",\n"
+       << "    \"ctl_feedback\": " << phase_json(t.ctl_feedback_us) << ",\n"
+       << "    \"hw_write\": " << phase_json(t.hw_write_us) << ",\n"
+       << "    \"est_prepare\": " << phase_json(t.est_prepare_us) << ",\n"
+       << "    \"ctl_prepare\": " << phase_json(t.ctl_prepare_us) << ",\n"
+       << "    \"feedback_latency\": " << phase_json(t.feedback_latency_us) << ",\n"
+       << "    \"tick_compute\": " << phase_json(t.tick_compute_us) << ",\n"
+       << "    \"jitter\": " << phase_json(t.jitter_us) << "\n"
+       << "  },\n"
+       << "  \"deadline_misses\": " << report.deadline_misses << ",\n"
+       << "  \"fallbacks\": " << report.fallbacks << ",\n"
+       << "  \"faults\": " << report.faults << ",\n"
+       << "  \"estimator_failures\": " << report.estimator_failures << ",\n"
+       << "  \"controller_failures\": " << report.controller_failures << "\n"
+       << "}\n";
+
+  std::filesystem::path temporary = path;
+  temporary += ".tmp";
+  {
+    std::ofstream file(temporary, std::ios::trunc);
+    file << json.str();
+    file.close();
+    if (!file) return Status::error(temporary.string() + ": cannot write summary");
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) return Status::error(path.string() + ": cannot write summary: " + error.message());
+  return Status::ok();
+}
+
+void print_result_table(std::ostream& out, const RunIdentity& identity, const RunReport& report) {
+  auto cm = [](double metres) {
+    std::ostringstream text;
+    if (std::isfinite(metres)) {
+      text << std::fixed << std::setprecision(2) << metres * 100.0;
+    } else {
+      text << "-";
+    }
+    return text.str();
+  };
+  auto us = [](double microseconds) {
+    std::ostringstream text;
+    if (std::isfinite(microseconds)) {
+      text << std::fixed << std::setprecision(1) << microseconds;
+    } else {
+      text << "-";
+    }
+    return text.str();
+  };
+  const auto row = [&](const std::string& label, const std::string& a, const std::string& b,
+                       const std::string& c) {
+    out << "  " << std::left << std::setw(26) << label << std::right << std::setw(12) << a
+        << std::setw(12) << b << std::setw(12) << c << "\n";
+  };
+
+  out << "\nfurrow run: " << identity.estimator_type << " + " << identity.controller_type << " on "
+      << identity.hardware_type << " (" << identity.mode << ", " << identity.period_s
+      << " s period, " << report.ticks << " ticks, " << report.simulated_time_s
+      << " s): " << report.message << "\n\n";
+  out << "  Euclidean error [cm] (" << (report.tracking_from_truth ? "truth" : "measured GNSS")
+      << ")\n";
+  row("", "straight", "curve", "max");
+  row("tractor", cm(report.tractor.straight().mean()), cm(report.tractor.curve().mean()),
+      cm(report.tractor.all().max()));
+  row("trailer", cm(report.trailer.straight().mean()), cm(report.trailer.curve().mean()),
+      cm(report.trailer.all().max()));
+  row("paper NMHE-NMPC tractor", "16.65", "33.09", "");
+  row("paper NMHE-NMPC trailer", "10.32", "25.01", "");
+  row("paper ISL-LMPC tractor", "19.26", "37.01", "");
+  row("paper ISL-LMPC trailer", "15.27", "33.33", "");
+  out << "\n  Execution time [us]\n";
+  const PhaseTimes& t = report.timing;
+  row("", "estimator", "controller", "");
+  row("preparation (mean)", us(t.est_prepare_us.mean()), us(t.ctl_prepare_us.mean()), "");
+  row("feedback (mean)", us(t.est_feedback_us.mean()), us(t.ctl_feedback_us.mean()), "");
+  row("preparation (max)", us(t.est_prepare_us.max()), us(t.ctl_prepare_us.max()), "");
+  row("feedback (max)", us(t.est_feedback_us.max()), us(t.ctl_feedback_us.max()), "");
+  out << "\n  feedback latency " << us(t.feedback_latency_us.mean()) << " us mean, "
+      << us(t.feedback_latency_us.max()) << " us max; deadline misses " << report.deadline_misses
+      << "; fallbacks " << report.fallbacks << "; faults " << report.faults << "\n";
+  if (t.jitter_us.count() > 0) {
+    out << "  jitter " << us(t.jitter_us.mean()) << " us mean, " << us(t.jitter_us.max())
+        << " us max\n";
+  }
+}
+
+}  // namespace furrow::runtime

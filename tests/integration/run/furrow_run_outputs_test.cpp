@@ -1,0 +1,277 @@
+// `furrow run` on the default configuration: completes, keeps the vehicle on the figure-8,
+// and writes a log and a summary that agree with each other (docs/outputs.md).
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "process.hpp"
+
+namespace furrow::testing {
+namespace {
+
+constexpr const char* kDefaultConfig = "configs/ekf_pure_pursuit.toml";
+
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t column(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return i;
+    }
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+  double number(std::size_t row, const std::string& name) const {
+    const std::string& cell = rows[row][column(name)];
+    return cell.empty() ? std::nan("") : std::stod(cell);
+  }
+};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  std::stringstream stream(line);
+  while (std::getline(stream, cell, ',')) cells.push_back(cell);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+/// Reads complete lines only: a trailing line without '\n' is what a killed writer may leave.
+CsvTable read_csv(const std::string& path, bool* last_line_complete = nullptr) {
+  const std::string text = read_file(path);
+  CsvTable table;
+  std::size_t begin = 0;
+  bool first = true;
+  while (begin < text.size()) {
+    const std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) {
+      if (last_line_complete) *last_line_complete = false;
+      return table;
+    }
+    const std::string line = text.substr(begin, end - begin);
+    if (first) {
+      table.header = split(line);
+      first = false;
+    } else {
+      table.rows.push_back(split(line));
+    }
+    begin = end + 1;
+  }
+  if (last_line_complete) *last_line_complete = true;
+  return table;
+}
+
+/// The number after the dotted path of keys, each searched after the previous one.
+double json_number(const std::string& json, const std::vector<std::string>& keys) {
+  std::size_t at = 0;
+  for (const auto& key : keys) {
+    at = json.find("\"" + key + "\"", at);
+    if (at == std::string::npos) {
+      ADD_FAILURE() << "summary.json has no key " << key;
+      return std::nan("");
+    }
+    at += key.size() + 2;
+  }
+  at = json.find(':', at) + 1;
+  while (json[at] == ' ') ++at;
+  if (json.compare(at, 4, "null") == 0) return std::nan("");
+  return std::stod(json.substr(at));
+}
+
+struct SegmentMeans {
+  double straight_mean = 0, curve_mean = 0, max = 0;
+};
+
+SegmentMeans recompute(const CsvTable& log, const std::string& truth_x, const std::string& truth_y,
+                       const std::string& ref_x, const std::string& ref_y) {
+  double straight_sum = 0, curve_sum = 0;
+  int straight_count = 0, curve_count = 0;
+  SegmentMeans means;
+  const std::size_t segment = log.column("segment");
+  for (std::size_t row = 0; row < log.rows.size(); ++row) {
+    const double error = std::hypot(log.number(row, truth_x) - log.number(row, ref_x),
+                                    log.number(row, truth_y) - log.number(row, ref_y));
+    if (log.rows[row][segment] == "straight") {
+      straight_sum += error;
+      ++straight_count;
+    } else {
+      EXPECT_EQ(log.rows[row][segment], "curve");
+      curve_sum += error;
+      ++curve_count;
+    }
+    means.max = std::max(means.max, error);
+  }
+  means.straight_mean = straight_sum / straight_count;
+  means.curve_mean = curve_sum / curve_count;
+  return means;
+}
+
+class DefaultRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    directory_ = new std::string(temporary_directory("default_run"));
+    result_ = new ProcessResult(run_furrow({"run", kDefaultConfig, "--out", *directory_}));
+  }
+  static void TearDownTestSuite() {
+    delete directory_;
+    delete result_;
+  }
+  static std::string* directory_;
+  static ProcessResult* result_;
+};
+std::string* DefaultRun::directory_ = nullptr;
+ProcessResult* DefaultRun::result_ = nullptr;
+
+TEST_F(DefaultRun, CompletesWithExitCodeZeroAndPrintsTheResultTable) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  EXPECT_NE(result_->out.find("Euclidean error [cm]"), std::string::npos) << result_->out;
+  EXPECT_NE(result_->out.find("tractor"), std::string::npos);
+  EXPECT_NE(result_->out.find("Execution time [us]"), std::string::npos);
+}
+
+TEST_F(DefaultRun, SummaryTrackingErrorsEqualErrorsRecomputedFromTheLog) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const CsvTable log = read_csv(*directory_ + "/log.csv");
+  const std::string summary = read_file(*directory_ + "/summary.json");
+  ASSERT_FALSE(log.rows.empty());
+  EXPECT_EQ(json_number(summary, {"ticks"}), static_cast<double>(log.rows.size()));
+
+  const SegmentMeans tractor = recompute(log, "true_xt", "true_yt", "ref_xt", "ref_yt");
+  const SegmentMeans trailer = recompute(log, "true_xi", "true_yi", "ref_xi", "ref_yi");
+  // summary.json prints 9 significant digits.
+  const double tolerance = 1e-7;
+  EXPECT_NEAR(json_number(summary, {"tracking", "tractor", "straight_mean_m"}),
+              tractor.straight_mean, tolerance);
+  EXPECT_NEAR(json_number(summary, {"tracking", "tractor", "curve_mean_m"}), tractor.curve_mean,
+              tolerance);
+  EXPECT_NEAR(json_number(summary, {"tracking", "tractor", "max_m"}), tractor.max, tolerance);
+  EXPECT_NEAR(json_number(summary, {"tracking", "trailer", "straight_mean_m"}),
+              trailer.straight_mean, tolerance);
+  EXPECT_NEAR(json_number(summary, {"tracking", "trailer", "curve_mean_m"}), trailer.curve_mean,
+              tolerance);
+  EXPECT_NEAR(json_number(summary, {"tracking", "trailer", "max_m"}), trailer.max, tolerance);
+}
+
+TEST_F(DefaultRun, VehicleStaysOnTheFigureEight) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const CsvTable log = read_csv(*directory_ + "/log.csv");
+  const SegmentMeans tractor = recompute(log, "true_xt", "true_yt", "ref_xt", "ref_yt");
+  const SegmentMeans trailer = recompute(log, "true_xi", "true_yi", "ref_xi", "ref_yi");
+  // The paper's field figures for its worse framework (ISL-LMPC): 19.26 cm straight,
+  // 37.01 cm curve (tractor); 15.27 / 33.33 cm (trailer). The baseline controller on the
+  // simulated vehicle must do no worse, and never leave the track by more than 1 m.
+  EXPECT_LT(tractor.straight_mean, 0.1926);
+  EXPECT_LT(tractor.curve_mean, 0.3701);
+  EXPECT_LT(trailer.straight_mean, 0.1527);
+  EXPECT_LT(trailer.curve_mean, 0.3333);
+  EXPECT_LT(tractor.max, 1.0);
+  EXPECT_LT(trailer.max, 1.0);
+  const std::string summary = read_file(*directory_ + "/summary.json");
+  EXPECT_EQ(json_number(summary, {"faults"}), 0.0);
+}
+
+TEST_F(DefaultRun, LogHasTheDocumentedColumnsAndNoNonFiniteCommand) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const CsvTable log = read_csv(*directory_ + "/log.csv");
+  for (const char* name : {"t",
+                           "segment",
+                           "ref_xt",
+                           "ref_yt",
+                           "ref_psit",
+                           "ref_xi",
+                           "ref_yi",
+                           "ref_psii",
+                           "ref_v",
+                           "meas_xt",
+                           "meas_yt",
+                           "meas_xi",
+                           "meas_yi",
+                           "meas_v",
+                           "meas_delta_t",
+                           "meas_delta_i",
+                           "meas_hp",
+                           "meas_beta",
+                           "est_xt",
+                           "est_yt",
+                           "est_psit",
+                           "est_xi",
+                           "est_yi",
+                           "est_psii",
+                           "est_v",
+                           "est_mu",
+                           "est_kappa",
+                           "est_eta",
+                           "est_beta",
+                           "cmd_delta_t",
+                           "cmd_delta_i",
+                           "cmd_hp",
+                           "est_prepare_us",
+                           "est_feedback_us",
+                           "ctl_prepare_us",
+                           "ctl_feedback_us",
+                           "true_xt",
+                           "true_yt",
+                           "true_psit",
+                           "true_xi",
+                           "true_yi",
+                           "true_psii",
+                           "true_v",
+                           "true_mu",
+                           "true_kappa",
+                           "true_eta",
+                           "true_beta"}) {
+    log.column(name);
+  }
+  for (std::size_t row = 0; row < log.rows.size(); ++row) {
+    ASSERT_EQ(log.rows[row].size(), log.header.size()) << "row " << row;
+    for (const char* name : {"cmd_delta_t", "cmd_delta_i", "cmd_hp"}) {
+      ASSERT_TRUE(std::isfinite(log.number(row, name))) << name << " at row " << row;
+    }
+  }
+}
+
+TEST(FurrowRun, SetOverridesTheConfigFromTheCommandLine) {
+  const std::string directory = temporary_directory("set_override");
+  const ProcessResult result = run_furrow(
+      {"run", kDefaultConfig, "--out", directory, "--quiet", "--set", "run.duration_s=4"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const CsvTable log = read_csv(directory + "/log.csv");
+  // Ticks at 0, 0.2, ..., 4.0 s.
+  EXPECT_EQ(log.rows.size(), 21u);
+  EXPECT_NE(read_file(directory + "/config.toml").find("duration_s = 4"), std::string::npos);
+}
+
+TEST(FurrowRun, SigintInRealtimeModeStopsCleanlyWithExitCode7AndIntactOutputs) {
+  const std::string directory = temporary_directory("sigint");
+  const ProcessResult result = run_furrow_and_signal(
+      {"run", kDefaultConfig, "--out", directory, "--set", "run.mode=\"realtime\""}, 1.5, SIGINT);
+  EXPECT_EQ(result.exit_code, 7) << result.err;
+  bool complete = false;
+  const CsvTable log = read_csv(directory + "/log.csv", &complete);
+  EXPECT_TRUE(complete);
+  // 1.5 s at 5 Hz: about 8 ticks; scheduling noise allows a few either way.
+  EXPECT_GE(log.rows.size(), 4u);
+  EXPECT_LE(log.rows.size(), 12u);
+  const std::string summary = read_file(directory + "/summary.json");
+  EXPECT_NE(summary.find("\"outcome\": \"interrupted\""), std::string::npos) << summary;
+  EXPECT_EQ(json_number(summary, {"ticks"}), static_cast<double>(log.rows.size()));
+  EXPECT_TRUE(std::isfinite(json_number(summary, {"timing_us", "jitter", "mean"})));
+}
+
+TEST(FurrowRun, LogKilledMidRunStillParsesRowByRow) {
+  const std::string directory = temporary_directory("sigkill");
+  run_furrow_and_signal(
+      {"run", kDefaultConfig, "--out", directory, "--set", "run.mode=\"realtime\""}, 1.2, SIGKILL);
+  const CsvTable log = read_csv(directory + "/log.csv");
+  ASSERT_GE(log.rows.size(), 3u);
+  for (const auto& row : log.rows) ASSERT_EQ(row.size(), log.header.size());
+}
+
+}  // namespace
+}  // namespace furrow::testing

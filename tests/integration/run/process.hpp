@@ -1,0 +1,26 @@
+#pragma once
+// Runs the furrow binary as a user would and captures what it printed.
+
+#include <string>
+#include <vector>
+
+namespace furrow::testing {
+
+struct ProcessResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+/// Runs build/bin/furrow with `arguments` from the source directory (so relative config paths
+/// work as in the README) and waits for it.
+ProcessResult run_furrow(const std::vector<std::string>& arguments);
+
+/// Starts furrow, sends `signal_number` after `delay_s`, waits, returns what it printed.
+ProcessResult run_furrow_and_signal(const std::vector<std::string>& arguments, double delay_s,
+                                    int signal_number);
+
+std::string read_file(const std::string& path);
+std::string temporary_directory(const std::string& name);
+
+}  // namespace furrow::testing
