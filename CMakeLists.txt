@@ -48,6 +48,7 @@ add_subdirectory(core/runtime)
 add_subdirectory(core/ocp)
 add_subdirectory(plugins)
 add_subdirectory(hal)
+add_subdirectory(examples/pure_pursuit)
 
 if(FURROW_BUILD_TESTS OR FURROW_BUILD_BENCHMARKS)
   enable_testing()
