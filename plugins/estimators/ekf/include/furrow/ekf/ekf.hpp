@@ -1,0 +1,90 @@
+#pragma once
+// The ISL-LMPC extended Kalman filter (paper Sec. IV-A): the model of eq. (1) with traction
+// fixed at mu = kappa = eta = 1 and beta taken from its measurement, GNSS positions and wheel
+// speed fused in two groups, each behind its own Mahalanobis gate.
+//
+// One feedback(y_k, u_{k-1}) predicts x from t_{k-1} to t_k, then updates with y_k.
+// Yaw angles stay continuous (never wrapped), because controllers compare them with an
+// unwrapped reference.
+
+#include <cstdint>
+
+#include "furrow/ekf/chi_square_gate.hpp"
+#include "furrow/ekf/discrete_model.hpp"
+#include "furrow/ekf/ekf_options.hpp"
+#include "furrow/model/vehicle_constants.hpp"
+#include "furrow/model/vehicle_layout.hpp"
+#include "furrow/runtime/signals.hpp"
+#include "furrow/runtime/status.hpp"
+
+namespace furrow::ekf {
+
+/// What the filter did, cumulatively and on the last feedback; becomes the log's diagnostics.
+struct EkfCounters {
+  std::uint64_t rejected_gnss = 0;   ///< GNSS groups the gate rejected, since construction.
+  std::uint64_t rejected_speed = 0;  ///< Speed measurements the gate rejected.
+  std::uint64_t resets = 0;          ///< Times a non-finite result reset the filter.
+  double nis_gnss = 0.0;    ///< NIS of the last feedback's GNSS group (0 when none was valid).
+  double nis_speed = 0.0;   ///< NIS of the last feedback's speed (0 when none was valid).
+  bool gnss_used = false;   ///< Last feedback applied a GNSS update.
+  bool speed_used = false;  ///< Last feedback applied a speed update.
+};
+
+class Ekf {
+ public:
+  /// Throws std::invalid_argument with validate()'s message when the options are invalid.
+  Ekf(const EkfOptions& options, const model::VehicleConstants& vehicle);
+
+  /// Fuses y_k given u_{k-1}. Until the first valid GNSS fix it fails with
+  /// "waiting for first GNSS fix"; that fix initialises the state. Leaves `estimate` untouched
+  /// whenever it fails.
+  runtime::TickStatus feedback(const runtime::Measurement& measurement,
+                               const runtime::Command& previous_command,
+                               runtime::Estimate& estimate) noexcept;
+
+  /// Forgets the state: the next valid GNSS fix initialises again. Counters are kept.
+  void reset() noexcept;
+
+  bool initialised() const noexcept { return initialised_; }
+  const model::StateVector& state() const noexcept { return state_; }
+  const StateMatrix& covariance() const noexcept { return covariance_; }
+  /// The beta the last prediction used: the last valid measurement, 0 before any.
+  double beta_rad() const noexcept { return beta_rad_; }
+  const EkfCounters& counters() const noexcept { return counters_; }
+  const EkfOptions& options() const noexcept { return options_; }
+  const InnovationGate& gnss_gate() const noexcept { return gnss_gate_; }
+  const InnovationGate& speed_gate() const noexcept { return speed_gate_; }
+
+ private:
+  enum class GroupOutcome { applied, rejected, numerically_broken };
+
+  void initialise(const runtime::Measurement& measurement,
+                  const runtime::Command& previous_command) noexcept;
+  model::InputVector prediction_input(const runtime::Measurement& measurement,
+                                      const runtime::Command& previous_command) const noexcept;
+  void predict(const model::InputVector& input) noexcept;
+  template <int Dimension>
+  GroupOutcome update_group(const Eigen::Matrix<double, Dimension, 1>& innovation,
+                            const Eigen::Matrix<double, Dimension, model::kStateSize>& selection,
+                            const Eigen::Matrix<double, Dimension, Dimension>& noise,
+                            const InnovationGate& gate, double& nis) noexcept;
+  bool estimate_is_finite() const noexcept;
+
+  EkfOptions options_;
+  model::VehicleConstants vehicle_;
+  Eigen::Matrix<double, 4, model::kStateSize> gnss_selection_;
+  Eigen::Matrix<double, 1, model::kStateSize> speed_selection_;
+  StateMatrix process_noise_;
+  Eigen::Matrix4d gnss_noise_;
+  Eigen::Matrix<double, 1, 1> speed_noise_;
+  InnovationGate gnss_gate_;
+  InnovationGate speed_gate_;
+
+  bool initialised_ = false;
+  model::StateVector state_ = model::StateVector::Zero();
+  StateMatrix covariance_ = StateMatrix::Zero();
+  double beta_rad_ = 0.0;
+  EkfCounters counters_;
+};
+
+}  // namespace furrow::ekf

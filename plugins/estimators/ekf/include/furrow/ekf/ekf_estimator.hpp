@@ -1,0 +1,40 @@
+#pragma once
+// The "ekf" estimator plugin: the runtime's Estimator interface over the Ekf filter.
+
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "furrow/ekf/ekf.hpp"
+#include "furrow/runtime/plugin.hpp"
+
+namespace furrow::ekf {
+
+class EkfEstimator final : public runtime::Estimator {
+ public:
+  static runtime::ParameterSchema schema();
+
+  runtime::Status configure(const runtime::ParameterSet& parameters,
+                            const runtime::PluginContext& context) override;
+  /// Starts from scratch: the next valid GNSS fix initialises the state.
+  runtime::Status activate() override;
+  void cleanup() noexcept override;
+
+  runtime::TickStatus feedback(const runtime::Measurement& measurement,
+                               const runtime::Command& previous_command,
+                               runtime::Estimate& estimate) noexcept override;
+
+  /// rejected_gnss, rejected_speed (cumulative counts), nis (GNSS group, last tick),
+  /// nis_speed, gnss_used, speed_used (0/1, last tick), resets (cumulative non-finite resets).
+  std::vector<std::string> diagnostic_names() const override;
+  void diagnostics(std::span<double> values) const noexcept override;
+
+  /// The configured filter, or nullptr before configure / after cleanup.
+  const Ekf* filter() const noexcept { return filter_ ? &*filter_ : nullptr; }
+
+ private:
+  std::optional<Ekf> filter_;
+};
+
+}  // namespace furrow::ekf

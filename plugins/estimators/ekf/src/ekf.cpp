@@ -1,0 +1,221 @@
+#include "furrow/ekf/ekf.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <stdexcept>
+
+#include "furrow/model/adaptive_kinematic_model.hpp"
+
+namespace furrow::ekf {
+
+namespace {
+using model::output::Index;
+namespace output = model::output;
+namespace state = model::state;
+
+double square(double value) {
+  return value * value;
+}
+
+bool channel_usable(const runtime::Measurement& measurement, Index channel) noexcept {
+  return measurement.valid[channel] && std::isfinite(measurement.values(channel));
+}
+
+bool gnss_usable(const runtime::Measurement& measurement) noexcept {
+  return channel_usable(measurement, output::xt) && channel_usable(measurement, output::yt) &&
+         channel_usable(measurement, output::xi) && channel_usable(measurement, output::yi);
+}
+
+Eigen::Matrix<double, 4, model::kStateSize> gnss_selection() {
+  Eigen::Matrix<double, 4, model::kStateSize> selection =
+      Eigen::Matrix<double, 4, model::kStateSize>::Zero();
+  selection(0, state::xt) = 1.0;
+  selection(1, state::yt) = 1.0;
+  selection(2, state::xi) = 1.0;
+  selection(3, state::yi) = 1.0;
+  return selection;
+}
+
+Eigen::Matrix<double, 1, model::kStateSize> speed_selection() {
+  Eigen::Matrix<double, 1, model::kStateSize> selection =
+      Eigen::Matrix<double, 1, model::kStateSize>::Zero();
+  selection(0, state::v) = 1.0;
+  return selection;
+}
+}  // namespace
+
+Ekf::Ekf(const EkfOptions& options, const model::VehicleConstants& vehicle)
+    : options_(options),
+      vehicle_(vehicle),
+      gnss_selection_(gnss_selection()),
+      speed_selection_(speed_selection()) {
+  const runtime::Status valid = validate(options);
+  if (!valid) throw std::invalid_argument(valid.message());
+
+  const double position = square(options.process_position_m_per_sqrt_s) * options.period_s;
+  const double yaw = square(options.process_yaw_rad_per_sqrt_s) * options.period_s;
+  const double speed = square(options.process_speed_mps_per_sqrt_s) * options.period_s;
+  model::StateVector diagonal;
+  diagonal << position, position, yaw, position, position, yaw, speed;
+  process_noise_ = diagonal.asDiagonal();
+  gnss_noise_ = Eigen::Matrix4d::Identity() * square(options.gnss_position_std_m);
+  speed_noise_(0, 0) = square(options.speed_std_mps);
+  if (options.gating_enabled) {
+    gnss_gate_ = InnovationGate(4, options.gate_probability);
+    speed_gate_ = InnovationGate(1, options.gate_probability);
+  }
+}
+
+void Ekf::reset() noexcept {
+  initialised_ = false;
+  state_.setZero();
+  covariance_.setZero();
+}
+
+runtime::TickStatus Ekf::feedback(const runtime::Measurement& measurement,
+                                  const runtime::Command& previous_command,
+                                  runtime::Estimate& estimate) noexcept {
+  counters_.nis_gnss = 0.0;
+  counters_.nis_speed = 0.0;
+  counters_.gnss_used = false;
+  counters_.speed_used = false;
+  if (channel_usable(measurement, output::beta)) beta_rad_ = measurement.values(output::beta);
+  const bool gnss = gnss_usable(measurement);
+
+  runtime::TickStatus status = runtime::TickStatus::ok();
+  bool numerically_broken = false;
+  if (!initialised_) {
+    if (!gnss) return runtime::TickStatus::failed("waiting for first GNSS fix");
+    initialise(measurement, previous_command);
+  } else {
+    predict(prediction_input(measurement, previous_command));
+    if (gnss) {
+      const Eigen::Vector4d innovation =
+          Eigen::Vector4d(measurement.values(output::xt), measurement.values(output::yt),
+                          measurement.values(output::xi), measurement.values(output::yi)) -
+          gnss_selection_ * state_;
+      const GroupOutcome outcome =
+          update_group<4>(innovation, gnss_selection_, gnss_noise_, gnss_gate_, counters_.nis_gnss);
+      counters_.gnss_used = outcome == GroupOutcome::applied;
+      if (outcome == GroupOutcome::rejected) {
+        ++counters_.rejected_gnss;
+        status = runtime::TickStatus::degraded("gnss rejected by innovation gate");
+      }
+      numerically_broken = numerically_broken || outcome == GroupOutcome::numerically_broken;
+    } else {
+      status = runtime::TickStatus::degraded("no gnss fix: dead reckoning");
+    }
+    if (channel_usable(measurement, output::v)) {
+      const Eigen::Matrix<double, 1, 1> innovation =
+          Eigen::Matrix<double, 1, 1>(measurement.values(output::v) - state_(state::v));
+      const GroupOutcome outcome = update_group<1>(innovation, speed_selection_, speed_noise_,
+                                                   speed_gate_, counters_.nis_speed);
+      counters_.speed_used = outcome == GroupOutcome::applied;
+      if (outcome == GroupOutcome::rejected) {
+        ++counters_.rejected_speed;
+        if (status.code == runtime::TickCode::ok) {
+          status = runtime::TickStatus::degraded("speed rejected by innovation gate");
+        }
+      }
+      numerically_broken = numerically_broken || outcome == GroupOutcome::numerically_broken;
+    }
+  }
+
+  if (numerically_broken || !estimate_is_finite()) {
+    reset();
+    ++counters_.resets;
+    return runtime::TickStatus::failed("non-finite estimate: filter reset");
+  }
+  estimate.time_s = measurement.time_s;
+  estimate.state = state_;
+  estimate.parameters = model::full_traction(beta_rad_);
+  estimate.traction_estimated = false;
+  return status;
+}
+
+void Ekf::initialise(const runtime::Measurement& measurement,
+                     const runtime::Command& previous_command) noexcept {
+  const double xt = measurement.values(output::xt);
+  const double yt = measurement.values(output::yt);
+  const double xi = measurement.values(output::xi);
+  const double yi = measurement.values(output::yi);
+  // The trailer-to-tractor antenna vector points along psi^i when the vehicle is aligned.
+  const double trailer_yaw_rad = std::atan2(yt - yi, xt - xi);
+  const double trailer_steer_rad = channel_usable(measurement, output::delta_i)
+                                       ? measurement.values(output::delta_i)
+                                       : previous_command.input(model::input::delta_i);
+  // beta + delta^i = psi^t - psi^i (sign convention of the articulation).
+  const double tractor_yaw_rad = trailer_yaw_rad + beta_rad_ + trailer_steer_rad;
+  const double speed_mps =
+      channel_usable(measurement, output::v) ? measurement.values(output::v) : 0.0;
+
+  state_ << xt, yt, tractor_yaw_rad, xi, yi, trailer_yaw_rad, speed_mps;
+  const double position = square(options_.initial_position_std_m);
+  const double yaw = square(options_.initial_yaw_std_rad);
+  model::StateVector diagonal;
+  diagonal << position, position, yaw, position, position, yaw,
+      square(options_.initial_speed_std_mps);
+  covariance_ = diagonal.asDiagonal();
+  initialised_ = true;
+}
+
+model::InputVector Ekf::prediction_input(const runtime::Measurement& measurement,
+                                         const runtime::Command& previous_command) const noexcept {
+  model::InputVector input = previous_command.input;
+  if (options_.prediction_input == PredictionInput::measured) {
+    if (channel_usable(measurement, output::delta_t)) {
+      input(model::input::delta_t) = measurement.values(output::delta_t);
+    }
+    if (channel_usable(measurement, output::delta_i)) {
+      input(model::input::delta_i) = measurement.values(output::delta_i);
+    }
+    if (channel_usable(measurement, output::hp)) {
+      input(model::input::hp) = measurement.values(output::hp);
+    }
+  }
+  return input;
+}
+
+void Ekf::predict(const model::InputVector& input) noexcept {
+  model::StateVector next;
+  StateMatrix jacobian;
+  integrate_rk4_with_jacobian(state_, input, model::full_traction(beta_rad_), vehicle_,
+                              options_.period_s, options_.rk4_substeps, next, jacobian);
+  state_ = next;
+  const StateMatrix propagated = jacobian * covariance_ * jacobian.transpose() + process_noise_;
+  covariance_ = 0.5 * (propagated + propagated.transpose());
+}
+
+template <int Dimension>
+Ekf::GroupOutcome Ekf::update_group(
+    const Eigen::Matrix<double, Dimension, 1>& innovation,
+    const Eigen::Matrix<double, Dimension, model::kStateSize>& selection,
+    const Eigen::Matrix<double, Dimension, Dimension>& noise, const InnovationGate& gate,
+    double& nis) noexcept {
+  const Eigen::Matrix<double, Dimension, model::kStateSize> selected_covariance =
+      selection * covariance_;
+  const Eigen::Matrix<double, Dimension, Dimension> innovation_covariance =
+      selected_covariance * selection.transpose() + noise;
+  const Eigen::LLT<Eigen::Matrix<double, Dimension, Dimension>> factor(innovation_covariance);
+  if (factor.info() != Eigen::Success) return GroupOutcome::numerically_broken;
+  nis = innovation.dot(factor.solve(innovation));
+  if (!std::isfinite(nis)) return GroupOutcome::numerically_broken;
+  if (!gate.accepts(nis)) return GroupOutcome::rejected;
+
+  // K = P H^T S^-1 = (S^-1 H P)^T since P and S are symmetric.
+  const Eigen::Matrix<double, model::kStateSize, Dimension> gain =
+      factor.solve(selected_covariance).transpose();
+  state_ += gain * innovation;
+  // Joseph form: stays symmetric positive semi-definite under rounding.
+  const StateMatrix complement = StateMatrix::Identity() - gain * selection;
+  const StateMatrix updated =
+      complement * covariance_ * complement.transpose() + gain * noise * gain.transpose();
+  covariance_ = 0.5 * (updated + updated.transpose());
+  return GroupOutcome::applied;
+}
+
+bool Ekf::estimate_is_finite() const noexcept {
+  return state_.allFinite() && covariance_.allFinite();
+}
+
+}  // namespace furrow::ekf

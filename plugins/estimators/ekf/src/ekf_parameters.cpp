@@ -1,0 +1,103 @@
+#include "furrow/ekf/ekf_parameters.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace furrow::ekf {
+
+namespace {
+runtime::ParameterSpec real_spec(const char* key, double default_value, double minimum,
+                                 std::optional<double> maximum, const char* unit, const char* doc) {
+  return runtime::ParameterSpec{.key = key,
+                                .type = runtime::ParameterType::real,
+                                .default_value = default_value,
+                                .minimum = minimum,
+                                .maximum = maximum,
+                                .unit = unit,
+                                .doc = doc};
+}
+}  // namespace
+
+runtime::ParameterSchema ekf_parameter_schema() {
+  const EkfOptions defaults;
+  runtime::ParameterSchema schema;
+  schema.add({.key = keys::kPredictionInput,
+              .type = runtime::ParameterType::string,
+              .default_value = std::string("measured"),
+              .choices = {"measured", "commanded"},
+              .doc = "input of the prediction: actuator positions in y_k, or the command u_{k-1}"});
+  schema.add({.key = keys::kRk4Substeps,
+              .type = runtime::ParameterType::integer,
+              .default_value = std::int64_t{defaults.rk4_substeps},
+              .minimum = 1.0,
+              .maximum = static_cast<double>(kMaxRk4Substeps),
+              .doc = "RK4 steps per control period in the prediction"});
+  schema.add(real_spec(keys::kProcessPosition, defaults.process_position_m_per_sqrt_s, 0.0,
+                       std::nullopt, "m/sqrt(s)",
+                       "process noise intensity of the four positions (variance per period: "
+                       "std^2 * period)"));
+  schema.add(real_spec(keys::kProcessYaw, defaults.process_yaw_rad_per_sqrt_s, 0.0, std::nullopt,
+                       "rad/sqrt(s)", "process noise intensity of the two yaw angles"));
+  schema.add(real_spec(keys::kProcessSpeed, defaults.process_speed_mps_per_sqrt_s, 0.0,
+                       std::nullopt, "m/s/sqrt(s)", "process noise intensity of the wheel speed"));
+  schema.add(real_spec(keys::kGnssPosition, defaults.gnss_position_std_m, kMinStd, std::nullopt,
+                       "m", "standard deviation of each GNSS coordinate (paper: 0.03 m)"));
+  schema.add(real_spec(keys::kSpeed, defaults.speed_std_mps, kMinStd, std::nullopt, "m/s",
+                       "standard deviation of the wheel-speed measurement (paper: 0.1 m/s)"));
+  schema.add(real_spec(keys::kInitialPosition, defaults.initial_position_std_m, kMinStd,
+                       std::nullopt, "m", "initial standard deviation of each position"));
+  schema.add(real_spec(keys::kInitialYaw, defaults.initial_yaw_std_rad, kMinStd, std::nullopt,
+                       "rad", "initial standard deviation of each yaw angle"));
+  schema.add(real_spec(keys::kInitialSpeed, defaults.initial_speed_std_mps, kMinStd, std::nullopt,
+                       "m/s", "initial standard deviation of the wheel speed"));
+  schema.add({.key = keys::kGatingEnabled,
+              .type = runtime::ParameterType::boolean,
+              .default_value = defaults.gating_enabled,
+              .doc = "reject measurement groups whose NIS exceeds their chi-square gate"});
+  schema.add(real_spec(keys::kGateProbability, defaults.gate_probability, kMinGateProbability,
+                       kMaxGateProbability, "",
+                       "probability that a consistent innovation passes its gate"));
+  return schema;
+}
+
+runtime::Status read_options(const runtime::ParameterSet& parameters, double period_s,
+                             EkfOptions& options) {
+  try {
+    EkfOptions read;
+    read.period_s = period_s;
+    const std::string& input = parameters.string(keys::kPredictionInput);
+    if (input == "measured") {
+      read.prediction_input = PredictionInput::measured;
+    } else if (input == "commanded") {
+      read.prediction_input = PredictionInput::commanded;
+    } else {
+      return runtime::Status::error(std::string("ekf: ") + keys::kPredictionInput + " = \"" +
+                                    input + "\" must be \"measured\" or \"commanded\"");
+    }
+    const std::int64_t substeps = parameters.integer(keys::kRk4Substeps);
+    if (substeps < 1 || substeps > kMaxRk4Substeps) {
+      return runtime::Status::error(std::string("ekf: ") + keys::kRk4Substeps + " = " +
+                                    std::to_string(substeps) + " must lie in [1, " +
+                                    std::to_string(kMaxRk4Substeps) + "]");
+    }
+    read.rk4_substeps = static_cast<int>(substeps);
+    read.process_position_m_per_sqrt_s = parameters.real(keys::kProcessPosition);
+    read.process_yaw_rad_per_sqrt_s = parameters.real(keys::kProcessYaw);
+    read.process_speed_mps_per_sqrt_s = parameters.real(keys::kProcessSpeed);
+    read.gnss_position_std_m = parameters.real(keys::kGnssPosition);
+    read.speed_std_mps = parameters.real(keys::kSpeed);
+    read.initial_position_std_m = parameters.real(keys::kInitialPosition);
+    read.initial_yaw_std_rad = parameters.real(keys::kInitialYaw);
+    read.initial_speed_std_mps = parameters.real(keys::kInitialSpeed);
+    read.gating_enabled = parameters.boolean(keys::kGatingEnabled);
+    read.gate_probability = parameters.real(keys::kGateProbability);
+    runtime::Status valid = validate(read);
+    if (!valid) return valid;
+    options = read;
+    return runtime::Status::ok();
+  } catch (const std::out_of_range& error) {
+    return runtime::Status::error(std::string("ekf: ") + error.what());
+  }
+}
+
+}  // namespace furrow::ekf
