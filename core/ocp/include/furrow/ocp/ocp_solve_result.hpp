@@ -1,0 +1,42 @@
+#pragma once
+// The typed outcome of one OCP solve (an RTI step or a full NLP solve), in the manner of
+// Ceres' Solver::Summary: a termination, the numbers that justify it, and whether the first
+// input may be sent to actuators.
+
+#include <string_view>
+
+#include "furrow/ocp/qp_solver.hpp"
+
+namespace furrow::ocp {
+
+enum class OcpTermination : int {
+  converged = 0,        ///< KKT residual below tolerance.
+  max_iterations = 1,   ///< Iteration limit; the iterate is finite and feasible enough to use.
+  infeasible = 2,       ///< Bounds inconsistent or no feasible point found.
+  non_finite = 3,       ///< NaN or infinity in the data, the iterate or the step.
+  numerical_error = 4,  ///< Factorisation or line search failed.
+  invalid_input = 5,    ///< Dimensions differ from setup, or the call came out of order.
+};
+
+std::string_view ocp_termination_name(OcpTermination termination) noexcept;
+OcpTermination termination_from(QpStatus status) noexcept;
+
+struct OcpSolveResult {
+  OcpTermination termination = OcpTermination::invalid_input;
+  int iterations = 0;          ///< QP iterations (RTI) or NLP iterations (Ipopt).
+  double kkt_residual = 0.0;   ///< Max-norm, of the QP (RTI) or of the NLP (Ipopt).
+  double cost = 0.0;           ///< NLP objective at the new iterate.
+  double time_s = 0.0;         ///< Wall time of the call, steady_clock.
+  std::string_view message{};  ///< String literal.
+  bool usable = false;         ///< The first input may be applied.
+};
+
+/// Outcome of RtiSolver::prepare().
+struct PrepareResult {
+  OcpTermination termination = OcpTermination::invalid_input;  ///< converged = ready.
+  double time_s = 0.0;
+  std::string_view message{};
+  bool ready() const noexcept { return termination == OcpTermination::converged; }
+};
+
+}  // namespace furrow::ocp

@@ -1,0 +1,100 @@
+#pragma once
+// Gauss-Newton real-time iteration (Diehl's RTI, as ACADO/acados run it) on a ShootingOcp:
+//
+//   prepare()        integrate every interval with sensitivities at the current iterate,
+//                    evaluate the least-squares residuals and bounds and assemble the OcpQp
+//                    in deltas (dx, du): everything that does not need the new estimate;
+//   feedback(x_hat)  set dx_0 = x_hat - x_0, solve the QP, add the full step to the iterate;
+//                    the first input is then iterate().u[0];
+//   shift()          warm start for the next sample: move every node one interval ahead and
+//                    integrate the last one.
+//
+// Construction sizes all memory (QP, solution, scratch); prepare(), feedback() and shift()
+// allocate nothing (if the QP backend allocates nothing), never throw, and report through
+// typed results. A failed feedback leaves the iterate untouched.
+
+#include <memory>
+
+#include "furrow/ocp/ocp_qp.hpp"
+#include "furrow/ocp/ocp_solve_result.hpp"
+#include "furrow/ocp/qp_solver.hpp"
+#include "furrow/ocp/shooting_ocp.hpp"
+#include "furrow/ocp/shooting_trajectory.hpp"
+
+namespace furrow::ocp {
+
+/// What shift() puts on the last interval.
+enum class ShiftTail {
+  repeat_last_input,  ///< u_{N-1} stays (absolute inputs).
+  zero_input,         ///< u_{N-1} = 0 (input-rate formulations: hold the applied input).
+};
+
+struct RtiOptions {
+  ShiftTail shift_tail = ShiftTail::repeat_last_input;
+  /// Added to the diagonal of every R_k (Levenberg-Marquardt), for costs that do not weight
+  /// every input.
+  double input_regularization = 0.0;
+};
+
+class RtiSolver {
+ public:
+  /// Throws std::invalid_argument for a null backend or a negative regularisation. `ocp`
+  /// must outlive the solver; its costs are read here (the Hessian is constant for
+  /// least-squares costs), its references, parameters, bounds and arrival cost on prepare().
+  RtiSolver(ShootingOcp& ocp, std::unique_ptr<OcpQpSolver> qp_solver,
+            const QpSolverOptions& qp_options, const RtiOptions& options = {});
+
+  /// Replaces the iterate (sizes must match; otherwise false and nothing changes).
+  bool set_iterate(const ShootingTrajectory& trajectory) noexcept;
+  /// x_0 = initial_state and x_{k+1} = F(x_k, u_k, p) with the iterate's inputs: a guess
+  /// without gaps, e.g. after a start or a jump of the estimate.
+  void rollout_from(const Eigen::Ref<const Eigen::VectorXd>& initial_state) noexcept;
+  void shift() noexcept;
+
+  PrepareResult prepare() noexcept;
+  /// For InitialState::fixed.
+  OcpSolveResult feedback(const Eigen::Ref<const Eigen::VectorXd>& x_hat) noexcept;
+  /// For InitialState::free_with_arrival_cost.
+  OcpSolveResult feedback() noexcept;
+
+  bool prepared() const noexcept { return prepared_; }
+  const ShootingTrajectory& iterate() const noexcept { return iterate_; }
+  ShootingTrajectory& mutable_iterate() noexcept { return iterate_; }
+  /// The QP of the last prepare() (initial_state as of the last feedback()).
+  const OcpQp& qp() const noexcept { return qp_; }
+  const OcpQpSolution& qp_solution() const noexcept { return qp_solution_; }
+  const ShootingOcp& ocp() const noexcept { return ocp_; }
+  std::string_view qp_solver_name() const noexcept { return qp_solver_->name(); }
+  /// QpStatus of the last feedback's QP (converged before the first one).
+  QpStatus last_qp_status() const noexcept { return last_qp_status_; }
+
+ private:
+  OcpSolveResult solve_and_step(const Eigen::Ref<const Eigen::VectorXd>* x_hat) noexcept;
+  bool qp_data_finite() const noexcept;
+
+  ShootingOcp& ocp_;
+  std::unique_ptr<OcpQpSolver> qp_solver_;
+  RtiOptions options_;
+  OcpQp qp_;
+  OcpQpSolution qp_solution_;
+  ShootingTrajectory iterate_;
+  bool prepared_ = false;
+  QpStatus last_qp_status_ = QpStatus::converged;
+
+  // Constant Gauss-Newton blocks and gradient maps of the least-squares costs.
+  Eigen::MatrixXd stage_hessian_xx_;
+  Eigen::MatrixXd stage_hessian_ux_;
+  Eigen::MatrixXd stage_hessian_uu_;
+  Eigen::MatrixXd terminal_hessian_;
+  Eigen::MatrixXd stage_gradient_x_;     ///< 2 Vx' W.
+  Eigen::MatrixXd stage_gradient_u_;     ///< 2 Vu' W.
+  Eigen::MatrixXd terminal_gradient_x_;  ///< 2 VxN' WN.
+
+  Eigen::VectorXd stage_residual_;
+  Eigen::VectorXd terminal_residual_;
+  Eigen::VectorXd next_state_;
+  Eigen::VectorXd state_difference_;
+  Eigen::MatrixXd parameter_sensitivity_;
+};
+
+}  // namespace furrow::ocp

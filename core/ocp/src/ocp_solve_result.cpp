@@ -1,0 +1,41 @@
+#include "furrow/ocp/ocp_solve_result.hpp"
+
+namespace furrow::ocp {
+
+std::string_view ocp_termination_name(OcpTermination termination) noexcept {
+  switch (termination) {
+    case OcpTermination::converged:
+      return "converged";
+    case OcpTermination::max_iterations:
+      return "max_iterations";
+    case OcpTermination::infeasible:
+      return "infeasible";
+    case OcpTermination::non_finite:
+      return "non_finite";
+    case OcpTermination::numerical_error:
+      return "numerical_error";
+    case OcpTermination::invalid_input:
+      return "invalid_input";
+  }
+  return "unknown";
+}
+
+OcpTermination termination_from(QpStatus status) noexcept {
+  switch (status) {
+    case QpStatus::converged:
+      return OcpTermination::converged;
+    case QpStatus::max_iterations:
+      return OcpTermination::max_iterations;
+    case QpStatus::infeasible:
+      return OcpTermination::infeasible;
+    case QpStatus::non_finite:
+      return OcpTermination::non_finite;
+    case QpStatus::numerical_error:
+      return OcpTermination::numerical_error;
+    case QpStatus::invalid_input:
+      return OcpTermination::invalid_input;
+  }
+  return OcpTermination::numerical_error;
+}
+
+}  // namespace furrow::ocp

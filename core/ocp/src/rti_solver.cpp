@@ -1,0 +1,235 @@
+#include "furrow/ocp/rti_solver.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace furrow::ocp {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) noexcept {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+template <class Vectors>
+bool all_finite(const Vectors& vectors) noexcept {
+  for (const auto& v : vectors) {
+    if (!v.allFinite()) return false;
+  }
+  return true;
+}
+
+// Bounds may hold +-infinity on purpose; only NaN is an error there.
+template <class Vectors>
+bool no_nan(const Vectors& vectors) noexcept {
+  for (const auto& v : vectors) {
+    if (v.hasNaN()) return false;
+  }
+  return true;
+}
+}  // namespace
+
+RtiSolver::RtiSolver(ShootingOcp& ocp, std::unique_ptr<OcpQpSolver> qp_solver,
+                     const QpSolverOptions& qp_options, const RtiOptions& options)
+    : ocp_(ocp), qp_solver_(std::move(qp_solver)), options_(options) {
+  if (!qp_solver_) throw std::invalid_argument("RtiSolver: the QP solver is null");
+  if (!(options_.input_regularization >= 0.0)) {
+    throw std::invalid_argument("RtiSolver: input_regularization must be >= 0");
+  }
+  const int n = ocp_.horizon();
+  const int nx = ocp_.state_size();
+  const int nu = ocp_.input_size();
+  const OcpQpDimensions dims{n, nx, nu};
+  qp_ = OcpQp(dims);
+  qp_solution_ = OcpQpSolution(dims);
+  iterate_ = ShootingTrajectory(n, nx, nu);
+  qp_.initial_state_fixed = ocp_.initial_state() == InitialState::fixed;
+
+  const LeastSquaresCost& stage = ocp_.stage_cost();
+  const LeastSquaresCost& terminal = ocp_.terminal_cost();
+  stage_gradient_x_ = 2.0 * stage.state_map().transpose() * stage.weight();
+  stage_gradient_u_ = 2.0 * stage.input_map().transpose() * stage.weight();
+  terminal_gradient_x_ = 2.0 * terminal.state_map().transpose() * terminal.weight();
+  stage_hessian_xx_ = stage_gradient_x_ * stage.state_map();
+  stage_hessian_ux_ = stage_gradient_u_ * stage.state_map();
+  stage_hessian_uu_ = stage_gradient_u_ * stage.input_map();
+  stage_hessian_uu_.diagonal().array() += options_.input_regularization;
+  terminal_hessian_ = terminal_gradient_x_ * terminal.state_map();
+  for (int k = 0; k < n; ++k) {
+    qp_.Q[k] = stage_hessian_xx_;
+    qp_.S[k] = stage_hessian_ux_;
+    qp_.R[k] = stage_hessian_uu_;
+  }
+  qp_.Q[n] = terminal_hessian_;
+
+  stage_residual_ = Eigen::VectorXd::Zero(stage.residual_size());
+  terminal_residual_ = Eigen::VectorXd::Zero(terminal.residual_size());
+  next_state_ = Eigen::VectorXd::Zero(nx);
+  state_difference_ = Eigen::VectorXd::Zero(nx);
+  parameter_sensitivity_ = Eigen::MatrixXd::Zero(nx, ocp_.parameter_size());
+  qp_solver_->setup(dims, qp_options);
+}
+
+bool RtiSolver::set_iterate(const ShootingTrajectory& trajectory) noexcept {
+  if (trajectory.x.size() != iterate_.x.size() || trajectory.u.size() != iterate_.u.size()) {
+    return false;
+  }
+  for (std::size_t k = 0; k < trajectory.x.size(); ++k) {
+    if (trajectory.x[k].size() != ocp_.state_size()) return false;
+  }
+  for (std::size_t k = 0; k < trajectory.u.size(); ++k) {
+    if (trajectory.u[k].size() != ocp_.input_size()) return false;
+  }
+  for (std::size_t k = 0; k < trajectory.x.size(); ++k) iterate_.x[k] = trajectory.x[k];
+  for (std::size_t k = 0; k < trajectory.u.size(); ++k) iterate_.u[k] = trajectory.u[k];
+  prepared_ = false;
+  return true;
+}
+
+void RtiSolver::rollout_from(const Eigen::Ref<const Eigen::VectorXd>& initial_state) noexcept {
+  iterate_.x[0] = initial_state;
+  for (int k = 0; k < ocp_.horizon(); ++k) {
+    ocp_.dynamics().simulate(iterate_.x[k], iterate_.u[k], ocp_.parameters, iterate_.x[k + 1]);
+  }
+  prepared_ = false;
+}
+
+void RtiSolver::shift() noexcept {
+  const int n = ocp_.horizon();
+  // Swapping rotates storage without copying or allocating.
+  for (int k = 0; k < n; ++k) iterate_.x[k].swap(iterate_.x[k + 1]);
+  for (int k = 0; k + 1 < n; ++k) iterate_.u[k].swap(iterate_.u[k + 1]);
+  if (options_.shift_tail == ShiftTail::zero_input) {
+    iterate_.u[n - 1].setZero();
+  } else if (n >= 2) {
+    iterate_.u[n - 1] = iterate_.u[n - 2];
+  }  // With n == 1 the single input is already the one to repeat.
+  ocp_.dynamics().simulate(iterate_.x[n - 1], iterate_.u[n - 1], ocp_.parameters, iterate_.x[n]);
+  prepared_ = false;
+}
+
+PrepareResult RtiSolver::prepare() noexcept {
+  const Clock::time_point start = Clock::now();
+  PrepareResult result;
+  prepared_ = false;
+  if (!ocp_.sizes_intact()) {
+    result.termination = OcpTermination::invalid_input;
+    result.message = "problem data were resized after setup";
+  } else if (!ocp_.bounds_consistent()) {
+    result.termination = OcpTermination::infeasible;
+    result.message = "a lower bound exceeds its upper bound";
+  } else if (!ocp_.parameters.allFinite() || !iterate_.all_finite() ||
+             !all_finite(ocp_.stage_reference) || !ocp_.terminal_reference.allFinite()) {
+    result.termination = OcpTermination::non_finite;
+    result.message = "parameters, references or the iterate are not finite";
+  } else {
+    const int n = ocp_.horizon();
+    const bool fixed = ocp_.initial_state() == InitialState::fixed;
+    DiscreteDynamics& dynamics = ocp_.dynamics();
+    for (int k = 0; k < n; ++k) {
+      dynamics.linearize(iterate_.x[k], iterate_.u[k], ocp_.parameters, next_state_, qp_.A[k],
+                         qp_.B[k], parameter_sensitivity_);
+      qp_.b[k] = next_state_ - iterate_.x[k + 1];
+      ocp_.stage_cost().residual(iterate_.x[k], iterate_.u[k], ocp_.stage_reference[k],
+                                 stage_residual_);
+      qp_.q[k].noalias() = stage_gradient_x_ * stage_residual_;
+      qp_.r[k].noalias() = stage_gradient_u_ * stage_residual_;
+      qp_.x_lower[k] = ocp_.x_lower[k] - iterate_.x[k];
+      qp_.x_upper[k] = ocp_.x_upper[k] - iterate_.x[k];
+      qp_.u_lower[k] = ocp_.u_lower[k] - iterate_.u[k];
+      qp_.u_upper[k] = ocp_.u_upper[k] - iterate_.u[k];
+    }
+    ocp_.terminal_cost().residual(iterate_.x[n], Eigen::VectorXd(), ocp_.terminal_reference,
+                                  terminal_residual_);
+    qp_.q[n].noalias() = terminal_gradient_x_ * terminal_residual_;
+    qp_.x_lower[n] = ocp_.x_lower[n] - iterate_.x[n];
+    qp_.x_upper[n] = ocp_.x_upper[n] - iterate_.x[n];
+    if (fixed) {
+      // x_0 is pinned by the initial-state constraint; its bounds would only conflict.
+      qp_.x_lower[0].setConstant(-kInfinity);
+      qp_.x_upper[0].setConstant(kInfinity);
+    } else {
+      qp_.Q[0] = stage_hessian_xx_ + 2.0 * ocp_.arrival_weight;
+      state_difference_ = iterate_.x[0] - ocp_.arrival_state;
+      qp_.q[0].noalias() += 2.0 * ocp_.arrival_weight * state_difference_;
+    }
+    if (!qp_data_finite()) {
+      result.termination = OcpTermination::non_finite;
+      result.message = "integration or linearisation produced a non-finite value";
+    } else {
+      result.termination = OcpTermination::converged;
+      prepared_ = true;
+    }
+  }
+  result.time_s = seconds_since(start);
+  return result;
+}
+
+bool RtiSolver::qp_data_finite() const noexcept {
+  return all_finite(qp_.A) && all_finite(qp_.B) && all_finite(qp_.b) && all_finite(qp_.q) &&
+         all_finite(qp_.r) && all_finite(qp_.Q) && no_nan(qp_.x_lower) && no_nan(qp_.x_upper) &&
+         no_nan(qp_.u_lower) && no_nan(qp_.u_upper);
+}
+
+OcpSolveResult RtiSolver::feedback(const Eigen::Ref<const Eigen::VectorXd>& x_hat) noexcept {
+  return solve_and_step(&x_hat);
+}
+
+OcpSolveResult RtiSolver::feedback() noexcept {
+  return solve_and_step(nullptr);
+}
+
+OcpSolveResult RtiSolver::solve_and_step(const Eigen::Ref<const Eigen::VectorXd>* x_hat) noexcept {
+  const Clock::time_point start = Clock::now();
+  OcpSolveResult result;
+  const bool fixed = ocp_.initial_state() == InitialState::fixed;
+  if (!prepared_) {
+    result.termination = OcpTermination::invalid_input;
+    result.message = "feedback without a preceding prepare";
+  } else if (fixed != (x_hat != nullptr)) {
+    result.termination = OcpTermination::invalid_input;
+    result.message =
+        fixed ? "a fixed initial state needs x_hat" : "a free initial state takes no x_hat";
+  } else if (x_hat != nullptr && x_hat->size() != ocp_.state_size()) {
+    result.termination = OcpTermination::invalid_input;
+    result.message = "x_hat has the wrong size";
+  } else if (x_hat != nullptr && !x_hat->allFinite()) {
+    result.termination = OcpTermination::non_finite;
+    result.message = "x_hat is not finite";
+  } else {
+    if (x_hat != nullptr) qp_.initial_state = *x_hat - iterate_.x[0];
+    const QpSolveReport report = qp_solver_->solve(qp_, qp_solution_);
+    last_qp_status_ = report.status;
+    result.termination = termination_from(report.status);
+    result.iterations = report.iterations;
+    result.kkt_residual = report.kkt_residual;
+    result.message = report.message;
+    if (!report.solution_usable) {
+      if (result.termination == OcpTermination::converged) {
+        result.termination = OcpTermination::numerical_error;
+      }
+      if (result.message.empty()) result.message = "the QP solution is not usable";
+    } else if (!all_finite(qp_solution_.x) || !all_finite(qp_solution_.u)) {
+      result.termination = OcpTermination::non_finite;
+      result.message = "the QP step is not finite";
+    } else {
+      for (std::size_t k = 0; k < iterate_.x.size(); ++k) iterate_.x[k] += qp_solution_.x[k];
+      for (std::size_t k = 0; k < iterate_.u.size(); ++k) iterate_.u[k] += qp_solution_.u[k];
+      result.cost = ocp_.objective(iterate_);
+      result.usable = std::isfinite(result.cost);
+      if (!result.usable) {
+        result.termination = OcpTermination::non_finite;
+        result.message = "the cost is not finite";
+      }
+    }
+    // The QP was linearised at the old iterate: a new prepare() is due either way.
+    prepared_ = false;
+  }
+  result.time_s = seconds_since(start);
+  return result;
+}
+
+}  // namespace furrow::ocp
