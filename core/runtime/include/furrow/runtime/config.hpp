@@ -46,6 +46,8 @@ class ConfigDocument {
   ~ConfigDocument();
 
   const std::filesystem::path& path() const noexcept;
+  /// The files merged into this document: the main file first, then its scenario chain.
+  const std::vector<std::string>& files() const noexcept;
 
   /// True when the dotted key exists (table or value).
   bool contains(std::string_view dotted_key) const;
