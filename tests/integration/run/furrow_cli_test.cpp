@@ -1,0 +1,114 @@
+// The `furrow` command line as a user meets it: exit codes, messages, check/plugins/describe.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "process.hpp"
+
+namespace furrow::testing {
+namespace {
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+TEST(FurrowCli, NoArgumentsIsAUsageErrorWithExitCode2) {
+  const ProcessResult result = run_furrow({});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_TRUE(contains(result.err, "usage: furrow <command>")) << result.err;
+}
+
+TEST(FurrowCli, UnknownCommandIsAUsageError) {
+  const ProcessResult result = run_furrow({"frobnicate"});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_TRUE(contains(result.err, "furrow: unknown command 'frobnicate'")) << result.err;
+}
+
+TEST(FurrowCli, UnknownOptionIsAUsageError) {
+  const ProcessResult result = run_furrow({"run", "configs/ekf_pure_pursuit.toml", "--fast"});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_TRUE(contains(result.err, "furrow: unknown option --fast")) << result.err;
+}
+
+TEST(FurrowCli, HelpDocumentsEveryCommandAndTheExitCodes) {
+  const ProcessResult result = run_furrow({"--help"});
+  EXPECT_EQ(result.exit_code, 0);
+  for (const char* part : {"run CONFIG", "check CONFIG", "plugins", "describe PLUGIN", "--set",
+                           "exit codes: 0 ok, 2 usage, 3 config, 4 plugin load"}) {
+    EXPECT_TRUE(contains(result.out, part)) << part;
+  }
+}
+
+TEST(FurrowCli, VersionPrintsTheVersionAndTheAbiFingerprint) {
+  const ProcessResult result = run_furrow({"--version"});
+  EXPECT_EQ(result.exit_code, 0);
+  EXPECT_TRUE(contains(result.out, "furrow 0.1.0 (furrow-abi-1;")) << result.out;
+}
+
+TEST(FurrowCli, CheckAcceptsEveryShippedConfiguration) {
+  int checked = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(FURROW_SOURCE_DIR) + "/configs")) {
+    if (entry.path().extension() != ".toml") continue;
+    const std::string relative = "configs/" + entry.path().filename().string();
+    const ProcessResult result = run_furrow({"check", relative});
+    EXPECT_EQ(result.exit_code, 0) << relative << "\n" << result.err;
+    EXPECT_TRUE(contains(result.out, relative + ": ok")) << result.out;
+    ++checked;
+  }
+  EXPECT_GE(checked, 1);
+}
+
+TEST(FurrowCli, MissingConfigFileIsAConfigErrorWithExitCode3) {
+  const ProcessResult result = run_furrow({"check", "configs/does_not_exist.toml"});
+  EXPECT_EQ(result.exit_code, 3);
+  EXPECT_TRUE(contains(result.err, "configs/does_not_exist.toml")) << result.err;
+}
+
+TEST(FurrowCli, UnknownPluginIsALoadErrorThatListsWhereItLooked) {
+  const ProcessResult result = run_furrow(
+      {"check", "configs/ekf_pure_pursuit.toml", "--set", "estimator.type=\"nmhe_typo\""});
+  EXPECT_EQ(result.exit_code, 4) << result.err;
+  EXPECT_TRUE(contains(result.err, "estimator.type")) << result.err;
+  EXPECT_TRUE(contains(result.err, "\"nmhe_typo\" not found")) << result.err;
+  EXPECT_TRUE(contains(result.err, "libfurrow_nmhe_typo.so")) << result.err;
+  EXPECT_TRUE(contains(result.err, FURROW_PLUGIN_DIR)) << result.err;
+}
+
+TEST(FurrowCli, PluginOfTheWrongKindForItsSlotIsALoadError) {
+  const ProcessResult result =
+      run_furrow({"check", "configs/ekf_pure_pursuit.toml", "--set", "controller.type=\"ekf\""});
+  EXPECT_EQ(result.exit_code, 4) << result.err;
+  EXPECT_TRUE(contains(result.err, "controller.type")) << result.err;
+  EXPECT_TRUE(contains(result.err, "estimator")) << result.err;
+}
+
+TEST(FurrowCli, PluginsListsTheBuiltInPluginsWithKindVersionAndPath) {
+  const ProcessResult result = run_furrow({"plugins"});
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  for (const char* part :
+       {"ekf", "estimator", "sim", "hardware", "pure_pursuit", "controller", "libfurrow_ekf.so"}) {
+    EXPECT_TRUE(contains(result.out, part)) << part << "\n" << result.out;
+  }
+  EXPECT_TRUE(contains(result.out, FURROW_PLUGIN_DIR)) << result.out;
+}
+
+TEST(FurrowCli, DescribeDocumentsEachParameterWithTypeDefaultRangeAndUnit) {
+  const ProcessResult result = run_furrow({"describe", "sim"});
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_TRUE(contains(result.out, "sim ")) << result.out;
+  EXPECT_TRUE(contains(result.out, "(hardware)")) << result.out;
+  EXPECT_TRUE(contains(result.out, "default: ")) << result.out;
+  EXPECT_TRUE(contains(result.out, "range: ")) << result.out;
+}
+
+TEST(FurrowCli, DescribeOfAnUnknownPluginIsALoadError) {
+  const ProcessResult result = run_furrow({"describe", "no_such_plugin"});
+  EXPECT_EQ(result.exit_code, 4);
+  EXPECT_TRUE(contains(result.err, "\"no_such_plugin\" not found")) << result.err;
+}
+
+}  // namespace
+}  // namespace furrow::testing
