@@ -1,0 +1,38 @@
+#pragma once
+// The "sim" plugin's parameters: the schema it declares and the typed settings it reads from
+// a validated ParameterSet (absent keys take the schema's defaults, so tests may pass a
+// partial set). Cross-field rules the schema cannot express are checked here.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "furrow/runtime/parameters.hpp"
+#include "furrow/runtime/status.hpp"
+#include "furrow/sim/gnss_schedule.hpp"
+#include "furrow/sim/measurement_noise.hpp"
+#include "furrow/sim/traction_profile.hpp"
+#include "furrow/sim/tractor_trailer_plant.hpp"
+
+namespace furrow::sim {
+
+struct SimSettings {
+  std::optional<std::uint64_t> seed{};  ///< Overrides the run seed when set.
+  double step_s = 0.01;                 ///< RK4 step.
+  double initial_offset_lateral_m = 0.0;
+  double initial_heading_offset_rad = 0.0;
+  double initial_speed_mps = 0.0;
+  ActuatorSettings actuators{};
+  TractionProfileSettings traction{};
+  NoiseSigmas noise{};
+  std::vector<TimeWindow> gnss_dropouts{};
+  std::vector<OutlierBurst> gnss_outliers{};
+};
+
+runtime::ParameterSchema sim_parameter_schema();
+
+/// Fills `settings` from `parameters`; on error names every offending key and leaves
+/// `settings` unspecified.
+runtime::Status read_sim_settings(const runtime::ParameterSet& parameters, SimSettings& settings);
+
+}  // namespace furrow::sim

@@ -1,0 +1,7 @@
+# tests/unit/sim: the simulated vehicle's plant, actuators, traction, sensors and plugin contract.
+furrow_add_test(sim_lagged_actuator_test SOURCES lagged_actuator_test.cpp
+  LIBRARIES furrow_sim_core)
+furrow_add_test(sim_traction_profile_test SOURCES traction_profile_test.cpp
+  LIBRARIES furrow_sim_core)
+furrow_add_test(sim_tractor_trailer_plant_test SOURCES tractor_trailer_plant_test.cpp
+  LIBRARIES furrow_sim_core)
