@@ -5,3 +5,4 @@ furrow_add_test(sim_traction_profile_test SOURCES traction_profile_test.cpp
   LIBRARIES furrow_sim_core)
 furrow_add_test(sim_tractor_trailer_plant_test SOURCES tractor_trailer_plant_test.cpp
   LIBRARIES furrow_sim_core)
+furrow_add_test(sim_vehicle_test SOURCES sim_vehicle_test.cpp LIBRARIES furrow_sim_core)

@@ -1,6 +1,7 @@
 #pragma once
 // Test-only helpers: a straight-line reference and a ready PluginContext for the sim.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
