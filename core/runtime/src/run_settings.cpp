@@ -138,19 +138,24 @@ ParameterSchema reference_schema() {
               .type = ParameterType::real,
               .default_value = 0.0,
               .unit = "m",
-              .doc = "figure8: x of the crossing point where the run starts."});
+              .doc = "figure8: x of the tractor at t = 0, the start of the first straight."});
   schema.add({.key = "start_y_m",
               .type = ParameterType::real,
               .default_value = 0.0,
               .unit = "m",
-              .doc = "figure8: y of the crossing point where the run starts."});
+              .doc = "figure8: y of the tractor at t = 0, the start of the first straight."});
   schema.add({.key = "start_heading_rad",
               .type = ParameterType::real,
               .default_value = 0.0,
               .minimum = -2.0 * std::numbers::pi,
               .maximum = 2.0 * std::numbers::pi,
               .unit = "rad",
-              .doc = "figure8: orientation of the figure's long axis."});
+              .doc = "figure8: direction of the first straight."});
+  schema.add({.key = "first_turn",
+              .type = ParameterType::string,
+              .default_value = std::string("left"),
+              .choices = {"left", "right"},
+              .doc = "figure8: direction of the first curve; the second turns the other way."});
   schema.add({.key = "path",
               .type = ParameterType::string,
               .default_value = std::string(),
@@ -203,6 +208,7 @@ ReferenceSettings reference_settings_from(const ParameterSet& values,
   settings.start_x_m = values.real("start_x_m");
   settings.start_y_m = values.real("start_y_m");
   settings.start_heading_rad = values.real("start_heading_rad");
+  settings.first_turn_left = values.string("first_turn") == "left";
   if (!values.string("path").empty()) {
     settings.csv_path = resolve(values.string("path"), base_directory);
   }

@@ -36,6 +36,7 @@ struct ReferenceSettings {
   double start_x_m = 0.0;
   double start_y_m = 0.0;
   double start_heading_rad = 0.0;
+  bool first_turn_left = true;
   std::filesystem::path csv_path;  ///< Resolved against the defining file's directory.
 };
 

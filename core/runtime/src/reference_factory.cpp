@@ -1,0 +1,36 @@
+#include "reference_factory.hpp"
+
+#include "furrow/reference/csv_reference.hpp"
+#include "furrow/reference/figure8_reference.hpp"
+
+namespace furrow::runtime {
+
+std::unique_ptr<reference::Reference> make_reference(const ReferenceSettings& settings,
+                                                     const model::VehicleConstants& vehicle,
+                                                     std::string& error) {
+  if (settings.type == "csv") {
+    auto loaded = reference::CsvReference::load(settings.csv_path);
+    if (!loaded) {
+      error = loaded.error();
+      return nullptr;
+    }
+    return std::make_unique<reference::CsvReference>(std::move(loaded).value());
+  }
+  reference::Figure8Options options;
+  options.straight_length_m = settings.straight_length_m;
+  options.curve_radius_m = settings.curve_radius_m;
+  options.speed_mps = settings.speed_mps;
+  options.laps = settings.laps;
+  options.start_x_m = settings.start_x_m;
+  options.start_y_m = settings.start_y_m;
+  options.start_heading_rad = settings.start_heading_rad;
+  options.first_turn = settings.first_turn_left ? reference::Turn::left : reference::Turn::right;
+  auto created = reference::Figure8Reference::create(options, vehicle);
+  if (!created) {
+    error = created.error();
+    return nullptr;
+  }
+  return std::make_unique<reference::Figure8Reference>(std::move(created).value());
+}
+
+}  // namespace furrow::runtime
