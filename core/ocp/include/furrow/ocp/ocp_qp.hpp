@@ -8,6 +8,8 @@
 //        u_lower_k <= u_k <= u_upper_k               k = 0..N-1
 //        x_0 = initial_state                          when initial_state_fixed
 //
+// When initial_state_fixed, x_0 is data, not a variable: x_lower_0/x_upper_0 are not enforced
+// (a measured state slightly outside a state bound must not make the QP infeasible).
 // Dimensions are fixed at construction; all storage is allocated there and never again.
 
 #include <Eigen/Core>
@@ -49,7 +51,9 @@ struct OcpQp {
 /// Primal-dual solution. Multipliers use the convention of the Lagrangian
 ///   L = cost + sum_k pi_k'(A_k x_k + B_k u_k + b_k - x_{k+1})
 ///       + lam_x_upper'(x - x_upper) + lam_x_lower'(x_lower - x) + (same for u),
-/// so bound multipliers are >= 0.
+/// so bound multipliers are >= 0. A multiplier of an infinite bound is 0. With initial_state_fixed the
+/// term lam_initial'(initial_state - x_0) is added (the same sign as the dynamics, so lam_initial is
+/// the gradient of the optimal cost with respect to initial_state); without it lam_initial is 0.
 struct OcpQpSolution {
   OcpQpSolution() = default;
   explicit OcpQpSolution(const OcpQpDimensions& dimensions);
@@ -63,5 +67,12 @@ struct OcpQpSolution {
   std::vector<Eigen::VectorXd> lam_u_upper;  ///< N of nu.
   Eigen::VectorXd lam_initial;               ///< nx; multiplier of x_0 = initial_state.
 };
+
+/// True when every stage matrix and vector of `qp` has the sizes `dimensions` implies.
+bool has_dimensions(const OcpQp& qp, const OcpQpDimensions& dimensions) noexcept;
+/// True when every vector of `solution` has the sizes `dimensions` implies.
+bool has_dimensions(const OcpQpSolution& solution, const OcpQpDimensions& dimensions) noexcept;
+/// Cost of the primal part of `solution` (sizes must match `qp`). Allocates nothing.
+double qp_objective(const OcpQp& qp, const OcpQpSolution& solution) noexcept;
 
 }  // namespace furrow::ocp

@@ -22,8 +22,12 @@ std::string_view qp_status_name(QpStatus status) noexcept;
 
 struct QpSolverOptions {
   int max_iterations = 50;
-  double tolerance = 1e-8;       ///< On the scaled KKT residual (stationarity, feasibility, mu).
+  double tolerance = 1e-8;       ///< On kkt_residual() of the returned solution (absolute max-norm).
   bool warm_start = false;       ///< Start from the solution passed in, where the method can.
+  /// Static regularisation added to the Newton systems' Hessian diagonal (and, negated, to the dual
+  /// block of sparse_ipm's KKT matrix) so that PSD Q with zero rows stays factorisable. The
+  /// iterates are corrected against the unregularised residuals, so the solution is unaffected.
+  double regularization = 1e-10;
 };
 
 struct QpSolveReport {
@@ -51,8 +55,34 @@ class OcpQpSolver {
 /// Returns null for an unknown name.
 std::unique_ptr<OcpQpSolver> make_qp_solver(std::string_view name);
 
+/// The parts of the KKT residual, each a max-norm over all stages.
+struct KktResiduals {
+  double stationarity = 0.0;     ///< Gradient of the Lagrangian w.r.t. x_k, u_k.
+  double dynamics = 0.0;         ///< A x + B u + b - x_next.
+  double bounds = 0.0;           ///< Bound violation max(0, lower - z, z - upper).
+  double complementarity = 0.0;  ///< |lam * (z - bound)| for finite bounds; |lam| for infinite ones.
+  double dual_sign = 0.0;        ///< max(0, -lam): violation of lam >= 0.
+  double max() const noexcept;
+};
+
 /// Max-norm KKT residual of `solution` for `qp` (stationarity, primal feasibility, bound
-/// violation, complementarity): the yardstick every backend is tested against.
-double kkt_residual(const OcpQp& qp, const OcpQpSolution& solution);
+/// violation, complementarity): the yardstick every backend is tested against. Unscaled; returns
+/// +infinity for mismatched sizes and NaN if the data or solution hold NaN. Allocates nothing.
+double kkt_residual(const OcpQp& qp, const OcpQpSolution& solution) noexcept;
+KktResiduals kkt_residuals(const OcpQp& qp, const OcpQpSolution& solution) noexcept;
+
+/// The checks every backend makes before iterating: sizes (invalid_input), NaN or infinite data
+/// other than infinite bounds (non_finite), lower > upper or bounds of +-infinity on the wrong
+/// side (infeasible). Returns converged with an empty message when `qp` is well-formed.
+struct QpDataCheck {
+  QpStatus status = QpStatus::converged;
+  std::string_view message{};  ///< String literal.
+  bool ok() const noexcept { return status == QpStatus::converged; }
+};
+QpDataCheck check_qp_data(const OcpQp& qp, const OcpQpDimensions& dimensions) noexcept;
+
+/// Throws std::invalid_argument naming the field when horizon < 1, nx < 1, nu < 0,
+/// max_iterations < 1, tolerance <= 0 or regularization < 0 (non-finite values included).
+void require_valid_setup(const OcpQpDimensions& dimensions, const QpSolverOptions& options);
 
 }  // namespace furrow::ocp

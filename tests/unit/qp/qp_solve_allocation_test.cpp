@@ -1,0 +1,143 @@
+// After setup(), solve() allocates nothing: global operator new is replaced in this executable by
+// a counting one, armed only around solve(). CHOLMOD allocates through malloc, which is counted
+// separately through SuiteSparse's configurable allocator.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include <SuiteSparse_config.h>
+
+#include "furrow/ocp/qp_solver.hpp"
+#include "qp_test_problems.hpp"
+
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> new_calls{0};
+std::atomic<long> cholmod_calls{0};
+
+void* counted(std::size_t size) {
+  if (counting.load()) new_calls.fetch_add(1);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+
+void* (*cholmod_malloc)(size_t) = nullptr;
+void* (*cholmod_calloc)(size_t, size_t) = nullptr;
+void* (*cholmod_realloc)(void*, size_t) = nullptr;
+void* counting_malloc(size_t n) {
+  if (counting.load()) cholmod_calls.fetch_add(1);
+  return cholmod_malloc(n);
+}
+void* counting_calloc(size_t n, size_t s) {
+  if (counting.load()) cholmod_calls.fetch_add(1);
+  return cholmod_calloc(n, s);
+}
+void* counting_realloc(void* p, size_t n) {
+  if (counting.load()) cholmod_calls.fetch_add(1);
+  return cholmod_realloc(p, n);
+}
+}  // namespace
+
+void* operator new(std::size_t size) { return counted(size); }
+void* operator new[](std::size_t size) { return counted(size); }
+void* operator new(std::size_t size, std::align_val_t align) {
+  if (counting.load()) new_calls.fetch_add(1);
+  const auto a = static_cast<std::size_t>(align);
+  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t align) {
+  return operator new(size, align);
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace furrow::ocp {
+namespace {
+
+struct Counts {
+  long operator_new = 0;
+  long cholmod = 0;
+};
+
+/// Solves `qp` with counting armed; returns the allocations seen.
+Counts counted_solve(OcpQpSolver& solver, const OcpQp& qp, OcpQpSolution& solution,
+                     QpSolveReport& report) {
+  new_calls = 0;
+  cholmod_calls = 0;
+  counting = true;
+  report = solver.solve(qp, solution);
+  counting = false;
+  return {new_calls.load(), cholmod_calls.load()};
+}
+
+/// The problems a controller meets between two setups: cold and warm, fixed and free x_0,
+/// a different pattern of infinite bounds, and a rejected (NaN) QP.
+void expect_allocation_free(const char* backend, bool check_cholmod) {
+  cholmod_malloc = SuiteSparse_config.malloc_func;
+  cholmod_calloc = SuiteSparse_config.calloc_func;
+  cholmod_realloc = SuiteSparse_config.realloc_func;
+  SuiteSparse_config.malloc_func = counting_malloc;
+  SuiteSparse_config.calloc_func = counting_calloc;
+  SuiteSparse_config.realloc_func = counting_realloc;
+
+  for (const bool nmpc : {true, false}) {
+    OcpQp qp = nmpc ? testing::nmpc_shaped_qp() : testing::random_qp({12, 5, 2}, 3);
+    for (const bool warm : {false, true}) {
+      QpSolverOptions options;
+      options.warm_start = warm;
+      auto solver = make_qp_solver(backend);
+      solver->setup(qp.dims, options);
+      OcpQpSolution solution(qp.dims);
+      QpSolveReport report;
+      const OcpQp first = qp;
+      ASSERT_EQ(solver->solve(first, solution).status, QpStatus::converged);  // First, uncounted.
+
+      OcpQp changed = qp;
+      changed.initial_state[0] += 0.01;
+      changed.u_lower[3][0] = -kInfinity;
+      changed.x_upper[4][1] = 2.0;  // An infinite bound becomes finite.
+      OcpQp free_start = qp;
+      free_start.initial_state_fixed = false;
+      for (int k = 0; k <= free_start.dims.horizon; ++k) free_start.Q[k].diagonal().array() += 1.0;
+      OcpQp broken = qp;
+      broken.b[2][0] = std::numeric_limits<double>::quiet_NaN();
+
+      for (const OcpQp* problem : {&first, &changed, &free_start, &free_start, &broken}) {
+        const Counts counts = counted_solve(*solver, *problem, solution, report);
+        SCOPED_TRACE(::testing::Message() << backend << " nmpc=" << nmpc << " warm=" << warm
+                                          << " status=" << qp_status_name(report.status));
+        EXPECT_NE(report.status, QpStatus::max_iterations);
+        EXPECT_EQ(counts.operator_new, 0);
+        if (check_cholmod) EXPECT_EQ(counts.cholmod, 0);
+        if (!check_cholmod && counts.cholmod > 0) {
+          std::printf("%s: CHOLMOD allocated %ld times in one solve of %d iterations\n", backend,
+                      counts.cholmod, report.iterations);
+        }
+      }
+    }
+  }
+  SuiteSparse_config.malloc_func = cholmod_malloc;
+  SuiteSparse_config.calloc_func = cholmod_calloc;
+  SuiteSparse_config.realloc_func = cholmod_realloc;
+}
+
+TEST(QpSolveAllocation, RiccatiIpmSolveAllocatesNothingAfterSetup) {
+  expect_allocation_free("riccati_ipm", true);
+}
+
+TEST(QpSolveAllocation, SparseIpmSolveAllocatesNothingThroughOperatorNew) {
+  expect_allocation_free("sparse_ipm", false);
+}
+
+}  // namespace
+}  // namespace furrow::ocp
