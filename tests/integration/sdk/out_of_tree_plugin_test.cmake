@@ -1,0 +1,112 @@
+# Run with cmake -P. Installs the Furrow build tree into a fresh prefix, checks the SDK's
+# layout, configures and builds examples/pure_pursuit on its own against that prefix with
+# find_package(furrow), installs it into a second prefix, and has the installed `furrow`
+# describe the freshly built plugin.
+#
+# Inputs: FURROW_BUILD_DIR, EXAMPLE_SOURCE_DIR, WORK_DIR, GENERATOR, CXX_COMPILER, BUILD_TYPE.
+foreach(input FURROW_BUILD_DIR EXAMPLE_SOURCE_DIR WORK_DIR GENERATOR CXX_COMPILER)
+  if(NOT DEFINED ${input})
+    message(FATAL_ERROR "out_of_tree_plugin_test.cmake: -D${input}=... is required")
+  endif()
+endforeach()
+if(NOT BUILD_TYPE)
+  set(BUILD_TYPE Release)
+endif()
+
+set(prefix "${WORK_DIR}/prefix")
+set(example_build "${WORK_DIR}/build")
+set(example_prefix "${WORK_DIR}/example_prefix")
+file(REMOVE_RECURSE "${WORK_DIR}")
+file(MAKE_DIRECTORY "${WORK_DIR}")
+
+# Runs a command; fails the test with its output unless it exits with 0.
+function(run_step name)
+  execute_process(COMMAND ${ARGN}
+    RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE error)
+  if(NOT result EQUAL 0)
+    message(FATAL_ERROR "${name} failed (${result}):\n${ARGN}\n${output}\n${error}")
+  endif()
+  set(step_output "${output}" PARENT_SCOPE)
+endfunction()
+
+function(expect_file path)
+  if(NOT EXISTS "${path}")
+    message(FATAL_ERROR "expected ${path} after install; it is missing")
+  endif()
+endfunction()
+
+# 1. Install the SDK.
+run_step("cmake --install" "${CMAKE_COMMAND}" --install "${FURROW_BUILD_DIR}" --prefix "${prefix}")
+foreach(relative
+    bin/furrow
+    lib/libfurrow_runtime.so lib/libfurrow_reference.so lib/libfurrow_ocp.so
+    lib/furrow/plugins/libfurrow_pure_pursuit.so
+    include/furrow/runtime/abi.hpp include/furrow/runtime/plugin.hpp
+    include/furrow/model/adaptive_kinematic_model.hpp include/furrow/reference/reference.hpp
+    include/furrow/ocp/ocp_qp.hpp
+    lib/cmake/furrow/furrowConfig.cmake lib/cmake/furrow/furrowConfigVersion.cmake
+    lib/cmake/furrow/furrowTargets.cmake lib/cmake/furrow/FurrowPlugin.cmake
+    share/furrow/docs/plugin-guide.md)
+  expect_file("${prefix}/${relative}")
+endforeach()
+# The in-tree copy of the example must not be what gets described below.
+file(REMOVE "${prefix}/lib/furrow/plugins/libfurrow_pure_pursuit.so")
+
+# The installed binary runs from its own RPATH: no build tree on any library path.
+set(clean_env "${CMAKE_COMMAND}" -E env --unset=LD_LIBRARY_PATH --unset=FURROW_PLUGIN_PATH)
+run_step("installed furrow --version" ${clean_env} "${prefix}/bin/furrow" --version)
+if(NOT step_output MATCHES "^furrow [0-9]+\\.[0-9]+\\.[0-9]+")
+  message(FATAL_ERROR "furrow --version printed an unexpected line:\n${step_output}")
+endif()
+
+# 2. Configure and build the example on its own, against the prefix only.
+run_step("configure the example"
+  "${CMAKE_COMMAND}" -S "${EXAMPLE_SOURCE_DIR}" -B "${example_build}" -G "${GENERATOR}"
+  "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}" "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}"
+  "-DCMAKE_PREFIX_PATH=${prefix}" "-DCMAKE_INSTALL_PREFIX=${example_prefix}")
+file(READ "${example_build}/CMakeCache.txt" cache)
+string(REGEX MATCH "furrow_DIR:PATH=([^\n]*)" found_line "${cache}")
+if(NOT CMAKE_MATCH_1 STREQUAL "${prefix}/lib/cmake/furrow")
+  message(FATAL_ERROR "find_package(furrow) used '${CMAKE_MATCH_1}', not the test prefix")
+endif()
+run_step("build the example" "${CMAKE_COMMAND}" --build "${example_build}" -j 2)
+set(plugin "${example_build}/libfurrow_pure_pursuit.so")
+if(NOT EXISTS "${plugin}")
+  message(FATAL_ERROR "the example's build produced no ${plugin}")
+endif()
+
+# 3. The installed furrow loads and documents it (descriptor, ABI check, schema).
+run_step("furrow describe pure_pursuit"
+  "${CMAKE_COMMAND}" -E env --unset=LD_LIBRARY_PATH "FURROW_PLUGIN_PATH=${example_build}"
+  "${prefix}/bin/furrow" describe pure_pursuit)
+set(description "${step_output}")
+foreach(expected
+    "pure_pursuit 1.0.0 (controller)"
+    "${plugin}"
+    "lookahead_min_m  (real, m)"
+    "lookahead_time_s  (real, s)"
+    "trailer_cross_track_gain_rad_per_m  (real, rad/m)"
+    "along_track_kp_per_s  (real, 1/s)"
+    "along_track_ki_per_s2  (real, 1/s^2)"
+    "speed_correction_max_mps  (real, m/s)"
+    "search_window_s  (real, s)"
+    "search_step_s  (real, s)"
+    "use_traction_estimates  (boolean)")
+  string(FIND "${description}" "${expected}" position)
+  if(position EQUAL -1)
+    message(FATAL_ERROR "furrow describe pure_pursuit lacks '${expected}':\n${description}")
+  endif()
+endforeach()
+
+# 4. Installing the example puts it where an installed furrow looks, and it still resolves
+#    the runtime from there ($ORIGIN/../.. or the SDK's lib directory).
+run_step("install the example" "${CMAKE_COMMAND}" --install "${example_build}")
+set(installed_plugin "${example_prefix}/lib/furrow/plugins/libfurrow_pure_pursuit.so")
+expect_file("${installed_plugin}")
+run_step("furrow describe the installed example"
+  ${clean_env} "${prefix}/bin/furrow" describe "${installed_plugin}")
+string(FIND "${step_output}" "pure_pursuit 1.0.0 (controller)" position)
+if(position EQUAL -1)
+  message(FATAL_ERROR "describing ${installed_plugin} printed:\n${step_output}")
+endif()
+message(STATUS "SDK install, out-of-tree build and describe: ok")
