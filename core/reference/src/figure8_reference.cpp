@@ -91,7 +91,7 @@ Result<Figure8Reference> Figure8Reference::create(const Figure8Options& options,
         " trailer samples exceeds the limit of " + number(kMaxTrailerSamples) +
         "; use fewer laps or a larger trailer_step_s");
   }
-  return Result<Figure8Reference>::success(Figure8Reference(options, constants, geometry));
+  return Result<Figure8Reference>::success(Figure8Reference(options, geometry));
 }
 
 Figure8Reference::Figure8Reference(const Figure8Options& options,
@@ -102,9 +102,7 @@ Figure8Reference::Figure8Reference(const Figure8Options& options,
         return std::move(built).value();
       }()) {}
 
-Figure8Reference::Figure8Reference(const Figure8Options& options,
-                                   const model::VehicleConstants& /*constants*/,
-                                   const Figure8Geometry& geometry)
+Figure8Reference::Figure8Reference(const Figure8Options& options, const Figure8Geometry& geometry)
     : options_(options), geometry_(geometry), duration_s_(options.laps * geometry.lap_duration_s) {
   const double turn_sign = options.first_turn == Turn::left ? 1.0 : -1.0;
   const double curvature_per_m = turn_sign / options.curve_radius_m;
@@ -225,7 +223,7 @@ ReferencePoint Figure8Reference::point_at_clamped(double time_s) const noexcept 
   const TractorPose tractor = tractor_pose(s_m);
   const TrailerSpan& span = spans_[span_index(s_m)];
 
-  // Cubic Hermite on (psi, psi') samples: error ~ h^4 |psi''''| / 384, far below RK4's own.
+  // Cubic Hermite on (psi, psi') samples: error ~ h^4 |psi''''| / 384, ~1e-13 rad at 10 ms.
   const double h = span.step_s;
   const double tau_s = std::clamp(time_s - span.start_s, 0.0, h * static_cast<double>(span.steps));
   const std::size_t j = std::min(static_cast<std::size_t>(tau_s / h), span.steps - 1);

@@ -85,8 +85,7 @@ class Figure8Reference final : public Reference {
     Segment segment;
   };
 
-  Figure8Reference(const Figure8Options& options, const model::VehicleConstants& constants,
-                   const Figure8Geometry& geometry);
+  Figure8Reference(const Figure8Options& options, const Figure8Geometry& geometry);
   /// Pose `along_m` into `piece`.
   static TractorPose pose_in_piece(const Piece& piece, double along_m) noexcept;
   /// Index into spans_ of the piece at arc length `s_m`, clamped to [0, laps * lap_length].
