@@ -16,13 +16,19 @@ namespace furrow::runtime {
 class PluginLibrary;
 
 enum class LoadErrorKind {
-  not_found,      ///< No library for this type in any search path (lists where it looked).
-  open_failed,    ///< The file exists but the dynamic loader refused it.
-  not_a_plugin,   ///< The library exports no furrow_plugin_descriptor.
-  abi_mismatch,   ///< Descriptor size, ABI version or fingerprint differs from the core's.
-  wrong_kind,     ///< e.g. an estimator named in the [controller] slot.
-  create_failed,  ///< The plugin's create() threw or returned null.
+  not_found,       ///< No library for this type in any search path (lists where it looked).
+  open_failed,     ///< The file exists but the dynamic loader refused it.
+  not_a_plugin,    ///< The library exports no furrow_plugin_descriptor.
+  abi_mismatch,    ///< Descriptor size, ABI version or fingerprint differs from the core's.
+  wrong_kind,      ///< e.g. an estimator named in the [controller] slot.
+  create_failed,   ///< The plugin's create() threw or returned null.
+  type_mismatch,   ///< libfurrow_<type>.so declares another type name in its descriptor.
+  bad_descriptor,  ///< The descriptor passes the ABI checks but is null or has a null/invalid
+                   ///< field.
 };
+
+/// "not_found", "open_failed", ... (for logs and tests).
+std::string_view load_error_kind_name(LoadErrorKind kind) noexcept;
 
 struct LoadError {
   LoadErrorKind kind = LoadErrorKind::not_found;
@@ -46,9 +52,12 @@ class LoadResult {
   LoadError error_;
 };
 
-/// Destroys an instance through its own library, then lets the library go.
+/// Destroys an instance through its own library, then lets the library go, so the library
+/// outlives every object created from it.
 struct PluginDeleter {
-  std::shared_ptr<const PluginLibrary> library;
+  /// Mutable so that the call itself releases the library (unique_ptr::reset() keeps its
+  /// deleter alive, and with it the library, otherwise).
+  mutable std::shared_ptr<const PluginLibrary> library;
   void operator()(Plugin* plugin) const noexcept;
 };
 
@@ -65,7 +74,8 @@ struct PluginInfo {
 
 class PluginLibrary {
  public:
-  /// Opens `path` and validates its descriptor.
+  /// Opens `path` and validates its descriptor: struct size, ABI version and fingerprint
+  /// first, then the other fields. Does not check the type name against the file name.
   static LoadResult<std::shared_ptr<const PluginLibrary>> open(const std::filesystem::path& path);
   ~PluginLibrary();
 
@@ -82,30 +92,54 @@ class PluginLibrary {
   std::filesystem::path path_;
 };
 
+/// One directory the loader searches, and where it came from (for "not found" messages).
+struct SearchPath {
+  std::filesystem::path directory;
+  /// "config", "FURROW_PLUGIN_PATH", "next to the executable", "install prefix"; or empty.
+  std::string origin;
+};
+
 class PluginLoader {
  public:
   /// Searches `search_paths` in order.
   explicit PluginLoader(std::vector<std::filesystem::path> search_paths);
+  /// Searches `locations` in order; their origins appear in "not found" messages.
+  static PluginLoader from_locations(std::vector<SearchPath> locations);
+  /// from_locations(standard_search_locations(config_paths)).
+  static PluginLoader standard(const std::vector<std::filesystem::path>& config_paths);
 
   /// The standard search order: `config_paths` (from the config's [plugins] table), then
   /// each entry of FURROW_PLUGIN_PATH (':'-separated), then <exe>/../lib/furrow/plugins
   /// (build tree and install prefix alike), then the compiled-in install prefix.
+  /// Empty FURROW_PLUGIN_PATH entries are ignored. Paths are made absolute (relative ones
+  /// against the working directory) and canonical; duplicates keep their first position.
+  /// Directories that do not exist stay in the list, so messages tell where it looked.
   static std::vector<std::filesystem::path> standard_search_paths(
       const std::vector<std::filesystem::path>& config_paths);
+  /// standard_search_paths() with the origin of each directory.
+  static std::vector<SearchPath> standard_search_locations(
+      const std::vector<std::filesystem::path>& config_paths);
 
-  /// `type_or_path` is a type name ("ekf" -> libfurrow_ekf.so) or a path to a library.
+  /// `type_or_path` is a type name ("ekf" -> libfurrow_ekf.so, first search path that has the
+  /// file wins, and the descriptor must declare that type) or, when it contains '/' or ends
+  /// in ".so", a path to a library (relative to the working directory).
   LoadResult<std::shared_ptr<const PluginLibrary>> open(std::string_view type_or_path) const;
   /// open() and check that the descriptor's kind matches `slot_kind`.
   LoadResult<std::shared_ptr<const PluginLibrary>> open(std::string_view type_or_path,
                                                         PluginKind slot_kind) const;
 
-  /// Every valid plugin library in the search paths (first one wins per type name).
+  /// Every valid libfurrow_*.so in the search paths (first one wins per type name), in search
+  /// order and by file name within a directory. Missing directories are skipped quietly.
   std::vector<PluginInfo> discover() const;
+  /// discover(), and appends why each rejected libfurrow_*.so was rejected to `rejected`.
+  std::vector<PluginInfo> discover(std::vector<LoadError>& rejected) const;
 
   const std::vector<std::filesystem::path>& search_paths() const noexcept { return paths_; }
+  const std::vector<SearchPath>& locations() const noexcept { return locations_; }
 
  private:
-  std::vector<std::filesystem::path> paths_;
+  std::vector<SearchPath> locations_;
+  std::vector<std::filesystem::path> paths_;  ///< locations_' directories.
 };
 
 /// Creates an instance; the kind must match T (checked).

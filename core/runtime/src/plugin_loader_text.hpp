@@ -1,0 +1,33 @@
+#pragma once
+// Wording shared by the loader's error messages, so every message names kinds the same way.
+
+#include <string>
+
+#include "furrow/runtime/plugin.hpp"
+
+namespace furrow::runtime::detail {
+
+/// "an estimator", "a controller", "a hardware driver".
+inline std::string kind_with_article(PluginKind kind) {
+  switch (kind) {
+    case PluginKind::estimator:
+      return "an estimator";
+    case PluginKind::controller:
+      return "a controller";
+    case PluginKind::hardware:
+      return "a hardware driver";
+  }
+  return "an unknown kind of plugin";
+}
+
+/// The value in double quotes, as messages show types and fingerprints.
+inline std::string quoted(std::string_view text) {
+  std::string result;
+  result.reserve(text.size() + 2);
+  result += '"';
+  result += text;
+  result += '"';
+  return result;
+}
+
+}  // namespace furrow::runtime::detail
