@@ -13,6 +13,7 @@
 #include <numbers>
 #include <string>
 
+#include "allocation_counter.hpp"
 #include "furrow/reference/figure8_reference.hpp"
 
 namespace furrow::reference {
@@ -55,6 +56,7 @@ class CsvReferenceTest : public ::testing::Test {
   std::string bad() const { return (dir_ / "bad.csv").string(); }
 
   fs::path dir_;
+  double sink_ = 0.0;  // keeps sampled values observable
 };
 
 TEST_F(CsvReferenceTest, RoundTripOfTheFigure8MatchesItWithinInterpolationTolerance) {
@@ -105,6 +107,13 @@ TEST_F(CsvReferenceTest, RoundTripOfTheFigure8MatchesItWithinInterpolationTolera
   // A label changes at the row at or after a junction: only queries inside the one period
   // before each of the 7 junctions can differ, 0.01 / 0.0037 = 2.7 -> at most 3 each.
   EXPECT_LE(mislabelled, 7 * 3);
+  // Sampling is allocation-free.
+  EXPECT_EQ(furrow::testing::allocations_during([&] {
+              for (double t = -1.0; t < csv.duration_s() + 1.0; t += 0.0731) {
+                sink_ += csv.at(t).state(xt);
+              }
+            }),
+            0);
   // After the end both stop at the last point.
   EXPECT_EQ(csv.at(1e6).state(v), 0.0);
   EXPECT_EQ(csv.at(1e6).state.head<6>(), figure8.at(1e6).state.head<6>());

@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "allocation_counter.hpp"
+
 namespace furrow::reference {
 namespace {
 
@@ -402,6 +404,22 @@ TEST(Figure8Reference, HoldsTheStartBeforeTimeZeroAndStopsAtTheEnd) {
   }
   EXPECT_EQ(ref.curvature_at(-1.0), 0.0);
   EXPECT_EQ(ref.curvature_at(ref.duration_s() + 1.0), 0.0);
+}
+
+TEST(Figure8Reference, SamplingNeitherAllocatesNorReturnsNonFiniteValues) {
+  Figure8Options options;
+  options.laps = 3;
+  const Figure8Reference ref(options, model::VehicleConstants{});
+  const Reference& base = ref;
+  bool all_finite = true;
+  const long allocations = furrow::testing::allocations_during([&] {
+    for (double t = -10.0; t < ref.duration_s() + 10.0; t += 0.0731) {
+      all_finite = all_finite && base.at(t).state.allFinite();
+    }
+    all_finite = all_finite && base.at(std::numeric_limits<double>::quiet_NaN()).state.allFinite();
+  });
+  EXPECT_EQ(allocations, 0);
+  EXPECT_TRUE(all_finite);
 }
 
 TEST(Figure8Reference, RejectsInvalidOptionsNamingTheFieldAndTheBound) {
