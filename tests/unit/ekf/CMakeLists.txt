@@ -1,5 +1,12 @@
 # tests/unit/ekf: the ISL-LMPC extended Kalman filter, driven directly and through its plugin class.
-foreach(contract consistency)
+foreach(contract
+    chi_square_gate
+    discrete_model
+    consistency
+    rejects_outliers
+    dead_reckons_through_dropout
+    measurement_handling
+    estimator_plugin)
   furrow_add_test(ekf_${contract}_test
     SOURCES ekf_${contract}_test.cpp
     LIBRARIES furrow_ekf_core

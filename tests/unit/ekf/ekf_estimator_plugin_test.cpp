@@ -1,0 +1,154 @@
+// The "ekf" plugin class through the runtime's Estimator interface: schema, configure
+// (including rejected configurations), feedback and diagnostics.
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "furrow/ekf/ekf_estimator.hpp"
+#include "synthetic_vehicle.hpp"
+
+namespace furrow::ekf {
+namespace {
+
+/// What the config loader will hand over for an empty [estimator] table: every default.
+runtime::ParameterSet defaults_of(const runtime::ParameterSchema& schema) {
+  runtime::ParameterSet parameters;
+  for (const runtime::ParameterSpec& spec : schema.specs()) {
+    EXPECT_TRUE(spec.default_value.has_value()) << spec.key << " has no default";
+    if (spec.default_value) parameters.set(spec.key, *spec.default_value);
+  }
+  return parameters;
+}
+
+runtime::PluginContext context() {
+  runtime::PluginContext context;
+  context.instance_name = "estimator";
+  context.period_s = 0.2;
+  return context;
+}
+
+TEST(EkfEstimatorPlugin, SchemaDeclaresEveryKeyWithUnitsRangesAndThePapersSigmas) {
+  const runtime::ParameterSchema schema = EkfEstimator::schema();
+  ASSERT_EQ(schema.specs().size(), 12u);
+  for (const runtime::ParameterSpec& spec : schema.specs()) {
+    EXPECT_FALSE(spec.doc.empty()) << spec.key;
+  }
+  const runtime::ParameterSpec* gnss = schema.find("noise.gnss_position_m");
+  ASSERT_NE(gnss, nullptr);
+  EXPECT_EQ(std::get<double>(*gnss->default_value), 0.03);
+  EXPECT_EQ(gnss->unit, "m");
+  ASSERT_TRUE(gnss->minimum.has_value());
+  EXPECT_GT(*gnss->minimum, 0.0) << "a negative or zero sigma fails schema validation";
+  const runtime::ParameterSpec* speed = schema.find("noise.speed_mps");
+  ASSERT_NE(speed, nullptr);
+  EXPECT_EQ(std::get<double>(*speed->default_value), 0.1);
+  for (const char* key : {"noise.process_position_m_per_sqrt_s", "noise.process_yaw_rad_per_sqrt_s",
+                          "noise.process_speed_mps_per_sqrt_s"}) {
+    const runtime::ParameterSpec* spec = schema.find(key);
+    ASSERT_NE(spec, nullptr) << key;
+    EXPECT_EQ(spec->minimum, 0.0) << key;
+  }
+  const runtime::ParameterSpec* input = schema.find("prediction_input");
+  ASSERT_NE(input, nullptr);
+  EXPECT_EQ(std::get<std::string>(*input->default_value), "measured");
+  EXPECT_EQ(input->choices, (std::vector<std::string>{"measured", "commanded"}));
+}
+
+TEST(EkfEstimatorPlugin, RejectsANegativeNoiseWithAMessageNamingKeyValueAndBound) {
+  runtime::ParameterSet parameters = defaults_of(EkfEstimator::schema());
+  parameters.set("noise.gnss_position_m", -0.03);
+  parameters.set("noise.process_yaw_rad_per_sqrt_s", -1.0);
+  EkfEstimator estimator;
+  const runtime::Status status = estimator.configure(parameters, context());
+  ASSERT_FALSE(status.is_ok());
+  EXPECT_EQ(status.message(),
+            "ekf: noise.process_yaw_rad_per_sqrt_s = -1.0 must be >= 0.0 rad/sqrt(s); "
+            "noise.gnss_position_m = -0.03 must be >= 1e-06 m");
+  EXPECT_EQ(estimator.filter(), nullptr);
+}
+
+TEST(EkfEstimatorPlugin, RejectsAnUnknownPredictionInputAndAMissingKey) {
+  runtime::ParameterSet parameters = defaults_of(EkfEstimator::schema());
+  parameters.set("prediction_input", std::string("predicted"));
+  EkfEstimator estimator;
+  EXPECT_EQ(estimator.configure(parameters, context()).message(),
+            "ekf: prediction_input = \"predicted\" must be \"measured\" or \"commanded\"");
+
+  runtime::ParameterSet incomplete;
+  incomplete.set("prediction_input", std::string("measured"));
+  EXPECT_EQ(estimator.configure(incomplete, context()).message(),
+            "ekf: parameter 'integration.rk4_substeps' is not set");
+}
+
+TEST(EkfEstimatorPlugin, RejectsANonPositiveControlPeriod) {
+  runtime::PluginContext zero_period = context();
+  zero_period.period_s = 0.0;
+  EkfEstimator estimator;
+  EXPECT_EQ(estimator.configure(defaults_of(EkfEstimator::schema()), zero_period).message(),
+            "ekf: control period = 0.0 s must be > 0 s");
+}
+
+TEST(EkfEstimatorPlugin, FeedbackPublishesTheCommonEstimateWithFullTractionAndMeasuredBeta) {
+  EkfEstimator estimator;
+  ASSERT_TRUE(estimator.configure(defaults_of(EkfEstimator::schema()), context()).is_ok());
+  ASSERT_TRUE(estimator.activate().is_ok());
+  const std::vector<std::string> names = estimator.diagnostic_names();
+  ASSERT_EQ(names, (std::vector<std::string>{"rejected_gnss", "rejected_speed", "nis", "nis_speed",
+                                             "gnss_used", "speed_used", "resets"}));
+
+  testing::SyntheticVehicle vehicle(testing::SyntheticVehicleOptions{.seed = 71});
+  runtime::Measurement no_fix = vehicle.measurement();
+  no_fix.valid[model::output::xt] = false;
+  runtime::Estimate estimate;
+  const runtime::TickStatus waiting =
+      estimator.feedback(no_fix, vehicle.previous_command(), estimate);
+  EXPECT_EQ(waiting.code, runtime::TickCode::failed);
+  EXPECT_EQ(waiting.message, "waiting for first GNSS fix");
+
+  ASSERT_EQ(estimator.feedback(vehicle.measurement(), vehicle.previous_command(), estimate).code,
+            runtime::TickCode::ok);
+  for (int step = 1; step <= 60; ++step) {
+    vehicle.advance();
+    ASSERT_TRUE(
+        estimator.feedback(vehicle.measurement(), vehicle.previous_command(), estimate).usable());
+  }
+  EXPECT_DOUBLE_EQ(estimate.time_s, vehicle.time_s());
+  EXPECT_FALSE(estimate.traction_estimated);
+  EXPECT_EQ(estimate.parameters,
+            model::full_traction(vehicle.measurement().values(model::output::beta)));
+  // 12 s in: the filter has converged to the GNSS level (see the dropout test's bound).
+  EXPECT_LT(testing::position_error_m(estimate.state, vehicle.truth()), 0.08);
+
+  std::vector<double> values(names.size(), -1.0);
+  estimator.diagnostics(values);
+  EXPECT_EQ(values[0], static_cast<double>(estimator.filter()->counters().rejected_gnss));
+  EXPECT_EQ(values[2], estimator.filter()->counters().nis_gnss);
+  EXPECT_GT(values[2], 0.0);
+  EXPECT_EQ(values[4], 1.0);
+  EXPECT_EQ(values[5], 1.0);
+  EXPECT_EQ(values[6], 0.0);
+
+  // activate() starts over: the next fix initialises again.
+  ASSERT_TRUE(estimator.activate().is_ok());
+  EXPECT_FALSE(estimator.filter()->initialised());
+  estimator.cleanup();
+  EXPECT_EQ(estimator.feedback(vehicle.measurement(), vehicle.previous_command(), estimate).message,
+            "ekf not configured");
+}
+
+TEST(EkfEstimatorPlugin, CommandedPredictionInputIsSelectedByItsParameter) {
+  runtime::ParameterSet parameters = defaults_of(EkfEstimator::schema());
+  parameters.set("prediction_input", std::string("commanded"));
+  parameters.set("integration.rk4_substeps", std::int64_t{3});
+  parameters.set("gating.probability", 0.99);
+  EkfEstimator estimator;
+  ASSERT_TRUE(estimator.configure(parameters, context()).is_ok());
+  EXPECT_EQ(estimator.filter()->options().prediction_input, PredictionInput::commanded);
+  EXPECT_EQ(estimator.filter()->options().rk4_substeps, 3);
+  EXPECT_NEAR(estimator.filter()->gnss_gate().threshold(), 13.277, 1e-3);  // chi2_4(0.99).
+}
+
+}  // namespace
+}  // namespace furrow::ekf

@@ -1,0 +1,103 @@
+// The Mahalanobis gates reject outliers, count each rejection, and keep the estimate on course.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+
+#include "furrow/ekf/ekf.hpp"
+#include "synthetic_vehicle.hpp"
+
+namespace furrow::ekf {
+namespace {
+
+namespace out = model::output;
+
+TEST(EkfOutliers, RejectsAOneSecondGnssBurstOfThreeMetresAndCountsEachSample) {
+  testing::SyntheticVehicleOptions truth_options;
+  truth_options.seed = 7;
+  testing::SyntheticVehicle vehicle(truth_options);
+  Ekf filter(EkfOptions{}, model::VehicleConstants{});
+  runtime::Estimate estimate;
+  ASSERT_EQ(filter.feedback(vehicle.measurement(), vehicle.previous_command(), estimate).code,
+            runtime::TickCode::ok);
+
+  constexpr int kBurstStart = 100;  // 20 s in.
+  constexpr int kBurstLength = 5;   // 1 s at 0.2 s.
+  std::uint64_t rejected_before_burst = 0;
+  double worst_error_m = 0.0;
+  for (int step = 1; step <= 150; ++step) {
+    vehicle.advance();
+    runtime::Measurement measurement = vehicle.measurement();
+    const bool in_burst = step >= kBurstStart && step < kBurstStart + kBurstLength;
+    if (step == kBurstStart) rejected_before_burst = filter.counters().rejected_gnss;
+    if (in_burst) {
+      // A receiver jump: both antennas 3 m east.
+      measurement.values(out::xt) += 3.0;
+      measurement.values(out::xi) += 3.0;
+    }
+    const runtime::TickStatus status =
+        filter.feedback(measurement, vehicle.previous_command(), estimate);
+    if (in_burst) {
+      EXPECT_EQ(status.code, runtime::TickCode::degraded) << "step " << step;
+      EXPECT_EQ(status.message, "gnss rejected by innovation gate");
+      EXPECT_FALSE(filter.counters().gnss_used);
+      // 3 m over a GNSS sigma of 0.03 m: NIS in the thousands, far above the 18.47 gate.
+      EXPECT_GT(filter.counters().nis_gnss, 1000.0);
+    }
+    if (step >= kBurstStart) {
+      worst_error_m =
+          std::max(worst_error_m, testing::position_error_m(estimate.state, vehicle.truth()));
+    }
+    if (step == kBurstStart + kBurstLength) {
+      EXPECT_TRUE(filter.counters().gnss_used) << "the first clean fix after the burst is fused";
+    }
+  }
+  EXPECT_EQ(filter.counters().rejected_gnss - rejected_before_burst,
+            static_cast<std::uint64_t>(kBurstLength));
+  // One second of dead reckoning with measured speed: process noise alone gives
+  // 0.05 m/sqrt(s) * 1 s^0.5 = 0.05 m per coordinate (1 sigma); heading error (~0.02 rad) over
+  // 1 m travelled adds 0.02 m. 0.2 m is about 3 sigma of the Euclidean error.
+  std::cout << "worst position error from the burst on: " << worst_error_m << " m\n";
+  EXPECT_LT(worst_error_m, 0.2);
+}
+
+TEST(EkfOutliers, RejectsASpeedSpikeAndCountsIt) {
+  testing::SyntheticVehicle vehicle(testing::SyntheticVehicleOptions{.seed = 11});
+  Ekf filter(EkfOptions{}, model::VehicleConstants{});
+  runtime::Estimate estimate;
+  (void)filter.feedback(vehicle.measurement(), vehicle.previous_command(), estimate);
+  for (int step = 1; step <= 60; ++step) {
+    vehicle.advance();
+    (void)filter.feedback(vehicle.measurement(), vehicle.previous_command(), estimate);
+  }
+  const std::uint64_t rejected_before = filter.counters().rejected_speed;
+  vehicle.advance();
+  runtime::Measurement spike = vehicle.measurement();
+  spike.values(out::v) += 2.0;  // 20 sigma of the wheel-speed sensor.
+  const runtime::TickStatus status = filter.feedback(spike, vehicle.previous_command(), estimate);
+  EXPECT_EQ(status.code, runtime::TickCode::degraded);
+  EXPECT_EQ(status.message, "speed rejected by innovation gate");
+  EXPECT_EQ(filter.counters().rejected_speed, rejected_before + 1);
+  EXPECT_FALSE(filter.counters().speed_used);
+  EXPECT_TRUE(filter.counters().gnss_used);
+  // The rejected spike did not pull the speed: error stays within 3 sigma of the estimate.
+  EXPECT_LT(std::abs(estimate.state(model::state::v) - vehicle.truth()(model::state::v)),
+            3.0 * std::sqrt(filter.covariance()(model::state::v, model::state::v)));
+}
+
+TEST(EkfOutliers, GateThresholdsAreTheChiSquareQuantilesOfEachGroupDimension) {
+  const Ekf filter(EkfOptions{}, model::VehicleConstants{});
+  // chi2 quantiles at 0.999 (standard tables): 4 dof 18.467, 1 dof 10.828.
+  EXPECT_NEAR(filter.gnss_gate().threshold(), 18.467, 1e-3);
+  EXPECT_NEAR(filter.speed_gate().threshold(), 10.828, 1e-3);
+  EkfOptions ungated;
+  ungated.gating_enabled = false;
+  const Ekf open_filter(ungated, model::VehicleConstants{});
+  EXPECT_TRUE(std::isinf(open_filter.gnss_gate().threshold()));
+  EXPECT_TRUE(open_filter.speed_gate().accepts(1e12));
+}
+
+}  // namespace
+}  // namespace furrow::ekf
