@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -101,17 +102,18 @@ std::string real_text(double value) {
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
   if (std::isnan(value)) return "nan";
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  std::string text = buffer;
-  // Shortest form that reads back the same.
+  // Whole numbers of ordinary size read best as "100.0", not "1e+02".
+  if (std::abs(value) < 1e15 && value == std::floor(value)) {
+    std::snprintf(buffer, sizeof buffer, "%.1f", value);
+    return buffer;
+  }
+  // Otherwise the shortest form that reads back the same.
   for (int precision = 1; precision <= 17; ++precision) {
     std::snprintf(buffer, sizeof buffer, "%.*g", precision, value);
-    if (std::strtod(buffer, nullptr) == value) {
-      text = buffer;
-      break;
-    }
+    if (std::strtod(buffer, nullptr) == value) break;
   }
-  if (text.find_first_of(".eE") == std::string::npos) text += ".0";
+  std::string text = buffer;
+  if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
   return text;
 }
 }  // namespace
