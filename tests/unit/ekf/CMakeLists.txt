@@ -13,3 +13,13 @@ foreach(contract
     LABELS ekf
     TIMEOUT 120)
 endforeach()
+
+# Loads the built module through the runtime's loader.
+furrow_add_test(ekf_plugin_loading_test
+  SOURCES ekf_plugin_loading_test.cpp
+  LIBRARIES furrow_ekf_core
+  LABELS ekf
+  TIMEOUT 60)
+if(TARGET ekf_plugin_loading_test)
+  add_dependencies(ekf_plugin_loading_test furrow_plugin_ekf)
+endif()
