@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "config_nesting_scan.hpp"
 #include "config_text.hpp"
 
 namespace furrow::runtime::config_detail {
@@ -92,11 +93,20 @@ OverrideParseResult parse_override(std::string_view text, int index) {
   }
   const auto [value_begin, value_end] = trimmed(text, equals + 1, text.size());
   const std::string_view raw_value = text.substr(value_begin, value_end - value_begin);
+  std::string key;
+  for (const auto& part : parsed.key_path) key = join_key(key, part);
   if (!is_valid_utf8(raw_value)) {
-    std::string key;
-    for (const auto& part : parsed.key_path) key = join_key(key, part);
     result.error =
         ConfigError{command_line(index, value_begin), key, "override value is not valid UTF-8"};
+    return result;
+  }
+  // The same depth limit as for files; the parser must not see deeper dotted keys either.
+  const int key_depth = static_cast<int>(parsed.key_path.size());
+  if (key_depth > kMaxNestingDepth ||
+      find_excessive_nesting("v = " + std::string(raw_value), kMaxNestingDepth - key_depth + 1)) {
+    result.error = ConfigError{
+        command_line(index, first_key_column), key,
+        "override nested more than " + std::to_string(kMaxNestingDepth) + " levels deep"};
     return result;
   }
   parsed.value = parse_value(text, value_begin, value_end, index);

@@ -175,6 +175,27 @@ TEST(ConfigLoading, NestingDeeperThan128LevelsIsAParseError) {
             (Strings{file + ":2:1: parse error: keys nested more than 128 levels deep"}));
 }
 
+// Text that merely looks deep (dots in strings, comments, numbers, sibling inline tables) is
+// not mistaken for nesting.
+TEST(ConfigLoading, DotsOutsideKeysDoNotCountAsNesting) {
+  std::string dots = "a";
+  for (int i = 0; i < 300; ++i) dots += ".a";
+  std::string many_tables = "patches = [";
+  for (int i = 0; i < 300; ++i) many_tables += "{ a.b = 1.5 }, ";
+  many_tables += "]\n";
+  std::string reals = "x = [";
+  for (int i = 0; i < 300; ++i) reals += "1.5, ";
+  reals += "]\n";
+  const std::string text = "note = '''\n[" + dots + "]\n" + dots + " = 1\n'''\n" + "\"" + dots +
+                           "\" = \"" + dots + "\"\n# " + dots + "\n" + many_tables + reals +
+                           "t = 1979-05-27T07:32:00.5Z\n";
+  const auto document = load_ok(write_temp("looks_deep.toml", text));
+  ASSERT_NE(document, nullptr);
+  EXPECT_FALSE(document->contains("a"));  // A quoted key with dots is one key, not a table.
+  EXPECT_TRUE(document->contains("patches"));
+  EXPECT_TRUE(document->contains("t"));
+}
+
 // Each of these once crashed or could crash a naive loader: stack depth, encoding, overflow.
 TEST(ConfigLoading, HostileInputIsAnErrorNotACrash) {
   std::string deep_key = "a";

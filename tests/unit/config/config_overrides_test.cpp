@@ -91,5 +91,20 @@ TEST(ConfigOverrides, MalformedOverridesAreAllReportedAtOnce) {
           "<command line>:8:5: a.b: override value is not valid UTF-8"}));
 }
 
+TEST(ConfigOverrides, OverridesNestedBeyondTheDepthLimitAreErrors) {
+  std::string deep_key = "a";
+  for (int i = 0; i < 200; ++i) deep_key += ".a";
+  std::string deep_value = "{ x";
+  for (int i = 0; i < 100000; ++i) deep_value += ".x";
+  deep_value += " = 1 }";
+  const ConfigLoadResult result =
+      ConfigDocument::load(fixture("valid.toml"), {deep_key + "=1", "run.deep=" + deep_value});
+  EXPECT_EQ(result.document, nullptr);
+  ASSERT_EQ(result.errors.size(), 2u);
+  EXPECT_EQ(result.errors[0].message, "override nested more than 128 levels deep");
+  EXPECT_EQ(result.errors[1].to_string(),
+            "<command line>:2:1: run.deep: override nested more than 128 levels deep");
+}
+
 }  // namespace
 }  // namespace furrow::runtime

@@ -215,12 +215,20 @@ TEST(ConfigValidation, SchemaWithoutKeysSaysTheTableTakesNone) {
 }
 
 TEST(ConfigErrorText, OmitsLineAndColumnWhenUnknownAndKeyWhenEmpty) {
-  EXPECT_EQ((ConfigError{{"a.toml", 3, 7}, "run.seed", "expected integer, got real"}).to_string(),
-            "a.toml:3:7: run.seed: expected integer, got real");
-  EXPECT_EQ((ConfigError{{"a.toml", 0, 0}, "run.seed", "msg"}).to_string(),
-            "a.toml: run.seed: msg");
-  EXPECT_EQ((ConfigError{{"a.toml", 0, 0}, "", "cannot open config file"}).to_string(),
-            "a.toml: cannot open config file");
+  ConfigError error;
+  error.where.file = "a.toml";
+  error.where.line = 3;
+  error.where.column = 7;
+  error.key_path = "run.seed";
+  error.message = "expected integer, got real";
+  EXPECT_EQ(error.to_string(), "a.toml:3:7: run.seed: expected integer, got real");
+  error.where.column = 0;
+  EXPECT_EQ(error.to_string(), "a.toml:3: run.seed: expected integer, got real");
+  error.where.line = 0;
+  EXPECT_EQ(error.to_string(), "a.toml: run.seed: expected integer, got real");
+  error.key_path.clear();
+  error.message = "cannot open config file";
+  EXPECT_EQ(error.to_string(), "a.toml: cannot open config file");
 }
 
 }  // namespace
