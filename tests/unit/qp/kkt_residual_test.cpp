@@ -25,9 +25,9 @@ class KktResidualOfASolvedQp : public ::testing::Test {
 };
 
 TEST_F(KktResidualOfASolvedQp, SeesADynamicsDefectAsLargeAsItIs) {
-  solution_.x[3][1] += 1e-3;
+  solution_.x[6][1] += 1e-3;
   const KktResiduals parts = kkt_residuals(qp_, solution_);
-  // x_3 enters x_3 = A_2 x_2 + ... directly, so the defect is exactly the perturbation.
+  // x_N enters only x_N = A_5 x_5 + ..., with coefficient -1: the defect is the perturbation.
   EXPECT_NEAR(parts.dynamics, 1e-3, 1e-8);
   EXPECT_GE(kkt_residual(qp_, solution_), 1e-3 - 1e-8);
 }

@@ -112,7 +112,8 @@ void expect_allocation_free(const char* backend, bool check_cholmod) {
       OcpQp broken = qp;
       broken.b[2][0] = std::numeric_limits<double>::quiet_NaN();
 
-      for (const OcpQp* problem : {&first, &changed, &free_start, &free_start, &broken}) {
+      const OcpQp* problems[] = {&first, &changed, &free_start, &free_start, &broken};
+      for (const OcpQp* problem : problems) {
         const Counts counts = counted_solve(*solver, *problem, solution, report);
         SCOPED_TRACE(::testing::Message() << backend << " nmpc=" << nmpc << " warm=" << warm
                                           << " status=" << qp_status_name(report.status));

@@ -137,8 +137,10 @@ TEST_P(QpSolverContract, ConvergesOnTheNmpcShapedQpWithInputBoundsActive) {
   EXPECT_LE(kkt_residual(qp, solution), kTolerance);
   EXPECT_LE(bound_violation(qp, solution), kTolerance);
   EXPECT_GT(active_bounds(solution), 0);
-  // The hydrostat (3 m behind the reference) saturates at 100 % (+50 % from the 50 % trim).
-  EXPECT_NEAR(solution.u[0][2], 50.0, 1e-6);
+  // 0.8 m beside and 0.15 rad off the reference, the tractor steers at its -35 deg stop for the
+  // first samples (the solution holds it there for k = 1..6), with a positive multiplier.
+  EXPECT_NEAR(solution.u[2][0], -35.0 * M_PI / 180.0, 1e-7);
+  EXPECT_GT(solution.lam_u_lower[2][0], 1e-3);
 }
 
 TEST_P(QpSolverContract, UnconstrainedQpMatchesTheDenseKktSolution) {

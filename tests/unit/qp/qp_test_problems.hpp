@@ -78,8 +78,8 @@ model::State<Scalar> rk4_step(const model::State<Scalar>& x, const model::Input<
 /// nx = 10 (7 model states + 3 previous inputs, because the cost is on input changes), nu = 3,
 /// N = 15 at 0.2 s (the paper's 3 s horizon), Q = diag(2,2,0,4,4,0,0), 7 I on the input change,
 /// terminal 10 Q, bounds +-35 deg, +-25 deg, [0, 100] % shifted by the linearisation input.
-/// The vehicle starts 3 m behind, 0.8 m beside and 0.15 rad off the reference, so the hydrostat
-/// and the steering are driven into their bounds.
+/// The vehicle starts 3 m behind, 0.8 m beside and 0.15 rad off the reference, so the steering
+/// angles are driven into their bounds.
 inline OcpQp nmpc_shaped_qp(int horizon = 15) {
   constexpr int nx = 10, nu = 3, ns = model::kStateSize;
   constexpr double dt_s = 0.2;
