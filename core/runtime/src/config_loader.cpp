@@ -4,7 +4,6 @@
 #include <fstream>
 #include <iterator>
 #include <optional>
-#include <sstream>
 #include <system_error>
 #include <utility>
 
@@ -120,10 +119,14 @@ class ScenarioLoader {
     if (!error && size > kMaxFileBytes) return fail(" (larger than 16 MiB)");
     std::ifstream stream(display, std::ios::binary);
     if (!stream) return fail("");
-    std::ostringstream buffer;
-    buffer << stream.rdbuf();
+    // Read in chunks up to the limit: devices and pipes report no size and may never end.
+    std::string text;
+    char chunk[1 << 16];
+    while (stream && text.size() <= kMaxFileBytes) {
+      stream.read(chunk, sizeof chunk);
+      text.append(chunk, static_cast<std::size_t>(stream.gcount()));
+    }
     if (stream.bad()) return fail(" (read error)");
-    std::string text = std::move(buffer).str();
     if (text.size() > kMaxFileBytes) return fail(" (larger than 16 MiB)");
     return text;
   }

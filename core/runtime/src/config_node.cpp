@@ -103,7 +103,9 @@ bool convert_value(const toml::node& value, const std::string& file, ConfigNode&
       for (const toml::node& element : array) {
         ConfigNode child;
         child.key_location = location_of(element.source(), file);
-        if (!convert_value(element, file, child, depth + 1)) return false;
+        // Like keys, only containers nest: scalars in an array sit at the array's own depth.
+        const bool container = element.is_table() || element.is_array();
+        if (!convert_value(element, file, child, container ? depth + 1 : depth)) return false;
         out.children.push_back(std::move(child));
       }
       return true;

@@ -33,6 +33,12 @@ TEST(ConfigLoading, MissingFileIsOneErrorNamingThePath) {
             (Strings{data_dir().string() + ": cannot open config file (it is a directory)"}));
 }
 
+TEST(ConfigLoading, EndlessInputIsReadOnlyUpToTheSizeLimit) {
+  if (!std::filesystem::exists("/dev/zero")) GTEST_SKIP() << "no /dev/zero";
+  EXPECT_EQ(texts(ConfigDocument::load("/dev/zero").errors),
+            (Strings{"/dev/zero: cannot open config file (larger than 16 MiB)"}));
+}
+
 TEST(ConfigLoading, ParseErrorNamesFileLineAndColumn) {
   const std::string file = fixture("parse_error.toml");
   const ConfigLoadResult result = ConfigDocument::load(file);
