@@ -174,6 +174,17 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
   template <typename T>
   using Stages = std::vector<T, Eigen::aligned_allocator<T>>;
 
+  /// Small fixed-size products are fastest coefficient-wise (unrolled); Eigen would otherwise
+  /// send 10 x 10 products through its blocked GEMM with packing.
+  template <typename L, typename R>
+  static auto mul(const Eigen::MatrixBase<L>& l, const Eigen::MatrixBase<R>& r) {
+    if constexpr (NX != Eigen::Dynamic && NU != Eigen::Dynamic) {
+      return l.lazyProduct(r);
+    } else {
+      return l * r;
+    }
+  }
+
  public:
   RiccatiKernel(const OcpQpDimensions& d, const QpSolverOptions& o)
       : dims_(d), options_(o), n_(d.horizon), nx_(d.nx), nu_(d.nu) {
@@ -299,10 +310,10 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     for (int k = 0; k <= n_; ++k) {
       auto& rx = rx_[k];
       rx = q_[k] + xbox_[k].lam_upper - xbox_[k].lam_lower;
-      rx.noalias() += Q_[k] * x_[k];
+      rx.noalias() += mul(Q_[k], x_[k]);
       if (k < n_) {
-        rx.noalias() += S_[k].transpose() * u_[k];
-        rx.noalias() += A_[k].transpose() * pi_[k];
+        rx.noalias() += mul(S_[k].transpose(), u_[k]);
+        rx.noalias() += mul(A_[k].transpose(), pi_[k]);
       }
       if (k > 0) rx -= pi_[k - 1];
       if (k > 0 || !fixed_x0_) stat = std::max(stat, rx.cwiseAbs().maxCoeff());
@@ -311,14 +322,14 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       if (k == n_) break;
       auto& ru = ru_[k];
       ru = r_[k] + ubox_[k].lam_upper - ubox_[k].lam_lower;
-      ru.noalias() += S_[k] * x_[k];
-      ru.noalias() += R_[k] * u_[k];
-      ru.noalias() += B_[k].transpose() * pi_[k];
+      ru.noalias() += mul(S_[k], x_[k]);
+      ru.noalias() += mul(R_[k], u_[k]);
+      ru.noalias() += mul(B_[k].transpose(), pi_[k]);
       if (nu_ > 0) stat = std::max(stat, ru.cwiseAbs().maxCoeff());
       auto& c = rdyn_[k];
       c = b_[k] - x_[k + 1];
-      c.noalias() += A_[k] * x_[k];
-      c.noalias() += B_[k] * u_[k];
+      c.noalias() += mul(A_[k], x_[k]);
+      c.noalias() += mul(B_[k], u_[k]);
       dyn = std::max(dyn, c.cwiseAbs().maxCoeff());
       if (nu_ > 0) prim = std::max(prim, ubox_[k].residuals(u_[k], comp));
       comp_sum += ubox_[k].complementarity_sum();
@@ -335,13 +346,13 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     P_[n_] = Q_[n_];
     P_[n_].diagonal() += xbox_[n_].hessian;
     for (int k = n_ - 1; k >= 0; --k) {
-      PA_.noalias() = P_[k + 1] * A_[k];
-      PB_.noalias() = P_[k + 1] * B_[k];
+      PA_.noalias() = mul(P_[k + 1], A_[k]);
+      PB_.noalias() = mul(P_[k + 1], B_[k]);
       Huu_ = R_[k];
       Huu_.diagonal().array() += ubox_[k].hessian.array() + reg;
-      Huu_.noalias() += B_[k].transpose() * PB_;
+      Huu_.noalias() += mul(B_[k].transpose(), PB_);
       Hux_[k] = S_[k];
-      Hux_[k].noalias() += B_[k].transpose() * PA_;
+      Hux_[k].noalias() += mul(B_[k].transpose(), PA_);
       llt_[k].compute(Huu_);
       if (llt_[k].info() != Eigen::Success) return false;
       K_[k] = Hux_[k];
@@ -350,8 +361,8 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       auto& P = P_[k];
       P = Q_[k];
       P.diagonal() += xbox_[k].hessian;
-      P.noalias() += A_[k].transpose() * PA_;
-      P.noalias() -= Hux_[k].transpose() * K_[k];
+      P.noalias() += mul(A_[k].transpose(), PA_);
+      P.noalias() -= mul(Hux_[k].transpose(), K_[k]);
       PA_ = P.transpose();  // Symmetrise against round-off growing along long horizons.
       P = 0.5 * (P + PA_);
     }
@@ -369,14 +380,14 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     p_[n_] = gx_[n_];
     for (int k = n_ - 1; k >= 0; --k) {
       tmpx_ = p_[k + 1];
-      tmpx_.noalias() += P_[k + 1] * rdyn_[k];
+      tmpx_.noalias() += mul(P_[k + 1], rdyn_[k]);
       kff_[k] = gu_[k];
-      kff_[k].noalias() += B_[k].transpose() * tmpx_;
+      kff_[k].noalias() += mul(B_[k].transpose(), tmpx_);
       llt_[k].solveInPlace(kff_[k]);
       if (k == 0 && fixed_x0_) break;
       p_[k] = gx_[k];
-      p_[k].noalias() += A_[k].transpose() * tmpx_;
-      p_[k].noalias() -= Hux_[k].transpose() * kff_[k];
+      p_[k].noalias() += mul(A_[k].transpose(), tmpx_);
+      p_[k].noalias() -= mul(Hux_[k].transpose(), kff_[k]);
     }
     if (fixed_x0_) {
       dx_[0].setZero();
@@ -386,12 +397,12 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     }
     for (int k = 0; k < n_; ++k) {
       du_[k] = -kff_[k];
-      du_[k].noalias() -= K_[k] * dx_[k];
+      du_[k].noalias() -= mul(K_[k], dx_[k]);
       dx_[k + 1] = rdyn_[k];
-      dx_[k + 1].noalias() += A_[k] * dx_[k];
-      dx_[k + 1].noalias() += B_[k] * du_[k];
+      dx_[k + 1].noalias() += mul(A_[k], dx_[k]);
+      dx_[k + 1].noalias() += mul(B_[k], du_[k]);
       dpi_[k] = p_[k + 1];
-      dpi_[k].noalias() += P_[k + 1] * dx_[k + 1];
+      dpi_[k].noalias() += mul(P_[k + 1], dx_[k + 1]);
     }
   }
 
