@@ -25,6 +25,18 @@ fr::ParameterSpec real_parameter(std::string key, double default_value, double m
 /// estimate that low means the vehicle is stuck and no steering law helps.
 constexpr double kMinTraction = 0.2;
 
+/// The trailer wheel from the hitch geometry: RJ1 is the tractor's reference point, the
+/// drawbar points back along psi^d = psi^t - beta, the trailer along psi^i = psi^d - delta_i.
+Eigen::Vector2d trailer_wheel_from_hitch_m(const fm::StateVector& x, double beta_rad,
+                                           double delta_i_rad, const fm::VehicleConstants& c) {
+  const double drawbar_yaw_rad = x(fm::state::psit) - beta_rad;
+  const double trailer_yaw_rad = drawbar_yaw_rad - delta_i_rad;
+  return {x(fm::state::xt) - c.hitch_offset_m * std::cos(drawbar_yaw_rad) -
+              c.trailer_length_m * std::cos(trailer_yaw_rad),
+          x(fm::state::yt) - c.hitch_offset_m * std::sin(drawbar_yaw_rad) -
+              c.trailer_length_m * std::sin(trailer_yaw_rad)};
+}
+
 }  // namespace
 
 fr::ParameterSchema PurePursuitController::schema() {
@@ -39,6 +51,12 @@ fr::ParameterSchema PurePursuitController::schema() {
       .add(real_parameter("trailer_cross_track_gain_rad_per_m",
                           d.trailer_cross_track_gain_rad_per_m, 0.0, 5.0, "rad/m",
                           "Trailer steering per metre the trailer is left of its path"))
+      .add({.key = "trailer_position",
+            .type = fr::ParameterType::string,
+            .default_value = std::string("hitch_geometry"),
+            .choices = {"hitch_geometry", "estimate"},
+            .doc = "Trailer position for its law: from tractor pose, beta and the last "
+                   "delta_i, or the estimator's x^i, y^i"})
       .add(real_parameter("along_track_kp_per_s", d.along_track_kp_per_s, 0.0, 5.0, "1/s",
                           "Speed added per metre the tractor lags behind the reference"))
       .add(real_parameter("along_track_ki_per_s2", d.along_track_ki_per_s2, 0.0, 1.0, "1/s^2",
@@ -63,6 +81,9 @@ fr::Status PurePursuitController::configure(const fr::ParameterSet& parameters,
   s.lookahead_min_m = parameters.real("lookahead_min_m");
   s.lookahead_time_s = parameters.real("lookahead_time_s");
   s.trailer_cross_track_gain_rad_per_m = parameters.real("trailer_cross_track_gain_rad_per_m");
+  s.trailer_position = parameters.string("trailer_position") == "estimate"
+                           ? TrailerPosition::estimate
+                           : TrailerPosition::hitch_geometry;
   s.along_track_kp_per_s = parameters.real("along_track_kp_per_s");
   s.along_track_ki_per_s2 = parameters.real("along_track_ki_per_s2");
   s.speed_correction_max_mps = parameters.real("speed_correction_max_mps");
@@ -138,7 +159,18 @@ fr::TickStatus PurePursuitController::feedback(const fr::ControlRequest& request
   const double eta = traction ? std::clamp(p(fm::param::eta), kMinTraction, 1.0) : 1.0;
 
   const Eigen::Vector2d tractor(x(fm::state::xt), x(fm::state::yt));
-  const Eigen::Vector2d trailer(x(fm::state::xi), x(fm::state::yi));
+  // The joint angle last commanded; the actuator lags it by ~0.3 s, close enough for
+  // a law whose error changes over metres.
+  const bool previous_finite =
+      request.previous_command != nullptr && request.previous_command->input.allFinite();
+  const double previous_delta_i_rad =
+      previous_finite ? std::clamp(request.previous_command->input(fm::input::delta_i),
+                                   -kMaxTrailerSteerRad, kMaxTrailerSteerRad)
+                      : 0.0;
+  const Eigen::Vector2d trailer =
+      settings_.trailer_position == TrailerPosition::estimate
+          ? Eigen::Vector2d(x(fm::state::xi), x(fm::state::yi))
+          : trailer_wheel_from_hitch_m(x, p(fm::param::beta), previous_delta_i_rad, vehicle_);
   const double tractor_yaw_rad = x(fm::state::psit);
 
   // --- Tractor: pure pursuit on a geometric look-ahead point. ---
@@ -170,6 +202,10 @@ fr::TickStatus PurePursuitController::feedback(const fr::ControlRequest& request
   // L^d sin(delta_i) to the right of the tractor's track. So a trailer left of its path
   // (positive cross-track) needs a positive delta_i. The figure-8 reference already moves the
   // trailer as a towed rigid body, so no feedforward: the law only removes deviations.
+  // By default the trailer's position comes from the hitch geometry, not from the estimator's
+  // trailer states: estimators built on eq. (1) predict the trailer's response to delta_i
+  // unlike the physical hitch (eq. (1) has no joint-rate term; docs/sim.md), so their trailer
+  // states drift while the trailer steers, and a law fed by them feeds that drift back.
   const PathPoint trailer_closest = trailer_path_.closest(*reference, trailer, request.time_s);
   trailer_cross_track_m_ = cross_track_m(trailer_closest, trailer);
   const double delta_i_rad =
@@ -187,7 +223,9 @@ fr::TickStatus PurePursuitController::feedback(const fr::ControlRequest& request
   const double correction_mps =
       std::clamp(proportional_mps + settings_.along_track_ki_per_s2 * candidate_integral_m_s,
                  -correction_limit_mps, correction_limit_mps);
-  // Ground speed is mu v and v settles at K HP (eq. 1), so HP = v_wanted / (mu K).
+  // Ground speed is mu v and v settles at K HP (eq. 1), so HP = v_wanted / (mu K). (Feeding
+  // back the estimated wheel speed as well would pass its noise to the hydrostat and gains
+  // nothing at the start, where the hydrostat's 50 %/s rate limit is what holds the vehicle.)
   const double unclamped_hp_pct =
       (reference_speed_mps + correction_mps) / (mu * vehicle_.hydrostat_gain_mps_per_pct);
   const double hp_pct = std::clamp(unclamped_hp_pct, kMinHydrostatPct, kMaxHydrostatPct);

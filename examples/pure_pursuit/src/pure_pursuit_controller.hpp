@@ -21,12 +21,19 @@ inline constexpr double kMaxTrailerSteerRad = 25.0 * std::numbers::pi / 180.0;
 inline constexpr double kMinHydrostatPct = 0.0;
 inline constexpr double kMaxHydrostatPct = 100.0;
 
+/// Where the trailer law takes the trailer's position from.
+enum class TrailerPosition {
+  hitch_geometry,  ///< From the tractor's pose, beta and the last trailer command.
+  estimate,        ///< The estimator's (x^i, y^i).
+};
+
 /// Tuning, as validated by the schema.
 struct PurePursuitSettings {
   double lookahead_min_m = 1.5;
   double lookahead_time_s = 1.0;
   double trailer_cross_track_gain_rad_per_m = 1.0;
-  double along_track_kp_per_s = 0.3;
+  TrailerPosition trailer_position = TrailerPosition::hitch_geometry;
+  double along_track_kp_per_s = 0.5;
   double along_track_ki_per_s2 = 0.02;
   double speed_correction_max_mps = 0.5;
   double search_window_s = 5.0;

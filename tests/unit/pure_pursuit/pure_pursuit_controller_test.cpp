@@ -87,13 +87,15 @@ struct LoopErrors {
 };
 
 /// Runs the controller on the plant for duration_s; errors taken over [assess_from_s, end].
-LoopErrors run_closed_loop(const furrow::reference::Reference& reference, Plant plant,
-                           double duration_s, double assess_from_s) {
+LoopErrors run_closed_loop(
+    const furrow::reference::Reference& reference, Plant plant, double duration_s,
+    double assess_from_s,
+    const fr::ParameterSet& parameters = defaults_of(PurePursuitController::schema())) {
   PurePursuitController controller;
   fr::PluginContext context;
   context.period_s = kPeriodS;
   context.reference = &reference;
-  EXPECT_TRUE(controller.configure(defaults_of(PurePursuitController::schema()), context));
+  EXPECT_TRUE(controller.configure(parameters, context));
   EXPECT_TRUE(controller.activate());
   const ReferencePath tractor_path(kTractor, 5.0, 0.01);
   const ReferencePath trailer_path(kTrailer, 5.0, 0.01);
@@ -148,8 +150,8 @@ TEST(PurePursuitController, ConvergesOntoAStraightFromAnOffsetStandingStart) {
   // The trailer's offset decays with distance constant (L^i + L^d) / (1 + k L^d) ~ 1.1 m.
   EXPECT_LT(errors.max_trailer_cross_track_m, 1e-3);
   // Starting from rest the tractor falls ~1.5 m behind; the PI makes it up. The slowest pole
-  // of tau s^3 + s^2 + kp s + ki (tau = 2.05 s, kp = 0.3, ki = 0.02) is near -ki / kp
-  // = -0.067 1/s, so the integral's overshoot (~0.3 m) has decayed below 2 cm after 60 s.
+  // of tau s^3 + s^2 + kp s + ki (tau = 2.05 s, kp = 0.5, ki = 0.02) is near -ki / kp
+  // = -0.04 1/s; what the integral gathered has decayed below 2 cm after 60 s.
   EXPECT_LT(errors.max_along_track_lag_m, 0.02);
   EXPECT_TRUE(errors.all_within_bounds);
   EXPECT_TRUE(errors.all_ok);
@@ -185,7 +187,25 @@ TEST(PurePursuitController, KeepsEveryCommandWithinTheActuatorBoundsFarFromThePa
   EXPECT_LT(errors.max_tractor_cross_track_m, 0.05);  // It still gets there.
 }
 
-TEST(PurePursuitController, SteersTheTrailerRightWhenItIsLeftOfItsPath) {
+TEST(PurePursuitController, PullsAnOffsetTrailerBackFasterThanTowingAlone) {
+  // Tractor on the line at speed; drawbar swung 0.3 rad so the trailer wheel starts
+  // 2.4 sin(0.3) = 0.71 m right of its path. Towing alone (gain 0) halves the drawbar angle
+  // about every 1.7 m (tan(beta/2) ~ exp(-s / 2.4)); the trailer law adds up to
+  // L^d sin(25 deg) = 0.46 m of push, so after 4 m it must have removed clearly more.
+  const StraightReference line(1.0, 200.0, fm::VehicleConstants{});
+  Plant plant;
+  plant.xt = 0.0;
+  plant.v = 1.0;
+  plant.psid = 0.3;
+  fr::ParameterSet towed = defaults_of(PurePursuitController::schema());
+  towed.set("trailer_cross_track_gain_rad_per_m", 0.0);
+  const LoopErrors towing = run_closed_loop(line, plant, 5.0, 4.0, towed);
+  const LoopErrors steering = run_closed_loop(line, plant, 5.0, 4.0);
+  EXPECT_LT(steering.max_trailer_cross_track_m, 0.5 * towing.max_trailer_cross_track_m);
+  EXPECT_TRUE(steering.all_within_bounds);
+}
+
+TEST(PurePursuitController, SteersTheTrailerRightWhenTheHitchGeometryPutsItLeftOfItsPath) {
   const StraightReference line(1.0, 200.0, fm::VehicleConstants{});
   PurePursuitController controller;
   fr::PluginContext context;
@@ -193,14 +213,34 @@ TEST(PurePursuitController, SteersTheTrailerRightWhenItIsLeftOfItsPath) {
   ASSERT_TRUE(controller.configure(defaults_of(PurePursuitController::schema()), context));
   fr::Estimate estimate;
   estimate.state = line.at(10.0).state;
+  estimate.state(fm::state::yi) = -3.0;  // Ignored by the default hitch_geometry source.
+  // Tractor on the line heading +x; drawbar and trailer yawed by -beta: the wheel sits
+  // (L^d + L^i) sin(beta) = 0.1 m to the left.
+  estimate.parameters = fm::full_traction(std::asin(0.1 / 2.4));
+  fr::Command command;
+  ASSERT_TRUE(controller.feedback({10.0, &estimate, &line, nullptr}, command).usable());
+  // delta_i = k e with the default k = 1 rad/m and e = +0.1 m (left); 1e-9 covers rounding.
+  EXPECT_NEAR(command.input(fm::input::delta_i), 0.1, 1e-9);
+  EXPECT_NEAR(command.input(fm::input::delta_t), 0.0, 1e-9);
+}
+
+TEST(PurePursuitController, SteersTheTrailerFromTheEstimatedTrailerPositionWhenAsked) {
+  const StraightReference line(1.0, 200.0, fm::VehicleConstants{});
+  PurePursuitController controller;
+  fr::PluginContext context;
+  context.reference = &line;
+  fr::ParameterSet parameters = defaults_of(PurePursuitController::schema());
+  parameters.set("trailer_position", std::string("estimate"));
+  ASSERT_TRUE(controller.configure(parameters, context));
+  fr::Estimate estimate;
+  estimate.state = line.at(10.0).state;
   estimate.state(fm::state::yi) = 0.1;
   estimate.parameters = fm::full_traction(0.0);
   fr::Command command;
   ASSERT_TRUE(controller.feedback({10.0, &estimate, &line, nullptr}, command).usable());
-  // delta_i = k e with the default k = 1 rad/m and e = +0.1 m (left).
   EXPECT_NEAR(command.input(fm::input::delta_i), 0.1, 1e-9);
-  EXPECT_NEAR(command.input(fm::input::delta_t), 0.0, 1e-9);
 
+  // 2 m right of the path asks for -2 rad: saturated at -25 deg.
   estimate.state(fm::state::yi) = -2.0;
   ASSERT_TRUE(controller.feedback({10.0, &estimate, &line, nullptr}, command).usable());
   EXPECT_DOUBLE_EQ(command.input(fm::input::delta_i), -kMaxTrailerSteerRad);
@@ -260,7 +300,7 @@ TEST(PurePursuitController, RejectsASearchStepNotSmallerThanItsWindow) {
 
 TEST(PurePursuitController, DeclaresEveryParameterWithUnitDocAndADefaultInRange) {
   const fr::ParameterSchema schema = PurePursuitController::schema();
-  ASSERT_EQ(schema.specs().size(), 9u);
+  ASSERT_EQ(schema.specs().size(), 10u);
   for (const fr::ParameterSpec& spec : schema.specs()) {
     SCOPED_TRACE(spec.key);
     EXPECT_FALSE(spec.doc.empty());
@@ -270,6 +310,10 @@ TEST(PurePursuitController, DeclaresEveryParameterWithUnitDocAndADefaultInRange)
       const double value = std::get<double>(*spec.default_value);
       EXPECT_GE(value, *spec.minimum);
       EXPECT_LE(value, *spec.maximum);
+    }
+    if (spec.type == fr::ParameterType::string) {
+      const std::string& value = std::get<std::string>(*spec.default_value);
+      EXPECT_NE(std::find(spec.choices.begin(), spec.choices.end(), value), spec.choices.end());
     }
   }
 }
