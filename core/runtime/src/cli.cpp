@@ -1,5 +1,6 @@
 #include "furrow/runtime/cli.hpp"
 
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -119,7 +120,7 @@ int check_command(const ParsedArguments& arguments) {
 }
 
 int plugins_command(const ParsedArguments& arguments) {
-  const PluginLoader loader(PluginLoader::standard_search_paths(arguments.paths));
+  const PluginLoader loader = PluginLoader::standard(arguments.paths);
   const std::vector<PluginInfo> found = loader.discover();
   std::cout << std::left << std::setw(16) << "TYPE" << std::setw(12) << "KIND" << std::setw(10)
             << "VERSION"
@@ -166,7 +167,7 @@ void describe_schema(std::ostream& out, const ParameterSchema& schema, const std
 
 int describe_command(const ParsedArguments& arguments) {
   if (arguments.positionals.size() != 1) return usage_error("describe needs one PLUGIN");
-  const PluginLoader loader(PluginLoader::standard_search_paths(arguments.paths));
+  const PluginLoader loader = PluginLoader::standard(arguments.paths);
   auto opened = loader.open(arguments.positionals.front());
   if (!opened) {
     std::cerr << "furrow: " << opened.error().message << "\n";

@@ -83,7 +83,7 @@ AssemblyResult assemble_run(const std::filesystem::path& config_path,
       core_errors == 0
           ? plugin_paths_from(plugin_values, document.directory_of("plugins.search_paths"))
           : std::vector<std::filesystem::path>{};
-  const PluginLoader loader(PluginLoader::standard_search_paths(config_paths));
+  const PluginLoader loader = PluginLoader::standard(config_paths);
 
   assembled->hardware = {"hardware", PluginKind::hardware, {}, {}, {}};
   assembled->estimator = {"estimator", PluginKind::estimator, {}, {}, {}};
