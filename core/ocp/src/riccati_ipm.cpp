@@ -5,6 +5,7 @@
 #include "furrow/ocp/riccati_ipm.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -176,9 +177,11 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
 
   /// Small fixed-size products are fastest coefficient-wise (unrolled); Eigen would otherwise
   /// send 10 x 10 products through its blocked GEMM with packing.
+  static constexpr bool kFixedSize = NX != Eigen::Dynamic && NU != Eigen::Dynamic;
+
   template <typename L, typename R>
   static auto mul(const Eigen::MatrixBase<L>& l, const Eigen::MatrixBase<R>& r) {
-    if constexpr (NX != Eigen::Dynamic && NU != Eigen::Dynamic) {
+    if constexpr (kFixedSize) {
       return l.lazyProduct(r);
     } else {
       return l * r;
@@ -194,6 +197,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     B_.assign(inputs, MatXU::Zero(nx_, nu_));
     S_.assign(inputs, MatUX::Zero(nu_, nx_));
     R_.assign(inputs, MatUU::Zero(nu_, nu_));
+    Huu_inv_.assign(kFixedSize ? inputs : 0, MatUU::Zero(nu_, nu_));
     Q_.assign(states, MatXX::Zero(nx_, nx_));
     P_.assign(states, MatXX::Zero(nx_, nx_));
     K_.assign(inputs, MatUX::Zero(nu_, nx_));
@@ -355,8 +359,15 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       Hux_[k].noalias() += mul(B_[k].transpose(), PA_);
       llt_[k].compute(Huu_);
       if (llt_[k].info() != Eigen::Success) return false;
-      K_[k] = Hux_[k];
-      llt_[k].solveInPlace(K_[k]);  // K = Huu^-1 Hux; du = -(K dx + kff).
+      // K = Huu^-1 Hux; du = -(K dx + kff). For the small fixed nu the closed-form inverse
+      // (after LLT confirmed positive definiteness) replaces the blocked triangular solves.
+      if constexpr (kFixedSize) {
+        Huu_inv_[k] = Huu_.inverse();
+        K_[k].noalias() = mul(Huu_inv_[k], Hux_[k]);
+      } else {
+        K_[k] = Hux_[k];
+        llt_[k].solveInPlace(K_[k]);
+      }
       if (k == 0 && fixed_x0_) break;
       auto& P = P_[k];
       P = Q_[k];
@@ -383,7 +394,12 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       tmpx_.noalias() += mul(P_[k + 1], rdyn_[k]);
       kff_[k] = gu_[k];
       kff_[k].noalias() += mul(B_[k].transpose(), tmpx_);
-      llt_[k].solveInPlace(kff_[k]);
+      if constexpr (kFixedSize) {
+        tmpu_.noalias() = mul(Huu_inv_[k], kff_[k]);
+        kff_[k] = tmpu_;
+      } else {
+        llt_[k].solveInPlace(kff_[k]);
+      }
       if (k == 0 && fixed_x0_) break;
       p_[k] = gx_[k];
       p_[k].noalias() += mul(A_[k].transpose(), tmpx_);
@@ -513,7 +529,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
   Stages<MatXX> A_, Q_, P_;
   Stages<MatXU> B_;
   Stages<MatUX> S_, K_, Hux_;
-  Stages<MatUU> R_;
+  Stages<MatUU> R_, Huu_inv_;
   Stages<Eigen::LLT<MatUU>> llt_;
   Stages<VecX> b_, q_, x_, dx_, pi_, dpi_, rx_, gx_, rdyn_, p_;
   Stages<VecU> r_, u_, du_, ru_, gu_, kff_;
