@@ -6,7 +6,8 @@ foreach(contract
     rejects_outliers
     dead_reckons_through_dropout
     measurement_handling
-    estimator_plugin)
+    estimator_plugin
+    tick_path)
   furrow_add_test(ekf_${contract}_test
     SOURCES ekf_${contract}_test.cpp
     LIBRARIES furrow_ekf_core

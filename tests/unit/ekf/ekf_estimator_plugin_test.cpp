@@ -31,7 +31,7 @@ runtime::PluginContext context() {
 
 TEST(EkfEstimatorPlugin, SchemaDeclaresEveryKeyWithUnitsRangesAndThePapersSigmas) {
   const runtime::ParameterSchema schema = EkfEstimator::schema();
-  ASSERT_EQ(schema.specs().size(), 12u);
+  ASSERT_EQ(schema.specs().size(), 13u);
   for (const runtime::ParameterSpec& spec : schema.specs()) {
     EXPECT_FALSE(spec.doc.empty()) << spec.key;
   }
@@ -95,8 +95,9 @@ TEST(EkfEstimatorPlugin, FeedbackPublishesTheCommonEstimateWithFullTractionAndMe
   ASSERT_TRUE(estimator.configure(defaults_of(EkfEstimator::schema()), context()).is_ok());
   ASSERT_TRUE(estimator.activate().is_ok());
   const std::vector<std::string> names = estimator.diagnostic_names();
-  ASSERT_EQ(names, (std::vector<std::string>{"rejected_gnss", "rejected_speed", "nis", "nis_speed",
-                                             "gnss_used", "speed_used", "resets"}));
+  ASSERT_EQ(names,
+            (std::vector<std::string>{"rejected_gnss", "rejected_speed", "nis", "nis_speed",
+                                      "gnss_used", "speed_used", "resets", "reinitialisations"}));
 
   testing::SyntheticVehicle vehicle(testing::SyntheticVehicleOptions{.seed = 71});
   runtime::Measurement no_fix = vehicle.measurement();
@@ -129,6 +130,7 @@ TEST(EkfEstimatorPlugin, FeedbackPublishesTheCommonEstimateWithFullTractionAndMe
   EXPECT_EQ(values[4], 1.0);
   EXPECT_EQ(values[5], 1.0);
   EXPECT_EQ(values[6], 0.0);
+  EXPECT_EQ(values[7], 0.0);
 
   // activate() starts over: the next fix initialises again.
   ASSERT_TRUE(estimator.activate().is_ok());

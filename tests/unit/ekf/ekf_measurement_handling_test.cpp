@@ -111,7 +111,6 @@ TEST(EkfMeasurements, KeepsYawContinuousThroughSeveralFullTurns) {
   testing::Excitation circle;
   circle.tractor_steer_amplitude_rad = 0.0;
   circle.trailer_steer_amplitude_rad = 0.0;
-  circle.beta_amplitude_rad = 0.0;
   circle.hydrostat_amplitude_pct = 0.0;
   testing::SyntheticVehicle vehicle(truth_options, circle);
   model::InputVector turn(0.4, 0.0, 60.0);  // ~0.26 rad/s at 0.9 m/s.

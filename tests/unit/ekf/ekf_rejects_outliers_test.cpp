@@ -63,6 +63,60 @@ TEST(EkfOutliers, RejectsAOneSecondGnssBurstOfThreeMetresAndCountsEachSample) {
   EXPECT_LT(worst_error_m, 0.2);
 }
 
+TEST(EkfOutliers, RestartsFromTheFixAfterTwoSecondsOfRejectionsOfAPersistentJump) {
+  testing::SyntheticVehicleOptions truth_options;
+  truth_options.seed = 9;
+  // Driving straight keeps the vehicle aligned, the case in which the antenna vector gives the
+  // heading at the restart exactly. (Eq. (1) does not hold the hitch geometry, so after long
+  // turns its trailer point drifts away from where a real trailer's antenna would be.)
+  testing::Excitation straight;
+  straight.tractor_steer_amplitude_rad = 0.0;
+  straight.trailer_steer_amplitude_rad = 0.0;
+  testing::SyntheticVehicle vehicle(truth_options, straight);
+  Ekf filter(EkfOptions{}, model::VehicleConstants{});
+  runtime::Estimate estimate;
+  (void)filter.feedback(vehicle.measurement(), vehicle.previous_command(), estimate);
+  for (int step = 1; step <= 50; ++step) {
+    vehicle.advance();
+    (void)filter.feedback(vehicle.measurement(), vehicle.previous_command(), estimate);
+  }
+  const std::uint64_t rejected_before = filter.counters().rejected_gnss;
+  // From now on the receiver reports a solution 3 m north: the filter cannot tell it from the
+  // truth, so after `reinitialise_after_rejections` (10) rejections it follows the fixes.
+  auto shifted = [&vehicle] {
+    runtime::Measurement measurement = vehicle.measurement();
+    measurement.values(out::yt) += 3.0;
+    measurement.values(out::yi) += 3.0;
+    return measurement;
+  };
+  for (int step = 1; step <= 9; ++step) {
+    vehicle.advance();
+    EXPECT_EQ(filter.feedback(shifted(), vehicle.previous_command(), estimate).message,
+              "gnss rejected by innovation gate");
+  }
+  vehicle.advance();
+  EXPECT_EQ(filter.feedback(shifted(), vehicle.previous_command(), estimate).message,
+            "gnss rejected repeatedly: restarted from fix");
+  EXPECT_EQ(filter.counters().rejected_gnss - rejected_before, 10u);
+  EXPECT_EQ(filter.counters().reinitialisations, 1u);
+  for (int step = 1; step <= 25; ++step) {
+    vehicle.advance();
+    (void)filter.feedback(shifted(), vehicle.previous_command(), estimate);
+  }
+  // The new fixes are fused. While the headings converge from the antenna-vector guess (std
+  // 0.5 rad) the linearisation is poor and an isolated fix may still fail the gate, but never
+  // ten in a row again.
+  EXPECT_EQ(filter.counters().reinitialisations, 1u);
+  EXPECT_LE(filter.counters().rejected_gnss - rejected_before, 12u);
+  EXPECT_TRUE(filter.counters().gnss_used);
+  // 5 s after the restart the estimate tracks the shifted solution at the GNSS level
+  // (bound as in the dropout test).
+  model::StateVector shifted_truth = vehicle.truth();
+  shifted_truth(model::state::yt) += 3.0;
+  shifted_truth(model::state::yi) += 3.0;
+  EXPECT_LT(testing::position_error_m(estimate.state, shifted_truth), 0.08);
+}
+
 TEST(EkfOutliers, RejectsASpeedSpikeAndCountsIt) {
   testing::SyntheticVehicle vehicle(testing::SyntheticVehicleOptions{.seed = 11});
   Ekf filter(EkfOptions{}, model::VehicleConstants{});

@@ -4,6 +4,10 @@
 // through GNSS and wheel speed with the paper's measurement noise. Actuator positions and beta
 // are reported exactly (they are inputs to the filter, not fused measurements).
 //
+// beta is the geometric articulation of the truth, beta = psi^t - psi^i - delta^i, taken at the
+// start of each period and held over it: with it, eq. (1)'s trailer yaw rate is restoring and
+// the trailer follows the tractor as a towed trailer does.
+//
 // Timing follows the loop: y_k reports the actuator positions and beta held over
 // (t_{k-1}, t_k], and previous_command() is u_{k-1}.
 
@@ -33,11 +37,10 @@ struct SyntheticVehicleOptions {
   std::uint64_t seed = 1;
 };
 
-/// Inputs and beta as functions of time: slow sinusoids that keep the vehicle turning.
+/// Inputs as functions of time: slow sinusoids that keep the vehicle turning.
 struct Excitation {
   double tractor_steer_amplitude_rad = 0.25;
   double trailer_steer_amplitude_rad = 0.1;
-  double beta_amplitude_rad = 0.08;
   double hydrostat_mean_pct = 60.0;
   double hydrostat_amplitude_pct = 10.0;
 
@@ -47,9 +50,6 @@ struct Excitation {
         tractor_steer_amplitude_rad * std::sin(two_pi * time_s / 20.0),
         trailer_steer_amplitude_rad * std::sin(two_pi * time_s / 13.0),
         hydrostat_mean_pct + hydrostat_amplitude_pct * std::sin(two_pi * time_s / 30.0));
-  }
-  double beta_rad(double time_s) const {
-    return beta_amplitude_rad * std::sin(2.0 * std::numbers::pi * time_s / 17.0);
   }
 };
 
@@ -64,7 +64,7 @@ class SyntheticVehicle {
     truth_ << length_m * std::cos(yaw), length_m * std::sin(yaw), yaw, 0.0, 0.0, yaw,
         options.initial_speed_mps;
     previous_command_.input = excitation_.input(0.0);
-    previous_beta_rad_ = excitation_.beta_rad(0.0);
+    previous_beta_rad_ = articulation_rad(previous_command_.input);
     sample();
   }
 
@@ -73,7 +73,7 @@ class SyntheticVehicle {
 
   /// Applies `input` as u_k over one period, then samples y_{k+1}.
   void advance_with(const model::InputVector& input) {
-    const double beta = excitation_.beta_rad(time_s_);
+    const double beta = articulation_rad(input);
     truth_ = integrate_rk4<double>(truth_, input, model::full_traction(beta), vehicle_,
                                    options_.period_s, options_.rk4_substeps);
     const double root_period = std::sqrt(options_.period_s);
@@ -100,6 +100,10 @@ class SyntheticVehicle {
 
  private:
   double gaussian() { return normal_(random_); }
+
+  double articulation_rad(const model::InputVector& input) const {
+    return truth_(model::state::psit) - truth_(model::state::psii) - input(model::input::delta_i);
+  }
 
   void sample() {
     namespace out = model::output;

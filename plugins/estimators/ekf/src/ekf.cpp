@@ -97,9 +97,16 @@ runtime::TickStatus Ekf::feedback(const runtime::Measurement& measurement,
       const GroupOutcome outcome =
           update_group<4>(innovation, gnss_selection_, gnss_noise_, gnss_gate_, counters_.nis_gnss);
       counters_.gnss_used = outcome == GroupOutcome::applied;
+      if (outcome == GroupOutcome::applied) consecutive_gnss_rejections_ = 0;
       if (outcome == GroupOutcome::rejected) {
         ++counters_.rejected_gnss;
+        ++consecutive_gnss_rejections_;
         status = runtime::TickStatus::degraded("gnss rejected by innovation gate");
+        if (consecutive_gnss_rejections_ == options_.reinitialise_after_rejections) {
+          initialise(measurement, previous_command);
+          ++counters_.reinitialisations;
+          status = runtime::TickStatus::degraded("gnss rejected repeatedly: restarted from fix");
+        }
       }
       numerically_broken = numerically_broken || outcome == GroupOutcome::numerically_broken;
     } else {
@@ -150,6 +157,7 @@ void Ekf::initialise(const runtime::Measurement& measurement,
       channel_usable(measurement, output::v) ? measurement.values(output::v) : 0.0;
 
   state_ << xt, yt, tractor_yaw_rad, xi, yi, trailer_yaw_rad, speed_mps;
+  consecutive_gnss_rejections_ = 0;
   const double position = square(options_.initial_position_std_m);
   const double yaw = square(options_.initial_yaw_std_rad);
   model::StateVector diagonal;

@@ -7,8 +7,9 @@
 namespace furrow::ekf {
 
 namespace {
-constexpr const char* kDiagnosticNames[] = {"rejected_gnss", "rejected_speed", "nis",   "nis_speed",
-                                            "gnss_used",     "speed_used",     "resets"};
+constexpr const char* kDiagnosticNames[] = {"rejected_gnss", "rejected_speed",   "nis",
+                                            "nis_speed",     "gnss_used",        "speed_used",
+                                            "resets",        "reinitialisations"};
 constexpr std::size_t kDiagnosticCount = std::size(kDiagnosticNames);
 }  // namespace
 
@@ -55,7 +56,8 @@ void EkfEstimator::diagnostics(std::span<double> values) const noexcept {
                                         counters.nis_speed,
                                         counters.gnss_used ? 1.0 : 0.0,
                                         counters.speed_used ? 1.0 : 0.0,
-                                        static_cast<double>(counters.resets)};
+                                        static_cast<double>(counters.resets),
+                                        static_cast<double>(counters.reinitialisations)};
   for (std::size_t i = 0; i < values.size() && i < kDiagnosticCount; ++i) values[i] = all[i];
 }
 

@@ -57,6 +57,12 @@ runtime::Status validate(const EkfOptions& options) {
                               " m");
   violations.require_at_least(keys::kInitialYaw, options.initial_yaw_std_rad, kMinStd, " rad");
   violations.require_at_least(keys::kInitialSpeed, options.initial_speed_std_mps, kMinStd, " m/s");
+  if (options.reinitialise_after_rejections < 0 ||
+      options.reinitialise_after_rejections > kMaxReinitialiseAfterRejections) {
+    violations.add(std::string(keys::kReinitialiseAfter) + " = " +
+                   std::to_string(options.reinitialise_after_rejections) + " must lie in [0, " +
+                   std::to_string(kMaxReinitialiseAfterRejections) + "]");
+  }
   violations.require_within(keys::kGateProbability, options.gate_probability, kMinGateProbability,
                             kMaxGateProbability, "");
   return violations.status();

@@ -57,6 +57,13 @@ runtime::ParameterSchema ekf_parameter_schema() {
   schema.add(real_spec(keys::kGateProbability, defaults.gate_probability, kMinGateProbability,
                        kMaxGateProbability, "",
                        "probability that a consistent innovation passes its gate"));
+  schema.add({.key = keys::kReinitialiseAfter,
+              .type = runtime::ParameterType::integer,
+              .default_value = std::int64_t{defaults.reinitialise_after_rejections},
+              .minimum = 0.0,
+              .maximum = static_cast<double>(kMaxReinitialiseAfterRejections),
+              .doc = "consecutive GNSS rejections that restart the filter from the current fix "
+                     "(0: never)"});
   return schema;
 }
 
@@ -91,6 +98,13 @@ runtime::Status read_options(const runtime::ParameterSet& parameters, double per
     read.initial_speed_std_mps = parameters.real(keys::kInitialSpeed);
     read.gating_enabled = parameters.boolean(keys::kGatingEnabled);
     read.gate_probability = parameters.real(keys::kGateProbability);
+    const std::int64_t reinitialise_after = parameters.integer(keys::kReinitialiseAfter);
+    if (reinitialise_after < 0 || reinitialise_after > kMaxReinitialiseAfterRejections) {
+      return runtime::Status::error(std::string("ekf: ") + keys::kReinitialiseAfter + " = " +
+                                    std::to_string(reinitialise_after) + " must lie in [0, " +
+                                    std::to_string(kMaxReinitialiseAfterRejections) + "]");
+    }
+    read.reinitialise_after_rejections = static_cast<int>(reinitialise_after);
     runtime::Status valid = validate(read);
     if (!valid) return valid;
     options = read;

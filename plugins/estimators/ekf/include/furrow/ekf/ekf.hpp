@@ -21,9 +21,10 @@ namespace furrow::ekf {
 
 /// What the filter did, cumulatively and on the last feedback; becomes the log's diagnostics.
 struct EkfCounters {
-  std::uint64_t rejected_gnss = 0;   ///< GNSS groups the gate rejected, since construction.
-  std::uint64_t rejected_speed = 0;  ///< Speed measurements the gate rejected.
-  std::uint64_t resets = 0;          ///< Times a non-finite result reset the filter.
+  std::uint64_t rejected_gnss = 0;      ///< GNSS groups the gate rejected, since construction.
+  std::uint64_t rejected_speed = 0;     ///< Speed measurements the gate rejected.
+  std::uint64_t resets = 0;             ///< Times a non-finite result reset the filter.
+  std::uint64_t reinitialisations = 0;  ///< Restarts from a fix after repeated GNSS rejections.
   double nis_gnss = 0.0;    ///< NIS of the last feedback's GNSS group (0 when none was valid).
   double nis_speed = 0.0;   ///< NIS of the last feedback's speed (0 when none was valid).
   bool gnss_used = false;   ///< Last feedback applied a GNSS update.
@@ -36,8 +37,9 @@ class Ekf {
   Ekf(const EkfOptions& options, const model::VehicleConstants& vehicle);
 
   /// Fuses y_k given u_{k-1}. Until the first valid GNSS fix it fails with
-  /// "waiting for first GNSS fix"; that fix initialises the state. Leaves `estimate` untouched
-  /// whenever it fails.
+  /// "waiting for first GNSS fix"; that fix initialises the state. After
+  /// `reinitialise_after_rejections` consecutive GNSS rejections it restarts from the current
+  /// fix. Leaves `estimate` untouched whenever it fails.
   runtime::TickStatus feedback(const runtime::Measurement& measurement,
                                const runtime::Command& previous_command,
                                runtime::Estimate& estimate) noexcept;
@@ -84,6 +86,7 @@ class Ekf {
   model::StateVector state_ = model::StateVector::Zero();
   StateMatrix covariance_ = StateMatrix::Zero();
   double beta_rad_ = 0.0;
+  int consecutive_gnss_rejections_ = 0;
   EkfCounters counters_;
 };
 

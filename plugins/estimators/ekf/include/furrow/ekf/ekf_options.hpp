@@ -26,6 +26,7 @@ inline constexpr const char* kInitialYaw = "initial.yaw_std_rad";
 inline constexpr const char* kInitialSpeed = "initial.speed_std_mps";
 inline constexpr const char* kGatingEnabled = "gating.enabled";
 inline constexpr const char* kGateProbability = "gating.probability";
+inline constexpr const char* kReinitialiseAfter = "gating.reinitialise_after_rejections";
 }  // namespace keys
 
 struct EkfOptions {
@@ -51,9 +52,14 @@ struct EkfOptions {
   bool gating_enabled = true;
   /// Probability that a consistent filter's innovation passes its group's gate.
   double gate_probability = 0.999;
+  /// Consecutive GNSS rejections after which the filter restarts from the current fix, so an
+  /// estimate that drifted outside its own gate (or a persistent GNSS jump) cannot lock the
+  /// filter out for good; 0 never restarts. 10 is 2 s at the paper's 0.2 s period.
+  int reinitialise_after_rejections = 10;
 };
 
 inline constexpr int kMaxRk4Substeps = 64;
+inline constexpr int kMaxReinitialiseAfterRejections = 1000000;
 inline constexpr double kMinStd = 1e-6;
 inline constexpr double kMinGateProbability = 0.5;
 inline constexpr double kMaxGateProbability = 0.999999;

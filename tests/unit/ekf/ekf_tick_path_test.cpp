@@ -1,0 +1,78 @@
+// The tick path allocates nothing: feedback() through initialisation, prediction, accepted
+// and rejected updates, dropout and a non-finite reset, counted with a replaced operator new.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <limits>
+#include <new>
+
+#include "furrow/ekf/ekf_estimator.hpp"
+#include "furrow/ekf/ekf_parameters.hpp"
+#include "synthetic_vehicle.hpp"
+
+namespace {
+std::atomic<long> allocations{0};
+std::atomic<bool> counting{false};
+}  // namespace
+
+// The replacements pair malloc with free; GCC cannot see that they belong together.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+void* operator new(std::size_t size) {
+  if (counting.load()) allocations.fetch_add(1);
+  if (void* memory = std::malloc(size == 0 ? 1 : size)) return memory;
+  throw std::bad_alloc();
+}
+void operator delete(void* memory) noexcept {
+  std::free(memory);
+}
+void operator delete(void* memory, std::size_t) noexcept {
+  std::free(memory);
+}
+
+namespace furrow::ekf {
+namespace {
+
+namespace out = model::output;
+
+TEST(EkfTickPath, FeedbackNeverAllocates) {
+  const runtime::ParameterSchema schema = ekf_parameter_schema();
+  runtime::ParameterSet parameters;
+  for (const runtime::ParameterSpec& spec : schema.specs()) {
+    parameters.set(spec.key, *spec.default_value);
+  }
+  parameters.set("prediction_input", std::string("commanded"));
+  EkfEstimator estimator;
+  runtime::PluginContext context;
+  ASSERT_TRUE(estimator.configure(parameters, context).is_ok());
+  ASSERT_TRUE(estimator.activate().is_ok());
+  std::vector<double> diagnostics(estimator.diagnostic_names().size());
+
+  testing::SyntheticVehicle vehicle(testing::SyntheticVehicleOptions{.seed = 91});
+  runtime::Estimate estimate;
+  int failed = 0;
+  counting = true;
+  for (int step = 0; step < 200; ++step) {
+    runtime::Measurement measurement = vehicle.measurement();
+    runtime::Command command = vehicle.previous_command();
+    if (step < 3) measurement.valid[out::xt] = false;                 // Waiting for a fix.
+    if (step >= 40 && step < 45) measurement.values(out::xt) += 3.0;  // Rejected.
+    if (step >= 60 && step < 80) measurement.valid[out::yi] = false;  // Dropout.
+    if (step == 100) command.input(0) = std::numeric_limits<double>::quiet_NaN();  // Reset.
+    if (!estimator.feedback(measurement, command, estimate).usable()) ++failed;
+    estimator.diagnostics(diagnostics);
+    counting = false;
+    vehicle.advance();
+    counting = true;
+  }
+  counting = false;
+  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_EQ(failed, 4) << "three ticks waiting for the fix, one reset";
+  EXPECT_EQ(estimator.filter()->counters().rejected_gnss, 5u);
+  EXPECT_EQ(estimator.filter()->counters().resets, 1u);
+}
+
+}  // namespace
+}  // namespace furrow::ekf
