@@ -1,7 +1,9 @@
 #include "furrow/sim/simulated_vehicle.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 namespace furrow::sim {
 
@@ -32,6 +34,8 @@ Status check_vehicle(const model::VehicleConstants& vehicle) {
 
 Status SimulatedVehicle::configure(const runtime::ParameterSet& parameters,
                                    const runtime::PluginContext& context) {
+  // A failed configure leaves the instance unconfigured, not half old, half new.
+  settings_.reset();
   SimSettings settings;
   if (Status status = read_sim_settings(parameters, settings); !status) return status;
   if (Status status = check_vehicle(context.vehicle); !status) return status;
@@ -126,6 +130,10 @@ TickStatus SimulatedVehicle::read(double time_s, Measurement& measurement) noexc
   if (!std::isfinite(time_s)) return TickStatus::failed("non-finite read time");
   if (!initialised_) {
     initialise(time_s);
+    if (!state_.allFinite()) {
+      initialised_ = false;
+      return TickStatus::failed("the reference's start pose is not finite");
+    }
   } else if (time_s < time_s_) {
     return TickStatus::failed("read time went backwards");
   }

@@ -14,3 +14,6 @@ furrow_add_test(sim_plugin_library_test SOURCES sim_plugin_library_test.cpp
 if(TARGET sim_plugin_library_test)
   add_dependencies(sim_plugin_library_test furrow_plugin_sim)
 endif()
+furrow_add_test(sim_tick_allocation_test SOURCES sim_tick_allocation_test.cpp
+  LIBRARIES furrow_sim_core)
+furrow_add_test(sim_config_file_test SOURCES sim_config_file_test.cpp LIBRARIES furrow_sim_core)

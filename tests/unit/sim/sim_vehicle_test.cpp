@@ -495,5 +495,35 @@ TEST(SimulatedVehicle, RefusesToRunBackwardsOrUnconfigured) {
   EXPECT_EQ(m.time_s, 1.0);  // The failed reads left the last measurement alone.
 }
 
+/// A broken reference whose start pose is not a number.
+class NotANumberReference final : public reference::Reference {
+ public:
+  reference::ReferencePoint at(double time_s) const noexcept override {
+    reference::ReferencePoint point;
+    point.time_s = time_s;
+    point.state.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return point;
+  }
+  double duration_s() const noexcept override { return 1.0; }
+};
+
+TEST(SimulatedVehicle, RefusesToStartFromANonFiniteReferencePose) {
+  const NotANumberReference reference;
+  SimulatedVehicle vehicle;
+  ASSERT_TRUE(vehicle.configure(ParameterSet{}, make_context(reference)).is_ok());
+  Measurement m;
+  EXPECT_EQ(vehicle.read(0.0, m).message, "the reference's start pose is not finite");
+  TruthSample truth;
+  EXPECT_FALSE(vehicle.truth(truth));
+}
+
+TEST(SimulatedVehicle, AFailedReconfigureLeavesItUnconfigured) {
+  SimulatedVehicle vehicle;
+  ASSERT_TRUE(vehicle.configure(ParameterSet{}, make_context(kReference)).is_ok());
+  EXPECT_FALSE(vehicle.configure(table({{"step_s", -1.0}}), make_context(kReference)).is_ok());
+  Measurement m;
+  EXPECT_EQ(vehicle.read(0.0, m).message, "sim not configured");
+}
+
 }  // namespace
 }  // namespace furrow::sim

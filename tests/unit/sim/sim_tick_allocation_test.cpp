@@ -1,0 +1,75 @@
+// The sim's tick path (read, write, truth, diagnostics) allocates no memory.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "furrow/sim/simulated_vehicle.hpp"
+#include "sim_test_support.hpp"
+
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (counting.load()) allocations.fetch_add(1);
+  if (void* memory = std::malloc(size == 0 ? 1 : size)) return memory;
+  throw std::bad_alloc();
+}
+void operator delete(void* memory) noexcept {
+  std::free(memory);
+}
+void operator delete(void* memory, std::size_t) noexcept {
+  std::free(memory);
+}
+
+namespace furrow::sim {
+namespace {
+
+TEST(SimTickPath, ReadWriteTruthAndDiagnosticsAllocateNothing) {
+  runtime::ParameterSet parameters;
+  parameters.set("traction.mode", std::string("patches"));
+  parameters.set("traction.patches",
+                 std::vector<runtime::ParameterSet>{testing::table({{"x_min_m", 2.0},
+                                                                    {"x_max_m", 8.0},
+                                                                    {"y_min_m", -3.0},
+                                                                    {"y_max_m", 3.0},
+                                                                    {"mu", 0.6},
+                                                                    {"kappa", 0.7},
+                                                                    {"eta", 0.8}})});
+  parameters.set("gnss.dropouts", std::vector<runtime::ParameterSet>{
+                                      testing::table({{"start_s", 3.0}, {"duration_s", 2.0}})});
+  parameters.set("gnss.outliers", std::vector<runtime::ParameterSet>{testing::table(
+                                      {{"start_s", 6.0}, {"duration_s", 2.0}, {"offset_m", 1.0}})});
+  const testing::StraightLineReference reference(0.0, 0.0, 0.0, 1.0);
+  SimulatedVehicle vehicle;
+  ASSERT_TRUE(vehicle.configure(parameters, testing::make_context(reference)).is_ok());
+  const std::vector<std::string> names = vehicle.diagnostic_names();
+  std::vector<double> diagnostics(names.size());
+
+  runtime::Measurement measurement;
+  runtime::TruthSample truth;
+  runtime::Command bad = testing::command(0.0, 0.0, std::nan(""));
+  runtime::Command stop = testing::command(0.0, 0.0, 0.0);
+  stop.mode = runtime::CommandMode::safe_stop;
+  long failed_calls = 0;
+  counting = true;
+  for (int k = 0; k < 60; ++k) {
+    const double t = 0.2 * k;
+    failed_calls += !vehicle.read(t, measurement).usable();
+    failed_calls += !vehicle.truth(truth);
+    failed_calls += !vehicle.write(testing::command(0.2, 0.1, 70.0)).usable();
+    (void)vehicle.write(bad);
+    vehicle.diagnostics(diagnostics);
+  }
+  failed_calls += !vehicle.write(stop).usable();
+  counting = false;
+  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_EQ(failed_calls, 0);
+  EXPECT_EQ(diagnostics[5], 60.0);  // The bad commands were seen and refused.
+}
+
+}  // namespace
+}  // namespace furrow::sim
