@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_command.hpp"
 #include "furrow/runtime/plugin_loader.hpp"
 #include "furrow/runtime/run_assembly.hpp"
 #include "run_command.hpp"
@@ -27,6 +28,9 @@ commands:
                         list the plugins found, where, with kind and version
   describe PLUGIN [--path DIR]...
                         document a plugin's parameters: type, default, range, unit, doc
+  bench CONFIG... [--set KEY=VALUE]...
+                        run each config in fast mode and print the paper's Table I
+                        (preparation and feedback times per estimator and controller)
 
 options:
   --set KEY=VALUE       override a config value, e.g. --set controller.horizon_s=2
@@ -215,6 +219,10 @@ int run_cli(int argc, char** argv) {
     if (command == "check") return check_command(arguments);
     if (command == "plugins") return plugins_command(arguments);
     if (command == "describe") return describe_command(arguments);
+    if (command == "bench") {
+      if (arguments.positionals.empty()) return usage_error("bench needs at least one CONFIG");
+      return bench_command(arguments.positionals, arguments.overrides);
+    }
   } catch (const std::exception& error) {
     std::cerr << "furrow: internal error: " << error.what() << "\n";
     return kExitRuntimeFault;

@@ -53,7 +53,7 @@ LoadResult<ManagedPlugin<Interface>> instantiate(const PluginSlot& slot) {
 
 }  // namespace
 
-int run_command(const RunCommandOptions& options) {
+int run_command(const RunCommandOptions& options, RunRecord* record) {
   AssemblyResult assembly = assemble_run(options.config_path, options.overrides);
   if (!assembly.assembled) {
     for (const auto& error : assembly.errors) std::cerr << error << "\n";
@@ -150,9 +150,12 @@ int run_command(const RunCommandOptions& options) {
   const Status written =
       write_summary_json(output_directory / "summary.json", identity, report, exit_code);
   if (!written) std::cerr << "furrow: " << written.message() << "\n";
-  if (!options.quiet) print_result_table(std::cout, identity, report);
-  std::cout << "\n  log: " << (output_directory / "log.csv").string()
-            << "\n  summary: " << (output_directory / "summary.json").string() << "\n";
+  if (!options.quiet) {
+    print_result_table(std::cout, identity, report);
+    std::cout << "\n  log: " << (output_directory / "log.csv").string()
+              << "\n  summary: " << (output_directory / "summary.json").string() << "\n";
+  }
+  if (record) *record = {identity, report};
   if (exit_code != kExitOk) std::cerr << "furrow: run ended: " << report.message << "\n";
 
   controller.value().shutdown();

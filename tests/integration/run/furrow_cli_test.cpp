@@ -110,5 +110,15 @@ TEST(FurrowCli, DescribeOfAnUnknownPluginIsALoadError) {
   EXPECT_TRUE(contains(result.err, "\"no_such_plugin\" not found")) << result.err;
 }
 
+TEST(FurrowCli, BenchPrintsTableOneForThePluginsOfTheGivenConfigs) {
+  const ProcessResult result =
+      run_furrow({"bench", "configs/ekf_pure_pursuit.toml", "--set", "run.duration_s=4"});
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  for (const char* part : {"Preparation step", "Feedback step", "Overall", "ekf", "pure_pursuit",
+                           "measured in configs/ekf_pure_pursuit.toml"}) {
+    EXPECT_TRUE(contains(result.out, part)) << part << "\n" << result.out;
+  }
+}
+
 }  // namespace
 }  // namespace furrow::testing
