@@ -28,7 +28,8 @@ constexpr double kMinTraction = 0.2;
 /// The trailer wheel from the hitch geometry: RJ1 is the tractor's reference point, the
 /// drawbar points back along psi^d = psi^t - beta, the trailer along psi^i = psi^d - delta_i.
 Eigen::Vector2d trailer_wheel_from_hitch_m(const fm::StateVector& x, double beta_rad,
-                                           double delta_i_rad, const fm::VehicleConstants& c) {
+                                           double delta_i_rad,
+                                           const fm::VehicleConstants& c) noexcept {
   const double drawbar_yaw_rad = x(fm::state::psit) - beta_rad;
   const double trailer_yaw_rad = drawbar_yaw_rad - delta_i_rad;
   return {x(fm::state::xt) - c.hitch_offset_m * std::cos(drawbar_yaw_rad) -

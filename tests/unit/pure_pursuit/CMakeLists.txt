@@ -10,8 +10,15 @@ furrow_add_test(pure_pursuit_controller_test
     "${PURE_PURSUIT_SOURCE_DIR}/pure_pursuit_controller.cpp"
     "${PURE_PURSUIT_SOURCE_DIR}/reference_path.cpp"
   LIBRARIES Furrow::runtime)
+furrow_add_test(pure_pursuit_tick_allocation_test
+  SOURCES
+    pure_pursuit_tick_allocation_test.cpp
+    "${PURE_PURSUIT_SOURCE_DIR}/pure_pursuit_controller.cpp"
+    "${PURE_PURSUIT_SOURCE_DIR}/reference_path.cpp"
+  LIBRARIES Furrow::runtime)
 
-foreach(test_target pure_pursuit_reference_path_test pure_pursuit_controller_test)
+foreach(test_target
+    pure_pursuit_reference_path_test pure_pursuit_controller_test pure_pursuit_tick_allocation_test)
   if(TARGET ${test_target})
     target_include_directories(${test_target} PRIVATE "${PURE_PURSUIT_SOURCE_DIR}")
   endif()

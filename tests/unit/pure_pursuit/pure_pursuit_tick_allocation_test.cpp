@@ -1,0 +1,90 @@
+// PurePursuitController::feedback allocates nothing, on the good path and the failure paths.
+// This executable replaces the global operator new to count heap allocations.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <limits>
+#include <new>
+#include <vector>
+
+#include "furrow/model/adaptive_kinematic_model.hpp"
+#include "pure_pursuit_controller.hpp"
+#include "test_references.hpp"
+
+namespace {
+std::atomic<long> heap_allocations{0};
+}  // namespace
+
+// The replacements below pair malloc with free by construction; GCC sees operator delete
+// free memory that an inlined operator new returned and warns regardless.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+void* operator new(std::size_t size) {
+  heap_allocations.fetch_add(1);
+  if (void* memory = std::malloc(size == 0 ? 1 : size)) return memory;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) {
+  return operator new(size);
+}
+void operator delete(void* memory) noexcept {
+  std::free(memory);
+}
+void operator delete[](void* memory) noexcept {
+  std::free(memory);
+}
+void operator delete(void* memory, std::size_t) noexcept {
+  std::free(memory);
+}
+void operator delete[](void* memory, std::size_t) noexcept {
+  std::free(memory);
+}
+
+namespace pure_pursuit {
+namespace {
+
+namespace fr = furrow::runtime;
+namespace fm = furrow::model;
+
+TEST(PurePursuitTick, AllocatesNothingOnAnyPath) {
+  const testing::CircleReference circle(6.0, 1.0, 100.0, fm::VehicleConstants{});
+  const fr::ParameterSchema schema = PurePursuitController::schema();
+  fr::ParameterSet parameters;
+  for (const fr::ParameterSpec& spec : schema.specs()) {
+    parameters.set(spec.key, *spec.default_value);
+  }
+  PurePursuitController controller;
+  fr::PluginContext context;
+  context.reference = &circle;
+  ASSERT_TRUE(controller.configure(parameters, context));
+  ASSERT_TRUE(controller.activate());
+
+  fr::Estimate estimate;
+  estimate.parameters = fm::full_traction(0.1);
+  fr::Command previous;
+  fr::Command command;
+  double diagnostics[4] = {};
+  const long before = heap_allocations.load();
+  for (int k = 0; k < 200; ++k) {
+    const double t = 0.2 * k;
+    estimate.state = circle.at(t).state;
+    estimate.state(fm::state::yt) += 0.3;  // Off the path, so every branch computes.
+    (void)controller.feedback({t, &estimate, &circle, &previous}, command);
+    controller.diagnostics(diagnostics);
+    previous = command;
+  }
+  estimate.state(fm::state::v) = std::numeric_limits<double>::quiet_NaN();
+  (void)controller.feedback({40.0, &estimate, &circle, &previous}, command);
+  (void)controller.feedback({40.0, nullptr, &circle, &previous}, command);
+  EXPECT_EQ(heap_allocations.load() - before, 0);
+
+  // The counter does see allocations (so the zero above is not vacuous).
+  const long probe_before = heap_allocations.load();
+  std::vector<double> probe(16);
+  EXPECT_GE(heap_allocations.load() - probe_before, 1);
+  EXPECT_EQ(probe.size(), 16u);
+}
+
+}  // namespace
+}  // namespace pure_pursuit
