@@ -5,6 +5,7 @@
 #include "config_document_impl.hpp"
 #include "config_node.hpp"
 #include "config_override.hpp"
+#include "config_toml_writer.hpp"
 
 namespace furrow::runtime {
 
@@ -88,7 +89,7 @@ std::string ConfigDocument::to_toml() const {
   for (const std::string& override_text : impl_->overrides) {
     out << "# --set " << comment_safe(override_text) << '\n';
   }
-  out << '\n' << toml::toml_formatter{config_detail::to_toml_table(impl_->root)} << '\n';
+  out << '\n' << config_detail::render_toml(impl_->root);
   return out.str();
 }
 

@@ -159,64 +159,6 @@ void merge_into(ConfigNode& base, ConfigNode&& top) {
   }
 }
 
-namespace {
-
-template <class Sink>
-void emit(const ConfigNode& node, Sink&& sink);
-
-toml::array to_toml_array(const ConfigNode& array) {
-  toml::array out;
-  for (const ConfigNode& element : array.children) {
-    emit(element, [&](auto&& value) { out.push_back(std::forward<decltype(value)>(value)); });
-  }
-  return out;
-}
-
-template <class Sink>
-void emit(const ConfigNode& node, Sink&& sink) {
-  switch (node.kind) {
-    case NodeKind::boolean:
-      sink(node.boolean_value);
-      return;
-    case NodeKind::integer:
-      sink(node.integer_value);
-      return;
-    case NodeKind::real:
-      sink(node.real_value);
-      return;
-    case NodeKind::string:
-      sink(node.string_value);
-      return;
-    case NodeKind::date:
-      sink(node.date_value);
-      return;
-    case NodeKind::time:
-      sink(node.time_value);
-      return;
-    case NodeKind::date_time:
-      sink(node.date_time_value);
-      return;
-    case NodeKind::array:
-      sink(to_toml_array(node));
-      return;
-    case NodeKind::table:
-      sink(to_toml_table(node));
-      return;
-  }
-}
-
-}  // namespace
-
-toml::table to_toml_table(const ConfigNode& table) {
-  toml::table out;
-  for (const ConfigNode& member : table.children) {
-    emit(member, [&](auto&& value) {
-      out.insert_or_assign(member.key, std::forward<decltype(value)>(value));
-    });
-  }
-  return out;
-}
-
 std::vector<std::string_view> split_dotted(std::string_view dotted) {
   std::vector<std::string_view> parts;
   std::size_t start = 0;

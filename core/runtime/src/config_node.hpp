@@ -54,9 +54,6 @@ bool convert_value(const toml::node& value, const std::string& file, ConfigNode&
 /// Both must be tables. A merged table takes `top`'s locations.
 void merge_into(ConfigNode& base, ConfigNode&& top);
 
-/// The tree as a TOML++ table (for writing it back as text).
-toml::table to_toml_table(const ConfigNode& table);
-
 /// Splits "a.b.c" on dots (no quoting: configuration keys are bare keys).
 std::vector<std::string_view> split_dotted(std::string_view dotted);
 /// Joins a key path for messages; a component that is not a bare key is quoted as TOML would.

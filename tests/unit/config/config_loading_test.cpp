@@ -146,6 +146,14 @@ TEST(ConfigLoading, MergedDocumentAsTomlLoadsBackToTheSameValues) {
   const std::string text = document->to_toml();
   EXPECT_NE(text.find("# --set run.label=field trial"), std::string::npos);
   EXPECT_EQ(text.find("scenario ="), std::string::npos);
+  // Reals in their shortest round-trip form, integers stay integers, document order kept.
+  EXPECT_NE(text.find("\nperiod_s = 0.1\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nhorizon_s = 20.0\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nweights = [1, 1, 1]\n"), std::string::npos) << text;
+  // The deepest scenario's tables come first ([vehicle], [run] in common/vehicle.toml), then
+  // those a later file added ([controller] in field.toml).
+  EXPECT_LT(text.find("[vehicle]"), text.find("[run]"));
+  EXPECT_LT(text.find("[run]"), text.find("[controller]"));
   const auto reloaded = load_ok(write_temp("merged.toml", text));
   ASSERT_NE(reloaded, nullptr);
   EXPECT_EQ(reloaded->string_at("run.label"), "field trial");
@@ -266,7 +274,13 @@ TEST(ConfigLoading, RandomlyCorruptedFilesNeverCrashTheLoaderOrTheValidator) {
     ++loaded;
     std::vector<ConfigError> errors;
     EXPECT_NO_THROW(result.document->validate("controller", controller_schema(), errors));
-    EXPECT_NO_THROW((void)result.document->to_toml());
+    // The merged text loads back to a document that renders identically (after the comment
+    // lines, which name the files).
+    const std::string text_once = result.document->to_toml();
+    const ConfigLoadResult again = ConfigDocument::load(write_temp("fuzz_again.toml", text_once));
+    ASSERT_TRUE(again.errors.empty()) << text_once << "\n" << again.errors[0].to_string();
+    const std::string text_twice = again.document->to_toml();
+    EXPECT_EQ(text_once.substr(text_once.find("\n\n")), text_twice.substr(text_twice.find("\n\n")));
   }
   // Many edits land in values and comments: a good share must still parse, or the test would
   // only exercise the parser's error path.

@@ -1,0 +1,14 @@
+#pragma once
+// Writes the merged tree back as TOML text, in document order, with reals in their shortest
+// round-trip form (TOML++'s writer prints 17 significant digits: 0.029999999999999999).
+
+#include <string>
+
+#include "config_node.hpp"
+
+namespace furrow::runtime::config_detail {
+
+/// `root` (a table) as a TOML document that parses back to the same tree.
+std::string render_toml(const ConfigNode& root);
+
+}  // namespace furrow::runtime::config_detail
