@@ -2,6 +2,7 @@
 // file errors, accessors, the merged TOML text, and robustness against hostile input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <string>
 
@@ -208,6 +209,96 @@ TEST(ConfigLoading, DotsOutsideKeysDoNotCountAsNesting) {
   EXPECT_FALSE(document->contains("a"));  // A quoted key with dots is one key, not a table.
   EXPECT_TRUE(document->contains("patches"));
   EXPECT_TRUE(document->contains("t"));
+}
+
+// Builds random valid documents (headers, arrays of tables, dotted keys, inline tables, nested
+// arrays) whose depth is known by construction, with the loader's rule: each key part is one
+// level, each array or table inside an array is one more, scalars in arrays add none.
+class NestedDocumentGenerator {
+ public:
+  explicit NestedDocumentGenerator(unsigned seed) : random_(seed) {}
+
+  std::string document() {
+    max_depth_ = 0;
+    std::string text;
+    const int tables = pick(1, 3);
+    for (int t = 0; t < tables; ++t) {
+      const int header_parts = pick(1, 90);
+      const bool array_of_tables = pick(0, 2) == 0;
+      text += (array_of_tables ? "[[" : "[") + dotted("h" + std::to_string(t), header_parts) +
+              (array_of_tables ? "]]\n" : "]\n");
+      // An array of tables sits at the header's depth; its element is one deeper.
+      const int table_depth = header_parts + (array_of_tables ? 1 : 0);
+      note(table_depth);
+      const int keys = pick(1, 3);
+      for (int k = 0; k < keys; ++k) {
+        const int key_parts = pick(1, 60);
+        text += dotted("v" + std::to_string(k), key_parts) + " = " +
+                value(table_depth + key_parts, pick(0, 60)) + "\n";
+      }
+    }
+    return text;
+  }
+  int max_depth() const { return max_depth_; }
+
+ private:
+  int pick(int low, int high) { return std::uniform_int_distribution<int>(low, high)(random_); }
+  void note(int depth) { max_depth_ = std::max(max_depth_, depth); }
+  static std::string dotted(const std::string& first, int parts) {
+    std::string key = first;
+    for (int i = 1; i < parts; ++i) key += i % 2 ? ".a" : ".b";
+    return key;
+  }
+
+  // A value whose own node is at `depth` (for an array element: `depth` if it is a
+  // container; a scalar element adds no level); `budget` bounds how much deeper it may go.
+  std::string value(int depth, int budget, bool array_element = false) {
+    const int kind = budget <= 0 ? 0 : pick(0, 2);
+    if (kind == 0) {
+      if (!array_element) note(depth);
+      return pick(0, 1) ? "1.5" : "\"x.y.z\"";
+    }
+    note(depth);
+    const int count = pick(1, 3);
+    const int deep = pick(0, count - 1);
+    std::string text = kind == 1 ? "[" : "{ ";
+    for (int i = 0; i < count; ++i) {
+      if (i) text += ", ";
+      if (kind == 1) {
+        text += i == deep ? value(depth + 1, budget - 1, true) : "2";
+      } else {
+        const int parts = pick(1, 4);
+        text += dotted("m" + std::to_string(i), parts) + " = " +
+                value(depth + parts, i == deep ? budget - parts : 0);
+      }
+    }
+    return text + (kind == 1 ? "]" : " }");
+  }
+
+  std::mt19937 random_;
+  int max_depth_ = 0;
+};
+
+TEST(ConfigLoading, DocumentsLoadExactlyWhenNestedAtMost128LevelsDeep) {
+  NestedDocumentGenerator generator(7u);
+  int too_deep = 0;
+  constexpr int kDocuments = 200;
+  for (int i = 0; i < kDocuments; ++i) {
+    const std::string text = generator.document();
+    const ConfigLoadResult result = ConfigDocument::load(write_temp("nested.toml", text));
+    const bool within_limit = generator.max_depth() <= 128;
+    too_deep += within_limit ? 0 : 1;
+    ASSERT_EQ(result.document != nullptr, within_limit)
+        << "depth " << generator.max_depth() << "\n"
+        << text << (result.errors.empty() ? "" : result.errors[0].to_string());
+    if (!within_limit) {
+      ASSERT_EQ(result.errors.size(), 1u);
+      EXPECT_EQ(result.errors[0].message, "parse error: keys nested more than 128 levels deep");
+    }
+  }
+  // Both sides of the limit must be exercised for the test to mean anything.
+  EXPECT_GT(too_deep, kDocuments / 10);
+  EXPECT_LT(too_deep, kDocuments * 9 / 10);
 }
 
 // Each of these once crashed or could crash a naive loader: stack depth, encoding, overflow.
