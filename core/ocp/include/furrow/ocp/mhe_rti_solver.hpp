@@ -1,0 +1,134 @@
+#pragma once
+// Gauss-Newton real-time iteration for moving horizon estimation on the OCP engine's shooting
+// QP (OcpQp with a free initial state, any OcpQpSolver), with the same split as RtiSolver:
+//
+//   min  ||z_0 - z_bar||^2_Pi + sum_{k=0..N} ||C z_k - y_k||^2_{W_k} + sum_{k<N} ||w_k -
+//   m_k||^2_{V_k} s.t. z_{k+1} = F(z_k, w_k),  z_lower <= z_k <= z_upper,  w_lower <= w_k <=
+//   w_upper
+//
+// z: (augmented) state at the N+1 nodes, w: (augmented) input on the N intervals, y_k / m_k
+// the node and interval measurements with diagonal weights W_k, V_k (0 = missing: that residual
+// drops out). The arrival cost is an MheArrivalCost, updated whenever a measured node leaves.
+//
+//   prepare()   integrate every interval with sensitivities, assemble the QP in deltas with
+//               every cost term except the newest node's and the newest interval's;
+//   set_newest_node() / set_newest_interval(), then feedback(): add those terms, solve one QP,
+//               add the full step (clamped into the bounds); z_N is the estimate at t_k;
+//   shift()     drop node 0 (updating the arrival cost once the window is full), move every
+//               node one interval back and predict the new last node.
+//
+// Start: initialize() fills every node with one guess and marks all but the newest node as
+// padding. A padded interval is the identity z_{k+1} = z_k with its input out of the problem,
+// so the window behaves as if it began at its first measured node (it "grows" until full
+// while the QP keeps its size), and the arrival cost acts on that node unchanged.
+// Construction allocates everything; the tick calls allocate nothing and never throw.
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "furrow/ocp/discrete_dynamics.hpp"
+#include "furrow/ocp/mhe_arrival_cost.hpp"
+#include "furrow/ocp/ocp_qp.hpp"
+#include "furrow/ocp/ocp_solve_result.hpp"
+#include "furrow/ocp/qp_solver.hpp"
+#include "furrow/ocp/shooting_trajectory.hpp"
+
+namespace furrow::ocp {
+
+struct MheRtiOptions {
+  /// Added to every measured interval's Hessian diagonal (R must be positive definite even
+  /// where an input measurement is missing).
+  double input_regularization = 1e-8;
+};
+
+class MheRtiSolver {
+ public:
+  /// `dynamics` (parameter_size() may be anything: an empty parameter vector is passed) must
+  /// outlive the solver. output_map: ny x nz. Throws std::invalid_argument for a null backend,
+  /// a horizon < 1, mismatched sizes or a negative regularisation.
+  MheRtiSolver(DiscreteDynamics& dynamics, int horizon, Eigen::MatrixXd output_map,
+               std::unique_ptr<OcpQpSolver> qp_solver, const QpSolverOptions& qp_options,
+               MheArrivalCostOptions arrival_options, const MheRtiOptions& options = {});
+
+  int horizon() const noexcept { return horizon_; }
+  int state_size() const noexcept { return nz_; }
+  int input_size() const noexcept { return nw_; }
+  int output_size() const noexcept { return ny_; }
+
+  /// Box bounds of every node / interval (+-kInfinity where unbounded). Setup-time.
+  Eigen::VectorXd state_lower;
+  Eigen::VectorXd state_upper;
+  Eigen::VectorXd input_lower;
+  Eigen::VectorXd input_upper;
+
+  /// Every node = state_guess (clamped), every input = input_guess (clamped), all data
+  /// cleared, only node N counts as measured; arrival cost (arrival_state, arrival_weight).
+  void initialize(const Eigen::Ref<const Eigen::VectorXd>& state_guess,
+                  const Eigen::Ref<const Eigen::VectorXd>& input_guess,
+                  const Eigen::Ref<const Eigen::VectorXd>& arrival_state,
+                  const Eigen::Ref<const Eigen::MatrixXd>& arrival_weight) noexcept;
+
+  PrepareResult prepare() noexcept;
+  /// y_N and the diagonal of W_N (ny each).
+  void set_newest_node(const Eigen::Ref<const Eigen::VectorXd>& measurement,
+                       const Eigen::Ref<const Eigen::VectorXd>& weight) noexcept;
+  /// m_{N-1} and the diagonal of V_{N-1} (nw each); ignored while interval N-1 is padding.
+  void set_newest_interval(const Eigen::Ref<const Eigen::VectorXd>& measurement,
+                           const Eigen::Ref<const Eigen::VectorXd>& weight) noexcept;
+  /// Needs a prepare() since the last feedback(). A failed QP leaves the iterate untouched.
+  OcpSolveResult feedback() noexcept;
+  /// Moves the window; returns how the arrival cost fared (updated while it was padding).
+  ArrivalUpdateStatus shift() noexcept;
+
+  const ShootingTrajectory& iterate() const noexcept { return iterate_; }
+  /// z_N: the estimate at the newest node.
+  const Eigen::VectorXd& newest_state() const noexcept { return iterate_.x[horizon_]; }
+  /// w_{N-1}: the estimate over the newest interval.
+  const Eigen::VectorXd& newest_input() const noexcept { return iterate_.u[horizon_ - 1]; }
+  /// Index of the oldest measured node (N right after initialize(), 0 once the window is full).
+  int first_measured_node() const noexcept { return first_measured_; }
+  bool window_full() const noexcept { return first_measured_ == 0; }
+  const MheArrivalCost& arrival_cost() const noexcept { return arrival_; }
+  /// ||z_0 - z_bar||^2_Pi at the current iterate.
+  double arrival_cost_value() const noexcept { return arrival_.value(iterate_.x[0]); }
+  const OcpQp& qp() const noexcept { return qp_; }
+  const QpSolveReport& last_qp_report() const noexcept { return last_report_; }
+
+ private:
+  void assemble_node_cost(int node) noexcept;
+  void assemble_interval_cost(int interval) noexcept;
+  bool padded_interval(int interval) const noexcept { return interval < first_measured_; }
+
+  DiscreteDynamics& dynamics_;
+  int horizon_;
+  int nz_;
+  int nw_;
+  int ny_;
+  Eigen::MatrixXd output_map_;
+  std::unique_ptr<OcpQpSolver> qp_solver_;
+  MheRtiOptions options_;
+  MheArrivalCost arrival_;
+  OcpQp qp_;
+  OcpQpSolution qp_solution_;
+  ShootingTrajectory iterate_;
+  QpSolveReport last_report_{};
+  int first_measured_;
+  bool prepared_ = false;
+
+  std::vector<Eigen::VectorXd> node_measurement_;   ///< N+1 of ny.
+  std::vector<Eigen::VectorXd> node_weight_;        ///< N+1 of ny.
+  std::vector<Eigen::VectorXd> input_measurement_;  ///< N of nw.
+  std::vector<Eigen::VectorXd> input_weight_;       ///< N of nw.
+
+  Eigen::VectorXd no_parameters_;
+  Eigen::MatrixXd no_parameter_sensitivity_;
+  Eigen::VectorXd next_state_;
+  Eigen::VectorXd output_residual_;
+  Eigen::MatrixXd weighted_map_;  ///< W C (ny x nz).
+  Eigen::VectorXd arrival_gradient_;
+  Eigen::MatrixXd shift_A_;
+  Eigen::MatrixXd shift_B_;
+};
+
+}  // namespace furrow::ocp

@@ -1,0 +1,271 @@
+#include "furrow/ocp/mhe_rti_solver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+#include <string>
+
+namespace furrow::ocp {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point start) noexcept {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void clamp_into(Eigen::Ref<Eigen::VectorXd> v, const Eigen::VectorXd& lower,
+                const Eigen::VectorXd& upper) noexcept {
+  for (int i = 0; i < v.size(); ++i) v(i) = std::clamp(v(i), lower(i), upper(i));
+}
+
+template <class T>
+void rotate_left(std::vector<T>& v) noexcept {
+  // Swaps of Eigen vectors exchange their buffers: nothing is allocated.
+  for (std::size_t i = 0; i + 1 < v.size(); ++i) v[i].swap(v[i + 1]);
+}
+}  // namespace
+
+MheRtiSolver::MheRtiSolver(DiscreteDynamics& dynamics, int horizon, Eigen::MatrixXd output_map,
+                           std::unique_ptr<OcpQpSolver> qp_solver,
+                           const QpSolverOptions& qp_options, MheArrivalCostOptions arrival_options,
+                           const MheRtiOptions& options)
+    : dynamics_(dynamics),
+      horizon_(horizon),
+      nz_(dynamics.state_size()),
+      nw_(dynamics.input_size()),
+      ny_(static_cast<int>(output_map.rows())),
+      output_map_(std::move(output_map)),
+      qp_solver_(std::move(qp_solver)),
+      options_(options),
+      arrival_(dynamics.state_size(), dynamics.input_size(), static_cast<int>(output_map_.rows()),
+               std::move(arrival_options)),
+      first_measured_(horizon) {
+  if (!qp_solver_) throw std::invalid_argument("MheRtiSolver: qp_solver is null");
+  if (horizon_ < 1) {
+    throw std::invalid_argument("MheRtiSolver: horizon must be >= 1, got " +
+                                std::to_string(horizon_));
+  }
+  if (output_map_.cols() != nz_) {
+    throw std::invalid_argument("MheRtiSolver: output_map has " +
+                                std::to_string(output_map_.cols()) + " columns for " +
+                                std::to_string(nz_) + " states");
+  }
+  if (!(options_.input_regularization >= 0.0)) {
+    throw std::invalid_argument("MheRtiSolver: input_regularization must be >= 0");
+  }
+  const OcpQpDimensions dims{horizon_, nz_, nw_};
+  qp_solver_->setup(dims, qp_options);
+  qp_ = OcpQp(dims);
+  qp_.initial_state_fixed = false;
+  qp_solution_ = OcpQpSolution(dims);
+  iterate_ = ShootingTrajectory(horizon_, nz_, nw_);
+  state_lower = Eigen::VectorXd::Constant(nz_, -kInfinity);
+  state_upper = Eigen::VectorXd::Constant(nz_, kInfinity);
+  input_lower = Eigen::VectorXd::Constant(nw_, -kInfinity);
+  input_upper = Eigen::VectorXd::Constant(nw_, kInfinity);
+  node_measurement_.assign(horizon_ + 1, Eigen::VectorXd::Zero(ny_));
+  node_weight_.assign(horizon_ + 1, Eigen::VectorXd::Zero(ny_));
+  input_measurement_.assign(horizon_, Eigen::VectorXd::Zero(nw_));
+  input_weight_.assign(horizon_, Eigen::VectorXd::Zero(nw_));
+  no_parameters_ = Eigen::VectorXd::Zero(dynamics.parameter_size());
+  no_parameter_sensitivity_ = Eigen::MatrixXd::Zero(nz_, dynamics.parameter_size());
+  next_state_ = Eigen::VectorXd::Zero(nz_);
+  output_residual_ = Eigen::VectorXd::Zero(ny_);
+  weighted_map_ = Eigen::MatrixXd::Zero(ny_, nz_);
+  arrival_gradient_ = Eigen::VectorXd::Zero(nz_);
+  shift_A_ = Eigen::MatrixXd::Zero(nz_, nz_);
+  shift_B_ = Eigen::MatrixXd::Zero(nz_, nw_);
+}
+
+void MheRtiSolver::initialize(const Eigen::Ref<const Eigen::VectorXd>& state_guess,
+                              const Eigen::Ref<const Eigen::VectorXd>& input_guess,
+                              const Eigen::Ref<const Eigen::VectorXd>& arrival_state,
+                              const Eigen::Ref<const Eigen::MatrixXd>& arrival_weight) noexcept {
+  for (auto& z : iterate_.x) {
+    z = state_guess;
+    clamp_into(z, state_lower, state_upper);
+  }
+  for (auto& w : iterate_.u) {
+    w = input_guess;
+    clamp_into(w, input_lower, input_upper);
+  }
+  for (auto& v : node_measurement_) v.setZero();
+  for (auto& v : node_weight_) v.setZero();
+  for (auto& v : input_measurement_) v.setZero();
+  for (auto& v : input_weight_) v.setZero();
+  arrival_.reset(arrival_state, arrival_weight);
+  first_measured_ = horizon_;
+  prepared_ = false;
+}
+
+void MheRtiSolver::assemble_node_cost(int node) noexcept {
+  // 0.5 dz'Q dz + q'dz with Q = 2 C'WC, q = 2 C'W (C z - y): the GN model of ||C z - y||^2_W.
+  const Eigen::VectorXd& z = iterate_.x[node];
+  const Eigen::VectorXd& weight = node_weight_[node];
+  output_residual_.noalias() = output_map_ * z;
+  output_residual_ -= node_measurement_[node];
+  weighted_map_.noalias() = (2.0 * weight).asDiagonal() * output_map_;
+  qp_.Q[node].noalias() = output_map_.transpose() * weighted_map_;
+  qp_.q[node].noalias() = weighted_map_.transpose() * output_residual_;
+  if (node == 0) {
+    arrival_gradient_ = z - arrival_.state();
+    qp_.Q[0] += 2.0 * arrival_.weight();
+    qp_.q[0].noalias() += 2.0 * arrival_.weight() * arrival_gradient_;
+  }
+}
+
+void MheRtiSolver::assemble_interval_cost(int interval) noexcept {
+  Eigen::MatrixXd& R = qp_.R[interval];
+  Eigen::VectorXd& r = qp_.r[interval];
+  qp_.S[interval].setZero();
+  R.setZero();
+  if (padded_interval(interval)) {
+    // Before the first measurement: the input does not act (B = 0) and stays where it is.
+    R.diagonal().setOnes();
+    r.setZero();
+    return;
+  }
+  const Eigen::VectorXd& weight = input_weight_[interval];
+  R.diagonal() = 2.0 * weight.array() + options_.input_regularization;
+  r = (2.0 * weight.array() * (iterate_.u[interval] - input_measurement_[interval]).array())
+          .matrix();
+}
+
+PrepareResult MheRtiSolver::prepare() noexcept {
+  const auto start = std::chrono::steady_clock::now();
+  PrepareResult result;
+  for (int k = 0; k < horizon_; ++k) {
+    if (padded_interval(k)) {
+      qp_.A[k].setIdentity();
+      qp_.B[k].setZero();
+      qp_.b[k] = iterate_.x[k] - iterate_.x[k + 1];
+    } else {
+      dynamics_.linearize(iterate_.x[k], iterate_.u[k], no_parameters_, next_state_, qp_.A[k],
+                          qp_.B[k], no_parameter_sensitivity_);
+      qp_.b[k] = next_state_ - iterate_.x[k + 1];
+    }
+    assemble_node_cost(k);
+    if (k < horizon_ - 1) assemble_interval_cost(k);
+  }
+  for (int k = 0; k <= horizon_; ++k) {
+    qp_.x_lower[k] = state_lower - iterate_.x[k];
+    qp_.x_upper[k] = state_upper - iterate_.x[k];
+  }
+  for (int k = 0; k < horizon_; ++k) {
+    qp_.u_lower[k] = input_lower - iterate_.u[k];
+    qp_.u_upper[k] = input_upper - iterate_.u[k];
+  }
+  bool finite = true;
+  for (int k = 0; k < horizon_; ++k) {
+    finite = finite && qp_.A[k].allFinite() && qp_.B[k].allFinite() && qp_.b[k].allFinite();
+  }
+  result.time_s = seconds_since(start);
+  if (!finite) {
+    prepared_ = false;
+    result.termination = OcpTermination::non_finite;
+    result.message = "non-finite sensitivities";
+    return result;
+  }
+  prepared_ = true;
+  result.termination = OcpTermination::converged;
+  return result;
+}
+
+void MheRtiSolver::set_newest_node(const Eigen::Ref<const Eigen::VectorXd>& measurement,
+                                   const Eigen::Ref<const Eigen::VectorXd>& weight) noexcept {
+  node_measurement_[horizon_] = measurement;
+  node_weight_[horizon_] = weight;
+}
+
+void MheRtiSolver::set_newest_interval(const Eigen::Ref<const Eigen::VectorXd>& measurement,
+                                       const Eigen::Ref<const Eigen::VectorXd>& weight) noexcept {
+  input_measurement_[horizon_ - 1] = measurement;
+  input_weight_[horizon_ - 1] = weight;
+}
+
+OcpSolveResult MheRtiSolver::feedback() noexcept {
+  const auto start = std::chrono::steady_clock::now();
+  OcpSolveResult result;
+  if (!prepared_) {
+    result.termination = OcpTermination::invalid_input;
+    result.message = "feedback without prepare";
+    return result;
+  }
+  prepared_ = false;
+  assemble_node_cost(horizon_);
+  assemble_interval_cost(horizon_ - 1);
+
+  last_report_ = qp_solver_->solve(qp_, qp_solution_);
+  result.iterations = last_report_.iterations;
+  result.kkt_residual = last_report_.kkt_residual;
+  result.termination = termination_from(last_report_.status);
+  result.message = last_report_.message;
+  bool finite = true;
+  for (const auto& v : qp_solution_.x) finite = finite && v.allFinite();
+  for (const auto& v : qp_solution_.u) finite = finite && v.allFinite();
+  if (!last_report_.solution_usable || !finite) {
+    if (last_report_.solution_usable) {
+      result.termination = OcpTermination::non_finite;
+      result.message = "non-finite QP step";
+    }
+    result.usable = false;
+    result.time_s = seconds_since(start);
+    return result;
+  }
+  for (int k = 0; k <= horizon_; ++k) {
+    iterate_.x[k] += qp_solution_.x[k];
+    clamp_into(iterate_.x[k], state_lower, state_upper);
+  }
+  for (int k = 0; k < horizon_; ++k) {
+    iterate_.u[k] += qp_solution_.u[k];
+    clamp_into(iterate_.u[k], input_lower, input_upper);
+  }
+  // Objective of the new iterate, gaps aside (they are closed to first order by the step).
+  double cost = arrival_cost_value();
+  for (int k = 0; k <= horizon_; ++k) {
+    output_residual_.noalias() = output_map_ * iterate_.x[k];
+    output_residual_ -= node_measurement_[k];
+    cost += (output_residual_.array().square() * node_weight_[k].array()).sum();
+    if (k < horizon_ && !padded_interval(k)) {
+      cost += ((iterate_.u[k] - input_measurement_[k]).array().square() * input_weight_[k].array())
+                  .sum();
+    }
+  }
+  result.cost = cost;
+  result.usable = true;
+  result.time_s = seconds_since(start);
+  return result;
+}
+
+ArrivalUpdateStatus MheRtiSolver::shift() noexcept {
+  ArrivalUpdateStatus status = ArrivalUpdateStatus::updated;
+  if (first_measured_ == 0) {
+    dynamics_.linearize(iterate_.x[0], iterate_.u[0], no_parameters_, next_state_, shift_A_,
+                        shift_B_, no_parameter_sensitivity_);
+    status = arrival_.update(output_map_, node_measurement_[0], node_weight_[0],
+                             input_measurement_[0], input_weight_[0], iterate_.x[0], iterate_.u[0],
+                             next_state_, shift_A_, shift_B_, state_lower, state_upper);
+  } else {
+    --first_measured_;
+  }
+  rotate_left(node_measurement_);
+  rotate_left(node_weight_);
+  rotate_left(input_measurement_);
+  rotate_left(input_weight_);
+  node_weight_[horizon_].setZero();
+  input_weight_[horizon_ - 1].setZero();
+  rotate_left(iterate_.x);
+  rotate_left(iterate_.u);
+  if (horizon_ >= 2) iterate_.u[horizon_ - 1] = iterate_.u[horizon_ - 2];
+  dynamics_.simulate(iterate_.x[horizon_ - 1], iterate_.u[horizon_ - 1], no_parameters_,
+                     next_state_);
+  if (next_state_.allFinite()) {
+    iterate_.x[horizon_] = next_state_;
+  } else {
+    iterate_.x[horizon_] = iterate_.x[horizon_ - 1];
+  }
+  clamp_into(iterate_.x[horizon_], state_lower, state_upper);
+  prepared_ = false;
+  return status;
+}
+
+}  // namespace furrow::ocp

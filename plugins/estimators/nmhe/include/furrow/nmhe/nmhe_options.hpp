@@ -1,0 +1,74 @@
+#pragma once
+// Everything the NMHE is configured with (paper Sec. III-A defaults), and its validation.
+// Messages name the plugin's parameter keys (see keys below and docs/nmhe.md).
+
+#include <array>
+#include <string>
+
+#include "furrow/runtime/status.hpp"
+
+namespace furrow::nmhe {
+
+/// How the drawbar angle beta (a model parameter, measured every sample) is estimated.
+enum class DrawbarModel {
+  per_interval,     ///< One value per interval, like the inputs (beta changes within 3 s).
+  window_constant,  ///< One value for the whole window, as the paper's p (with D_update's entry).
+};
+
+namespace keys {
+inline constexpr const char* kHorizon = "horizon_s";
+inline constexpr const char* kRk4Steps = "integration.rk4_steps";
+inline constexpr const char* kQpSolver = "qp.solver";
+inline constexpr const char* kQpMaxIterations = "qp.max_iterations";
+inline constexpr const char* kQpTolerance = "qp.tolerance";
+inline constexpr const char* kSigmaPosition = "sigma.position_m";
+inline constexpr const char* kSigmaSpeed = "sigma.speed_mps";
+inline constexpr const char* kSigmaTractorSteering = "sigma.tractor_steering_rad";
+inline constexpr const char* kSigmaTrailerSteering = "sigma.trailer_steering_rad";
+inline constexpr const char* kSigmaHydrostat = "sigma.hydrostat_pct";
+inline constexpr const char* kSigmaDrawbar = "sigma.drawbar_angle_rad";
+inline constexpr const char* kDUpdate = "arrival.d_update";
+inline constexpr const char* kDrawbarModel = "drawbar_model";
+inline constexpr const char* kInitialTraction = "initial.traction";
+inline constexpr const char* kDrawbarLimit = "bounds.drawbar_angle_rad";
+}  // namespace keys
+
+/// D_update in the paper's order (eq. 8 and the list after it).
+enum PaperOrder : int { xt = 0, yt, psit, xi, yi, psii, mu, kappa, eta, beta, v };
+inline constexpr int kDUpdateSize = 11;
+
+struct NmheOptions {
+  double period_s = 0.2;   ///< Interval length: the run's control period.
+  double horizon_s = 3.0;  ///< Window length; N = horizon_s / period_s intervals.
+  int rk4_steps = 2;       ///< RK4 steps per interval.
+  std::string qp_solver = "riccati_ipm";
+  int qp_max_iterations = 40;
+  double qp_tolerance = 1e-7;
+
+  /// Measurement standard deviations, H = diag(sigma^-2) (paper Sec. III-A).
+  double sigma_position_m = 0.03;
+  double sigma_speed_mps = 0.1;
+  double sigma_tractor_steering_rad = 0.0175;
+  double sigma_trailer_steering_rad = 0.0175;
+  double sigma_hydrostat_pct = 3.0;
+  double sigma_drawbar_rad = 0.0175;
+
+  /// Arrival-cost update weight (the inverse process-noise covariance), paper order.
+  std::array<double, kDUpdateSize> d_update = {10.0, 10.0, 0.1,  10.0, 10.0, 0.1,
+                                               0.25, 0.25, 0.25, 1.0,  1.0};
+  DrawbarModel drawbar_model = DrawbarModel::per_interval;
+  double initial_traction = 1.0;                 ///< mu = kappa = eta at the start.
+  double drawbar_limit_rad = 0.349065850398866;  ///< |beta| <= 20 deg.
+
+  /// N, or 0 when horizon_s is not a whole number of periods.
+  int intervals() const noexcept;
+};
+
+inline constexpr int kMaxIntervals = 200;
+inline constexpr int kMaxRk4Steps = 64;
+
+/// Names the first offending key: horizon not a whole number (1..200) of periods, a
+/// non-positive sigma or D_update entry, an unknown QP solver, and so on.
+runtime::Status validate(const NmheOptions& options);
+
+}  // namespace furrow::nmhe

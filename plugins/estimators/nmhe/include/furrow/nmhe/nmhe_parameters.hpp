@@ -1,0 +1,18 @@
+#pragma once
+// The plugin's declared parameters and their translation into NmheOptions.
+
+#include "furrow/nmhe/nmhe_options.hpp"
+#include "furrow/runtime/parameters.hpp"
+#include "furrow/runtime/status.hpp"
+
+namespace furrow::nmhe {
+
+/// Keys, types, defaults (the paper's values), ranges, units and docs of every parameter.
+runtime::ParameterSchema nmhe_parameter_schema();
+
+/// Reads every key of the schema (absent keys take the schema's defaults) into `options`, with
+/// the run's control period, then validates the result.
+runtime::Status read_options(const runtime::ParameterSet& parameters, double period_s,
+                             NmheOptions& options);
+
+}  // namespace furrow::nmhe

@@ -1,0 +1,286 @@
+#include "furrow/nmhe/nmhe.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "furrow/model/vehicle_layout.hpp"
+#include "furrow/ocp/qp_solver.hpp"
+
+namespace furrow::nmhe {
+
+namespace {
+namespace st = model::state;
+namespace out = model::output;
+namespace par = model::param;
+
+std::vector<ocp::ParameterRole> parameter_roles(DrawbarModel drawbar) {
+  std::vector<ocp::ParameterRole> roles(model::kParameterSize, ocp::ParameterRole::constant);
+  roles[par::beta] = drawbar == DrawbarModel::per_interval ? ocp::ParameterRole::per_interval
+                                                           : ocp::ParameterRole::constant;
+  return roles;
+}
+
+/// Paper order of D_update for each model state.
+constexpr int kPaperIndexOfState[model::kStateSize] = {
+    PaperOrder::xt, PaperOrder::yt,   PaperOrder::psit, PaperOrder::xi,
+    PaperOrder::yi, PaperOrder::psii, PaperOrder::v};
+constexpr int kPaperIndexOfParameter[model::kParameterSize] = {PaperOrder::mu, PaperOrder::kappa,
+                                                               PaperOrder::eta, PaperOrder::beta};
+
+bool usable(const runtime::Measurement& m, int output) noexcept {
+  return m.valid[output] && std::isfinite(m.values(output));
+}
+}  // namespace
+
+Nmhe::Nmhe(const NmheOptions& options, const model::VehicleConstants& constants)
+    : options_(options),
+      constants_(constants),
+      integrator_(ocp::VehicleKinematics{constants}, options.period_s,
+                  std::max(1, options.rk4_steps), ocp::ParameterSensitivity::compute),
+      dynamics_(integrator_, parameter_roles(options.drawbar_model)) {
+  const runtime::Status valid = validate(options_);
+  if (!valid) throw std::invalid_argument(valid.message());
+  const int nx = model::kStateSize;
+  const int nz = dynamics_.state_size();
+  const int nw = dynamics_.input_size();
+  const bool beta_per_interval = options_.drawbar_model == DrawbarModel::per_interval;
+
+  output_weight_ = Eigen::VectorXd::Zero(model::kOutputSize);
+  const double position = 1.0 / (options_.sigma_position_m * options_.sigma_position_m);
+  output_weight_(out::xt) = output_weight_(out::yt) = position;
+  output_weight_(out::xi) = output_weight_(out::yi) = position;
+  output_weight_(out::v) = std::pow(options_.sigma_speed_mps, -2);
+  output_weight_(out::delta_t) = std::pow(options_.sigma_tractor_steering_rad, -2);
+  output_weight_(out::delta_i) = std::pow(options_.sigma_trailer_steering_rad, -2);
+  output_weight_(out::hp) = std::pow(options_.sigma_hydrostat_pct, -2);
+  output_weight_(out::beta) = std::pow(options_.sigma_drawbar_rad, -2);
+
+  // Node residuals: what eq. (5) takes from the (augmented) state.
+  std::vector<int> node_outputs = {out::xt, out::yt, out::xi, out::yi, out::v};
+  std::vector<int> node_columns = {st::xt, st::yt, st::xi, st::yi, st::v};
+  if (!beta_per_interval) {
+    node_outputs.push_back(out::beta);
+    node_columns.push_back(nx + par::beta);  // beta is the 4th constant parameter.
+  }
+  const int ny = static_cast<int>(node_outputs.size());
+  Eigen::MatrixXd output_map = Eigen::MatrixXd::Zero(ny, nz);
+  node_outputs_.resize(ny);
+  for (int r = 0; r < ny; ++r) {
+    node_outputs_(r) = node_outputs[r];
+    output_map(r, node_columns[r]) = 1.0;
+  }
+  // Interval residuals: the measured actuator positions (and beta) against the inputs w.
+  interval_outputs_.resize(nw);
+  interval_outputs_(model::input::delta_t) = out::delta_t;
+  interval_outputs_(model::input::delta_i) = out::delta_i;
+  interval_outputs_(model::input::hp) = out::hp;
+  if (beta_per_interval) interval_outputs_(model::kInputSize) = out::beta;
+
+  // D_update (paper order) onto the augmented state.
+  initial_weight_ = Eigen::VectorXd::Zero(nz);
+  for (int i = 0; i < nx; ++i) initial_weight_(i) = options_.d_update[kPaperIndexOfState[i]];
+  const auto& constant = dynamics_.constant_parameters();
+  for (std::size_t i = 0; i < constant.size(); ++i) {
+    initial_weight_(nx + static_cast<int>(i)) =
+        options_.d_update[kPaperIndexOfParameter[constant[i]]];
+  }
+
+  ocp::MheArrivalCostOptions arrival;
+  arrival.process_noise_covariance = initial_weight_.cwiseInverse().asDiagonal();
+  arrival.missing_input_variance = Eigen::VectorXd::Zero(nw);
+  for (int i = 0; i < nw; ++i) {
+    arrival.missing_input_variance(i) = 1.0 / output_weight_(interval_outputs_(i));
+  }
+  ocp::QpSolverOptions qp;
+  qp.max_iterations = options_.qp_max_iterations;
+  qp.tolerance = options_.qp_tolerance;
+  std::unique_ptr<ocp::OcpQpSolver> backend = ocp::make_qp_solver(options_.qp_solver);
+  if (!backend) throw std::invalid_argument("nmhe: unknown QP solver " + options_.qp_solver);
+  solver_ =
+      std::make_unique<ocp::MheRtiSolver>(dynamics_, options_.intervals(), std::move(output_map),
+                                          std::move(backend), qp, std::move(arrival));
+  for (int i = 0; i < 3; ++i) {  // mu, kappa, eta in [0, 1].
+    solver_->state_lower(nx + i) = 0.0;
+    solver_->state_upper(nx + i) = 1.0;
+  }
+  if (beta_per_interval) {
+    solver_->input_lower(model::kInputSize) = -options_.drawbar_limit_rad;
+    solver_->input_upper(model::kInputSize) = options_.drawbar_limit_rad;
+  } else {
+    solver_->state_lower(nx + par::beta) = -options_.drawbar_limit_rad;
+    solver_->state_upper(nx + par::beta) = options_.drawbar_limit_rad;
+  }
+
+  node_measurement_ = Eigen::VectorXd::Zero(ny);
+  node_weight_ = Eigen::VectorXd::Zero(ny);
+  interval_measurement_ = Eigen::VectorXd::Zero(nw);
+  interval_weight_ = Eigen::VectorXd::Zero(nw);
+  state_guess_ = Eigen::VectorXd::Zero(nz);
+  input_guess_ = Eigen::VectorXd::Zero(nw);
+  arrival_weight_ = Eigen::MatrixXd::Zero(nz, nz);
+  reset();
+}
+
+int Nmhe::state_index_of_parameter(int parameter) const noexcept {
+  const auto& constant = dynamics_.constant_parameters();
+  for (std::size_t i = 0; i < constant.size(); ++i) {
+    if (constant[i] == parameter) return model::kStateSize + static_cast<int>(i);
+  }
+  return -1;
+}
+
+void Nmhe::reset() noexcept {
+  started_ = false;
+  prepare_pending_ = false;
+  counters_ = NmheCounters{};
+  last_good_ = runtime::Estimate{};
+}
+
+void Nmhe::start(const runtime::Measurement& m) noexcept {
+  const Eigen::Vector2d tractor(m.values(out::xt), m.values(out::yt));
+  const Eigen::Vector2d trailer(m.values(out::xi), m.values(out::yi));
+  const double beta =
+      usable(m, out::beta)
+          ? std::clamp(m.values(out::beta), -options_.drawbar_limit_rad, options_.drawbar_limit_rad)
+          : 0.0;
+  const double delta_i = usable(m, out::delta_i) ? m.values(out::delta_i) : 0.0;
+  // Heading from the two antennas (exact when drawbar and trailer are aligned), then
+  // psi^t - psi^i = beta + delta^i.
+  const Eigen::Vector2d towing = tractor - trailer;
+  const double psi_i = std::atan2(towing.y(), towing.x());
+  state_guess_.setZero();
+  state_guess_(st::xt) = tractor.x();
+  state_guess_(st::yt) = tractor.y();
+  state_guess_(st::psit) = psi_i + beta + delta_i;
+  state_guess_(st::xi) = trailer.x();
+  state_guess_(st::yi) = trailer.y();
+  state_guess_(st::psii) = psi_i;
+  state_guess_(st::v) = usable(m, out::v) ? std::max(0.0, m.values(out::v)) : 0.0;
+  for (int parameter : {par::mu, par::kappa, par::eta}) {
+    state_guess_(state_index_of_parameter(parameter)) = options_.initial_traction;
+  }
+  const int beta_state = state_index_of_parameter(par::beta);
+  if (beta_state >= 0) state_guess_(beta_state) = beta;
+  input_guess_.setZero();
+  for (int i = 0; i < model::kInputSize; ++i) {
+    const int o = interval_outputs_(i);
+    input_guess_(i) = usable(m, o) ? m.values(o) : 0.0;
+  }
+  if (beta_state < 0) input_guess_(model::kInputSize) = beta;
+  arrival_weight_ = initial_weight_.asDiagonal();
+  solver_->initialize(state_guess_, input_guess_, state_guess_, arrival_weight_);
+  (void)solver_->prepare();
+  previous_measurement_ = m;
+  started_ = true;
+  prepare_pending_ = false;
+  last_good_.time_s = m.time_s;
+  last_good_.state = state_guess_.head(model::kStateSize);
+  last_good_.parameters << options_.initial_traction, options_.initial_traction,
+      options_.initial_traction, beta;
+  last_good_.traction_estimated = true;
+}
+
+void Nmhe::fill_node_data(const runtime::Measurement& m) noexcept {
+  for (int r = 0; r < node_outputs_.size(); ++r) {
+    const int o = node_outputs_(r);
+    const bool ok = usable(m, o);
+    node_measurement_(r) = ok ? m.values(o) : 0.0;
+    node_weight_(r) = ok ? output_weight_(o) : 0.0;
+  }
+}
+
+void Nmhe::fill_interval_data(const runtime::Measurement& m) noexcept {
+  // The interval (t_{k-1}, t_k] held one input value: take the mean of the actuator positions
+  // measured at both ends (the midpoint of a smooth signal), or the one that is valid.
+  for (int i = 0; i < interval_outputs_.size(); ++i) {
+    const int o = interval_outputs_(i);
+    const bool now = usable(m, o);
+    const bool before = usable(previous_measurement_, o);
+    double value = 0.0;
+    if (now && before) {
+      value = 0.5 * (m.values(o) + previous_measurement_.values(o));
+    } else if (now) {
+      value = m.values(o);
+    } else if (before) {
+      value = previous_measurement_.values(o);
+    }
+    interval_measurement_(i) = value;
+    interval_weight_(i) = (now || before) ? output_weight_(o) : 0.0;
+  }
+}
+
+void Nmhe::publish(runtime::Estimate& estimate, double time_s) noexcept {
+  const Eigen::VectorXd& z = solver_->newest_state();
+  estimate.time_s = time_s;
+  estimate.state = z.head(model::kStateSize);
+  estimate.parameters(par::mu) = z(state_index_of_parameter(par::mu));
+  estimate.parameters(par::kappa) = z(state_index_of_parameter(par::kappa));
+  estimate.parameters(par::eta) = z(state_index_of_parameter(par::eta));
+  const int beta_state = state_index_of_parameter(par::beta);
+  estimate.parameters(par::beta) =
+      beta_state >= 0 ? z(beta_state) : solver_->newest_input()(model::kInputSize);
+  estimate.traction_estimated = true;
+}
+
+runtime::TickStatus Nmhe::feedback(const runtime::Measurement& measurement,
+                                   runtime::Estimate& estimate) noexcept {
+  if (!started_) {
+    const bool fix = usable(measurement, out::xt) && usable(measurement, out::yt) &&
+                     usable(measurement, out::xi) && usable(measurement, out::yi);
+    if (!fix) {
+      counters_.last_status = static_cast<int>(runtime::TickCode::failed);
+      return runtime::TickStatus::failed("nmhe waiting for the first GNSS fix");
+    }
+    start(measurement);
+  } else if (prepare_pending_) {
+    const runtime::TickStatus prepared = prepare();  // The caller skipped it.
+    if (!prepared.usable()) return prepared;
+  }
+  fill_node_data(measurement);
+  fill_interval_data(measurement);
+  solver_->set_newest_node(node_measurement_, node_weight_);
+  solver_->set_newest_interval(interval_measurement_, interval_weight_);
+  const ocp::OcpSolveResult result = solver_->feedback();
+  previous_measurement_ = measurement;
+  prepare_pending_ = true;
+
+  counters_.qp_iterations = result.iterations;
+  counters_.kkt_residual = result.kkt_residual;
+  counters_.feedback_time_s = result.time_s;
+  counters_.measured_nodes = solver_->horizon() + 1 - solver_->first_measured_node();
+  if (!result.usable) {
+    ++counters_.failed_qps;
+    counters_.last_status = static_cast<int>(runtime::TickCode::failed);
+    estimate = last_good_;
+    estimate.time_s = measurement.time_s;
+    return runtime::TickStatus::failed("nmhe qp failed; last good estimate kept");
+  }
+  counters_.cost = result.cost;
+  counters_.arrival_cost = solver_->arrival_cost_value();
+  publish(estimate, measurement.time_s);
+  last_good_ = estimate;
+  if (result.termination == ocp::OcpTermination::max_iterations) {
+    counters_.last_status = static_cast<int>(runtime::TickCode::degraded);
+    return runtime::TickStatus::degraded("nmhe qp hit its iteration limit");
+  }
+  counters_.last_status = static_cast<int>(runtime::TickCode::ok);
+  return runtime::TickStatus::ok();
+}
+
+runtime::TickStatus Nmhe::prepare() noexcept {
+  if (!started_ || !prepare_pending_) return runtime::TickStatus::ok();
+  prepare_pending_ = false;
+  if (solver_->shift() == ocp::ArrivalUpdateStatus::kept_previous) {
+    ++counters_.arrival_updates_kept;
+  }
+  const ocp::PrepareResult prepared = solver_->prepare();
+  if (!prepared.ready()) {
+    started_ = false;  // The next GNSS fix starts a fresh window.
+    return runtime::TickStatus::failed("nmhe prepare: non-finite sensitivities; restarting");
+  }
+  return runtime::TickStatus::ok();
+}
+
+}  // namespace furrow::nmhe

@@ -1,0 +1,138 @@
+#include "furrow/nmhe/nmhe_parameters.hpp"
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace furrow::nmhe {
+
+namespace {
+runtime::ParameterSpec real_spec(const char* key, double default_value, double minimum,
+                                 std::optional<double> maximum, const char* unit, const char* doc) {
+  return runtime::ParameterSpec{.key = key,
+                                .type = runtime::ParameterType::real,
+                                .default_value = default_value,
+                                .minimum = minimum,
+                                .maximum = maximum,
+                                .unit = unit,
+                                .doc = doc};
+}
+
+double real_or(const runtime::ParameterSet& set, const char* key, double fallback) {
+  return set.contains(key) ? set.real(key) : fallback;
+}
+std::int64_t integer_or(const runtime::ParameterSet& set, const char* key, std::int64_t fallback) {
+  return set.contains(key) ? set.integer(key) : fallback;
+}
+std::string string_or(const runtime::ParameterSet& set, const char* key,
+                      const std::string& fallback) {
+  return set.contains(key) ? set.string(key) : fallback;
+}
+}  // namespace
+
+runtime::ParameterSchema nmhe_parameter_schema() {
+  const NmheOptions d;
+  runtime::ParameterSchema schema;
+  schema.add(real_spec(keys::kHorizon, d.horizon_s, 1e-3, 1000.0, "s",
+                       "estimation window t_h; a whole number of control periods (paper: 3 s)"));
+  schema.add({.key = keys::kRk4Steps,
+              .type = runtime::ParameterType::integer,
+              .default_value = std::int64_t{d.rk4_steps},
+              .minimum = 1.0,
+              .maximum = static_cast<double>(kMaxRk4Steps),
+              .doc = "RK4 steps per shooting interval"});
+  schema.add({.key = keys::kQpSolver,
+              .type = runtime::ParameterType::string,
+              .default_value = d.qp_solver,
+              .choices = {"riccati_ipm", "sparse_ipm"},
+              .doc = "QP backend of the real-time iteration"});
+  schema.add({.key = keys::kQpMaxIterations,
+              .type = runtime::ParameterType::integer,
+              .default_value = std::int64_t{d.qp_max_iterations},
+              .minimum = 1.0,
+              .maximum = 1000.0,
+              .doc = "interior-point iteration limit of the one QP per sample"});
+  schema.add(real_spec(keys::kQpTolerance, d.qp_tolerance, 1e-14, 1.0, "",
+                       "KKT residual at which the QP counts as converged"));
+  schema.add(real_spec(keys::kSigmaPosition, d.sigma_position_m, 1e-6, std::nullopt, "m",
+                       "standard deviation of each GNSS coordinate (paper: 0.03 m)"));
+  schema.add(real_spec(keys::kSigmaSpeed, d.sigma_speed_mps, 1e-6, std::nullopt, "m/s",
+                       "standard deviation of the wheel speed (paper: 0.1 m/s)"));
+  schema.add(real_spec(keys::kSigmaTractorSteering, d.sigma_tractor_steering_rad, 1e-6,
+                       std::nullopt, "rad", "standard deviation of delta^t (paper: 0.0175 rad)"));
+  schema.add(real_spec(keys::kSigmaTrailerSteering, d.sigma_trailer_steering_rad, 1e-6,
+                       std::nullopt, "rad", "standard deviation of delta^i (paper: 0.0175 rad)"));
+  schema.add(real_spec(keys::kSigmaHydrostat, d.sigma_hydrostat_pct, 1e-6, std::nullopt, "%",
+                       "standard deviation of HP (paper: 3 %)"));
+  schema.add(real_spec(keys::kSigmaDrawbar, d.sigma_drawbar_rad, 1e-6, std::nullopt, "rad",
+                       "standard deviation of beta (paper: 0.0175 rad)"));
+  schema.add({.key = keys::kDUpdate,
+              .type = runtime::ParameterType::real_array,
+              .default_value = std::vector<double>(d.d_update.begin(), d.d_update.end()),
+              .minimum = 1e-12,
+              .array_size = kDUpdateSize,
+              .doc = "arrival-cost update weight D_update (inverse process-noise variance per "
+                     "period) in the paper's order x^t y^t psi^t x^i y^i psi^i mu kappa eta "
+                     "beta v"});
+  schema.add({.key = keys::kDrawbarModel,
+              .type = runtime::ParameterType::string,
+              .default_value = std::string("per_interval"),
+              .choices = {"per_interval", "window_constant"},
+              .doc = "beta estimated per interval (it changes within the window) or once per "
+                     "window as the paper's p"});
+  schema.add(real_spec(keys::kInitialTraction, d.initial_traction, 0.0, 1.0, "",
+                       "mu = kappa = eta assumed at the start"));
+  schema.add(real_spec(keys::kDrawbarLimit, d.drawbar_limit_rad, 1e-3, 1.5, "rad",
+                       "bound |beta| <= limit (paper: 20 deg)"));
+  return schema;
+}
+
+runtime::Status read_options(const runtime::ParameterSet& parameters, double period_s,
+                             NmheOptions& options) {
+  try {
+    NmheOptions read;
+    read.period_s = period_s;
+    read.horizon_s = real_or(parameters, keys::kHorizon, read.horizon_s);
+    read.rk4_steps = static_cast<int>(integer_or(parameters, keys::kRk4Steps, read.rk4_steps));
+    read.qp_solver = string_or(parameters, keys::kQpSolver, read.qp_solver);
+    read.qp_max_iterations =
+        static_cast<int>(integer_or(parameters, keys::kQpMaxIterations, read.qp_max_iterations));
+    read.qp_tolerance = real_or(parameters, keys::kQpTolerance, read.qp_tolerance);
+    read.sigma_position_m = real_or(parameters, keys::kSigmaPosition, read.sigma_position_m);
+    read.sigma_speed_mps = real_or(parameters, keys::kSigmaSpeed, read.sigma_speed_mps);
+    read.sigma_tractor_steering_rad =
+        real_or(parameters, keys::kSigmaTractorSteering, read.sigma_tractor_steering_rad);
+    read.sigma_trailer_steering_rad =
+        real_or(parameters, keys::kSigmaTrailerSteering, read.sigma_trailer_steering_rad);
+    read.sigma_hydrostat_pct = real_or(parameters, keys::kSigmaHydrostat, read.sigma_hydrostat_pct);
+    read.sigma_drawbar_rad = real_or(parameters, keys::kSigmaDrawbar, read.sigma_drawbar_rad);
+    if (parameters.contains(keys::kDUpdate)) {
+      const std::vector<double>& d = parameters.reals(keys::kDUpdate);
+      if (d.size() != static_cast<std::size_t>(kDUpdateSize)) {
+        return runtime::Status::error(std::string("nmhe: ") + keys::kDUpdate + " must hold " +
+                                      std::to_string(kDUpdateSize) + " values, got " +
+                                      std::to_string(d.size()));
+      }
+      for (int i = 0; i < kDUpdateSize; ++i) read.d_update[i] = d[i];
+    }
+    const std::string drawbar = string_or(parameters, keys::kDrawbarModel, "per_interval");
+    if (drawbar == "per_interval") {
+      read.drawbar_model = DrawbarModel::per_interval;
+    } else if (drawbar == "window_constant") {
+      read.drawbar_model = DrawbarModel::window_constant;
+    } else {
+      return runtime::Status::error(std::string("nmhe: ") + keys::kDrawbarModel + " = \"" +
+                                    drawbar + "\" must be \"per_interval\" or \"window_constant\"");
+    }
+    read.initial_traction = real_or(parameters, keys::kInitialTraction, read.initial_traction);
+    read.drawbar_limit_rad = real_or(parameters, keys::kDrawbarLimit, read.drawbar_limit_rad);
+    runtime::Status valid = validate(read);
+    if (!valid) return valid;
+    options = read;
+    return runtime::Status::ok();
+  } catch (const std::out_of_range& error) {
+    return runtime::Status::error(std::string("nmhe: ") + error.what());
+  }
+}
+
+}  // namespace furrow::nmhe

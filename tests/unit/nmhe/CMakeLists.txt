@@ -1,0 +1,17 @@
+# tests/unit/nmhe: the MHE engine additions in core/ocp and the "nmhe" estimator plugin.
+furrow_add_test(nmhe_mhe_matches_kalman_filter_test
+  SOURCES mhe_matches_kalman_filter_test.cpp
+  LIBRARIES furrow_nmhe_core
+  LABELS nmhe
+  TIMEOUT 120)
+
+# Closed on the simulated vehicle.
+foreach(contract
+    learns_traction
+    tick_path)
+  furrow_add_test(nmhe_${contract}_test
+    SOURCES nmhe_${contract}_test.cpp
+    LIBRARIES furrow_nmhe_core furrow_sim_core
+    LABELS nmhe
+    TIMEOUT 120)
+endforeach()
