@@ -61,6 +61,29 @@ void BM_ekf_update(benchmark::State& state) {
 }
 BENCHMARK(BM_ekf_update)->Name("ekf_update")->Arg(1)->Arg(2)->ArgName("rk4_substeps");
 
+// The prediction's share: one period of RK4 with its AutoDiff Jacobian.
+void BM_ekf_discrete_model_with_jacobian(benchmark::State& state) {
+  const int substeps = static_cast<int>(state.range(0));
+  model::StateVector x;
+  x << 3.0, -2.0, 0.7, 0.9, -3.4, 0.4, 0.9;
+  const model::InputVector u(0.27, -0.05, 56.0);
+  const model::ParameterVector p = model::full_traction(0.05);
+  model::StateVector next;
+  furrow::ekf::StateMatrix jacobian;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(x);
+    furrow::ekf::integrate_rk4_with_jacobian(x, u, p, model::VehicleConstants{}, kPeriodS, substeps,
+                                             next, jacobian);
+    benchmark::DoNotOptimize(next);
+    benchmark::DoNotOptimize(jacobian);
+  }
+}
+BENCHMARK(BM_ekf_discrete_model_with_jacobian)
+    ->Name("ekf_discrete_model_with_jacobian")
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("rk4_substeps");
+
 }  // namespace
 
 BENCHMARK_MAIN();

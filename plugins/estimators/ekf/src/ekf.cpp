@@ -214,10 +214,12 @@ Ekf::GroupOutcome Ekf::update_group(
   const Eigen::Matrix<double, model::kStateSize, Dimension> gain =
       factor.solve(selected_covariance).transpose();
   state_ += gain * innovation;
-  // Joseph form: stays symmetric positive semi-definite under rounding.
-  const StateMatrix complement = StateMatrix::Identity() - gain * selection;
+  // Joseph form, (I - K H) P (I - K H)^T + K R K^T, which stays symmetric positive
+  // semi-definite under rounding; evaluated as M = P - K (H P), M - (M H^T) K^T + K R K^T to
+  // skip the 7x7x7 products.
+  const StateMatrix left = covariance_ - gain * selected_covariance;
   const StateMatrix updated =
-      complement * covariance_ * complement.transpose() + gain * noise * gain.transpose();
+      left - (left * selection.transpose()) * gain.transpose() + gain * noise * gain.transpose();
   covariance_ = 0.5 * (updated + updated.transpose());
   return GroupOutcome::applied;
 }
