@@ -34,8 +34,12 @@ void add_bound_terms(const Eigen::VectorXd& z, const Eigen::VectorXd& lower,
   }
 }
 
-bool finite(const Eigen::MatrixXd& m) noexcept { return m.allFinite(); }
-bool finite(const Eigen::VectorXd& v) noexcept { return v.allFinite(); }
+bool finite(const Eigen::MatrixXd& m) noexcept {
+  return m.allFinite();
+}
+bool finite(const Eigen::VectorXd& v) noexcept {
+  return v.allFinite();
+}
 
 template <typename Blocks>
 bool all_finite(const Blocks& blocks) noexcept {
@@ -108,8 +112,8 @@ KktResiduals kkt_residuals(const OcpQp& qp, const OcpQpSolution& s) noexcept {
       raise(out.stationarity, std::abs(g));
     }
     for (int i = 0; i < d.nx; ++i) {
-      const double c = qp.A[k].row(i).dot(s.x[k]) + qp.B[k].row(i).dot(s.u[k]) + qp.b[k][i] -
-                       s.x[k + 1][i];
+      const double c =
+          qp.A[k].row(i).dot(s.x[k]) + qp.B[k].row(i).dot(s.u[k]) + qp.b[k][i] - s.x[k + 1][i];
       raise(out.dynamics, std::abs(c));
     }
     add_bound_terms(s.u[k], qp.u_lower[k], qp.u_upper[k], s.lam_u_lower[k], s.lam_u_upper[k], true,

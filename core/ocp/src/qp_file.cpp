@@ -60,7 +60,9 @@ class Tokens {
     static const std::string kEnd = "<end of file>";
     return done() ? kEnd : tokens_[next_].text;
   }
-  int line() const { return done() ? (tokens_.empty() ? 0 : tokens_.back().line) : tokens_[next_].line; }
+  int line() const {
+    return done() ? (tokens_.empty() ? 0 : tokens_.back().line) : tokens_[next_].line;
+  }
 
   bool word(std::string& out) {
     if (done()) return fail("expected a word, found the end of the file");

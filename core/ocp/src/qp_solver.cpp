@@ -34,10 +34,10 @@ void require_valid_setup(const OcpQpDimensions& d, const QpSolverOptions& o) {
     throw std::invalid_argument("OcpQpDimensions::horizon must be >= 1, got " +
                                 std::to_string(d.horizon));
   }
-  if (d.nx < 1) throw std::invalid_argument("OcpQpDimensions::nx must be >= 1, got " +
-                                            std::to_string(d.nx));
-  if (d.nu < 0) throw std::invalid_argument("OcpQpDimensions::nu must be >= 0, got " +
-                                            std::to_string(d.nu));
+  if (d.nx < 1)
+    throw std::invalid_argument("OcpQpDimensions::nx must be >= 1, got " + std::to_string(d.nx));
+  if (d.nu < 0)
+    throw std::invalid_argument("OcpQpDimensions::nu must be >= 0, got " + std::to_string(d.nu));
   if (o.max_iterations < 1) {
     throw std::invalid_argument("QpSolverOptions::max_iterations must be >= 1, got " +
                                 std::to_string(o.max_iterations));

@@ -22,8 +22,8 @@ class RiccatiIpmSolver::Kernel {
 namespace {
 
 constexpr double kFractionToBoundary = 0.995;
-constexpr double kColdSlackFloor = 1.0;       // Slacks start at least this far inside.
-constexpr double kWarmFloor = 1e-3;           // Floor of warm-started slacks and multipliers.
+constexpr double kColdSlackFloor = 1.0;  // Slacks start at least this far inside.
+constexpr double kWarmFloor = 1e-3;      // Floor of warm-started slacks and multipliers.
 
 /// Box constraints lower <= z <= upper of one stage block, as slacks s and multipliers lam.
 /// Absent (infinite) bounds have mask 0, bound 0, s = 1 and lam = 0, so that the masked formulas
@@ -84,9 +84,7 @@ struct Box {
     return std::max(res_lower.cwiseAbs().maxCoeff(), res_upper.cwiseAbs().maxCoeff());
   }
 
-  double complementarity_sum() const {
-    return s_lower.dot(lam_lower) + s_upper.dot(lam_upper);
-  }
+  double complementarity_sum() const { return s_lower.dot(lam_lower) + s_upper.dot(lam_upper); }
 
   /// Condensed Hessian diagonal of the bounds.
   void form_hessian() {
@@ -105,10 +103,10 @@ struct Box {
                            lam_upper.array() * res_upper.array()) /
                               s_upper.array();
     } else {
-      gradient.array() += (has_lower.array() * -sigma_mu + lam_lower.array() * res_lower.array()) /
-                              s_lower.array() -
-                          (has_upper.array() * -sigma_mu + lam_upper.array() * res_upper.array()) /
-                              s_upper.array();
+      gradient.array() +=
+          (has_lower.array() * -sigma_mu + lam_lower.array() * res_lower.array()) /
+              s_lower.array() -
+          (has_upper.array() * -sigma_mu + lam_upper.array() * res_upper.array()) / s_upper.array();
     }
   }
 
@@ -118,14 +116,14 @@ struct Box {
     ds_lower = has_lower.cwiseProduct(dz + res_lower);
     ds_upper = has_upper.cwiseProduct(res_upper - dz);
     if (corrector) {
-      dlam_lower.array() = -(has_lower.array() * (corr_lower.array() - sigma_mu) +
-                             s_lower.array() * lam_lower.array() +
-                             lam_lower.array() * ds_lower.array()) /
-                           s_lower.array();
-      dlam_upper.array() = -(has_upper.array() * (corr_upper.array() - sigma_mu) +
-                             s_upper.array() * lam_upper.array() +
-                             lam_upper.array() * ds_upper.array()) /
-                           s_upper.array();
+      dlam_lower.array() =
+          -(has_lower.array() * (corr_lower.array() - sigma_mu) +
+            s_lower.array() * lam_lower.array() + lam_lower.array() * ds_lower.array()) /
+          s_lower.array();
+      dlam_upper.array() =
+          -(has_upper.array() * (corr_upper.array() - sigma_mu) +
+            s_upper.array() * lam_upper.array() + lam_upper.array() * ds_upper.array()) /
+          s_upper.array();
     } else {
       dlam_lower.array() = -(has_lower.array() * -sigma_mu + s_lower.array() * lam_lower.array() +
                              lam_lower.array() * ds_lower.array()) /
@@ -357,14 +355,16 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       Huu_.noalias() += mul(B_[k].transpose(), PB_);
       Hux_[k] = S_[k];
       Hux_[k].noalias() += mul(B_[k].transpose(), PA_);
-      llt_[k].compute(Huu_);
-      if (llt_[k].info() != Eigen::Success) return false;
+      if (nu_ > 0) {  // Without inputs there is nothing to eliminate (and K is empty).
+        llt_[k].compute(Huu_);
+        if (llt_[k].info() != Eigen::Success) return false;
+      }
       // K = Huu^-1 Hux; du = -(K dx + kff). For the small fixed nu the closed-form inverse
       // (after LLT confirmed positive definiteness) replaces the blocked triangular solves.
       if constexpr (kFixedSize) {
         Huu_inv_[k] = Huu_.inverse();
         K_[k].noalias() = mul(Huu_inv_[k], Hux_[k]);
-      } else {
+      } else if (nu_ > 0) {
         K_[k] = Hux_[k];
         llt_[k].solveInPlace(K_[k]);
       }
@@ -397,7 +397,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       if constexpr (kFixedSize) {
         tmpu_.noalias() = mul(Huu_inv_[k], kff_[k]);
         kff_[k] = tmpu_;
-      } else {
+      } else if (nu_ > 0) {
         llt_[k].solveInPlace(kff_[k]);
       }
       if (k == 0 && fixed_x0_) break;
@@ -510,8 +510,8 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       report.kkt_residual = parts.max();
       report.objective = qp_objective(qp, solution);
       const double usable = std::max(1e-6, 100.0 * options_.tolerance);
-      report.solution_usable = std::isfinite(report.kkt_residual) && parts.dynamics <= usable &&
-                               parts.bounds <= usable;
+      report.solution_usable =
+          std::isfinite(report.kkt_residual) && parts.dynamics <= usable && parts.bounds <= usable;
       return report;
     }
     report.kkt_residual = kInfinity;

@@ -70,8 +70,8 @@ class FixedPatternMatrix {
     matrix_.makeCompressed();
     positions_.resize(triplets_.size());
     for (std::size_t t = 0; t < triplets_.size(); ++t) {
-      positions_[t] = static_cast<int>(
-          &matrix_.coeffRef(triplets_[t].row(), triplets_[t].col()) - matrix_.valuePtr());
+      positions_[t] = static_cast<int>(&matrix_.coeffRef(triplets_[t].row(), triplets_[t].col()) -
+                                       matrix_.valuePtr());
     }
     triplets_.clear();
     triplets_.shrink_to_fit();
@@ -112,10 +112,11 @@ class SparseIpmSolver::Impl {
     delta_ = rho_;
 
     assemble(true);
-    for (Eigen::VectorXd* v : {&w_, &dw_, &g0_, &rw_, &lower_, &upper_, &has_lower_, &has_upper_,
-                               &s_lower_, &s_upper_, &lam_lower_, &lam_upper_, &ds_lower_,
-                               &ds_upper_, &dlam_lower_, &dlam_upper_, &res_lower_, &res_upper_,
-                               &corr_lower_, &corr_upper_, &hessian_, &hw_}) {
+    for (Eigen::VectorXd* v :
+         {&w_,          &dw_,         &g0_,         &rw_,         &lower_,     &upper_,
+          &has_lower_,  &has_upper_,  &s_lower_,    &s_upper_,    &lam_lower_, &lam_upper_,
+          &ds_lower_,   &ds_upper_,   &dlam_lower_, &dlam_upper_, &res_lower_, &res_upper_,
+          &corr_lower_, &corr_upper_, &hessian_,    &hw_}) {
       v->setZero(primal_);
     }
     for (Eigen::VectorXd* v : {&pi_, &dpi_, &e_, &rd_, &cw_}) v->setZero(dual_);
@@ -123,7 +124,8 @@ class SparseIpmSolver::Impl {
       v->setZero(primal_ + dual_);
     }
     ldlt_.analyzePattern(kkt_.matrix());
-    if (ldlt_.info() != Eigen::Success) throw std::runtime_error("CHOLMOD symbolic analysis failed");
+    if (ldlt_.info() != Eigen::Success)
+      throw std::runtime_error("CHOLMOD symbolic analysis failed");
   }
 
   SparseIpmSolver::KktStatistics statistics() const {
@@ -373,10 +375,11 @@ class SparseIpmSolver::Impl {
   bool direction(double sigma_mu, bool corrector) {
     auto rhs_w = rhs_.head(primal_);
     if (corrector) {
-      rhs_w = -(rw_ + lam_lower_ - lam_upper_ + (has_lower_.array() * (corr_lower_.array() - sigma_mu) +
-                       lam_lower_.array() * res_lower_.array())
-                              .matrix()
-                              .cwiseQuotient(s_lower_) -
+      rhs_w = -(rw_ + lam_lower_ - lam_upper_ +
+                (has_lower_.array() * (corr_lower_.array() - sigma_mu) +
+                 lam_lower_.array() * res_lower_.array())
+                    .matrix()
+                    .cwiseQuotient(s_lower_) -
                 (has_upper_.array() * (corr_upper_.array() - sigma_mu) +
                  lam_upper_.array() * res_upper_.array())
                     .matrix()
@@ -397,14 +400,14 @@ class SparseIpmSolver::Impl {
     ds_lower_ = has_lower_.cwiseProduct(dw_ + res_lower_);
     ds_upper_ = has_upper_.cwiseProduct(res_upper_ - dw_);
     const double c = corrector ? 1.0 : 0.0;
-    dlam_lower_.array() = -(has_lower_.array() * (c * corr_lower_.array() - sigma_mu) +
-                            s_lower_.array() * lam_lower_.array() +
-                            lam_lower_.array() * ds_lower_.array()) /
-                          s_lower_.array();
-    dlam_upper_.array() = -(has_upper_.array() * (c * corr_upper_.array() - sigma_mu) +
-                            s_upper_.array() * lam_upper_.array() +
-                            lam_upper_.array() * ds_upper_.array()) /
-                          s_upper_.array();
+    dlam_lower_.array() =
+        -(has_lower_.array() * (c * corr_lower_.array() - sigma_mu) +
+          s_lower_.array() * lam_lower_.array() + lam_lower_.array() * ds_lower_.array()) /
+        s_lower_.array();
+    dlam_upper_.array() =
+        -(has_upper_.array() * (c * corr_upper_.array() - sigma_mu) +
+          s_upper_.array() * lam_upper_.array() + lam_upper_.array() * ds_upper_.array()) /
+        s_upper_.array();
     return true;
   }
 
@@ -428,8 +431,7 @@ class SparseIpmSolver::Impl {
       const double a = max_step();
       const double comp_affine = (s_lower_ + a * ds_lower_).dot(lam_lower_ + a * dlam_lower_) +
                                  (s_upper_ + a * ds_upper_).dot(lam_upper_ + a * dlam_upper_);
-      const double ratio =
-          mu_ > 0.0 ? std::clamp(comp_affine / bound_count_ / mu_, 0.0, 1.0) : 0.0;
+      const double ratio = mu_ > 0.0 ? std::clamp(comp_affine / bound_count_ / mu_, 0.0, 1.0) : 0.0;
       corr_lower_ = ds_lower_.cwiseProduct(dlam_lower_);
       corr_upper_ = ds_upper_.cwiseProduct(dlam_upper_);
       if (!direction(ratio * ratio * ratio * mu_, true)) return false;
@@ -492,8 +494,8 @@ class SparseIpmSolver::Impl {
       report.kkt_residual = parts.max();
       report.objective = qp_objective(*qp_, solution);
       const double usable = std::max(1e-6, 100.0 * options_.tolerance);
-      report.solution_usable = std::isfinite(report.kkt_residual) && parts.dynamics <= usable &&
-                               parts.bounds <= usable;
+      report.solution_usable =
+          std::isfinite(report.kkt_residual) && parts.dynamics <= usable && parts.bounds <= usable;
       return report;
     }
     report.kkt_residual = kInfinity;

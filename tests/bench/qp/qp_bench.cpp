@@ -50,11 +50,19 @@ void BM_NmpcQpHorizon(benchmark::State& state, const char* backend) {
   state.SetComplexityN(state.range(0));
 }
 BENCHMARK_CAPTURE(BM_NmpcQpHorizon, riccati_ipm, "riccati_ipm")
-    ->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(50)
+    ->Arg(100)
+    ->Arg(200)
     ->Unit(benchmark::kMicrosecond)
     ->Complexity(benchmark::oN);
 BENCHMARK_CAPTURE(BM_NmpcQpHorizon, sparse_ipm, "sparse_ipm")
-    ->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(50)
+    ->Arg(100)
+    ->Arg(200)
     ->Unit(benchmark::kMicrosecond)
     ->Complexity(benchmark::oN);
 

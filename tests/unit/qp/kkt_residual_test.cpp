@@ -47,8 +47,7 @@ TEST_F(KktResidualOfASolvedQp, SeesBoundViolationNegativeMultipliersAndMissedCom
   EXPECT_NEAR(kkt_residuals(qp_, s).dual_sign, 0.3, 1e-12);
   s = solution_;
   s.lam_u_lower[2][1] += 0.5;  // A positive multiplier on a bound the solution does not touch.
-  EXPECT_GE(kkt_residuals(qp_, s).complementarity,
-            0.5 * (s.u[2][1] - qp_.u_lower[2][1]) - 1e-8);
+  EXPECT_GE(kkt_residuals(qp_, s).complementarity, 0.5 * (s.u[2][1] - qp_.u_lower[2][1]) - 1e-8);
 }
 
 TEST_F(KktResidualOfASolvedQp, PropagatesNanAndRejectsWrongSizes) {

@@ -29,7 +29,9 @@ void expect_agreement(const OcpQp& qp) {
   EXPECT_NEAR(ra.objective, rb.objective, 1e-6 * (1.0 + std::abs(ra.objective)));
 }
 
-TEST(QpBackends, AgreeOnTheNmpcShapedQp) { expect_agreement(testing::nmpc_shaped_qp()); }
+TEST(QpBackends, AgreeOnTheNmpcShapedQp) {
+  expect_agreement(testing::nmpc_shaped_qp());
+}
 
 TEST(QpBackends, AgreeOnTheNmpcShapedQpOverLongHorizons) {
   for (const int horizon : {40, 120}) {
@@ -43,7 +45,8 @@ TEST(QpBackends, AgreeOnSeededRandomQps) {
   unsigned seed = 100;
   for (const auto& d : shapes) {
     for (const bool fixed : {true, false}) {
-      SCOPED_TRACE(::testing::Message() << "N=" << d.horizon << " nx=" << d.nx << " fixed=" << fixed);
+      SCOPED_TRACE(::testing::Message()
+                   << "N=" << d.horizon << " nx=" << d.nx << " fixed=" << fixed);
       expect_agreement(testing::random_qp(d, ++seed, {true, true, fixed}));
     }
   }

@@ -32,7 +32,7 @@ double bound_violation(const OcpQp& qp, const OcpQpSolution& s) {
       worst = std::max(worst, (qp.x_lower[k] - s.x[k]).maxCoeff());
       worst = std::max(worst, (s.x[k] - qp.x_upper[k]).maxCoeff());
     }
-    if (k < qp.dims.horizon) {
+    if (k < qp.dims.horizon && qp.dims.nu > 0) {
       worst = std::max(worst, (qp.u_lower[k] - s.u[k]).maxCoeff());
       worst = std::max(worst, (s.u[k] - qp.u_upper[k]).maxCoeff());
     }
@@ -176,6 +176,18 @@ TEST_P(QpSolverContract, FreeInitialStateRespectsItsBounds) {
   EXPECT_EQ(solution.lam_initial.cwiseAbs().maxCoeff(), 0.0);
 }
 
+TEST_P(QpSolverContract, SolvesAQpWithoutInputsAndAFreeInitialState) {
+  // An estimator's shape: the arrival state is the decision variable, no inputs at all.
+  const OcpQpDimensions d{10, 4, 0};
+  const OcpQp qp = random_qp(d, 31, {false, true, false});
+  auto solver = make(d);
+  OcpQpSolution solution(d);
+  const QpSolveReport report = solver->solve(qp, solution);
+  ASSERT_EQ(report.status, QpStatus::converged) << report.message;
+  EXPECT_LE(kkt_residual(qp, solution), kTolerance);
+  EXPECT_LE(bound_violation(qp, solution), kTolerance);
+}
+
 TEST_P(QpSolverContract, HandlesSemidefiniteStateWeightsWithZeroRows) {
   const OcpQpDimensions d{12, 5, 2};
   OcpQp qp = random_qp(d, 9, {true, false, true});
@@ -291,8 +303,7 @@ TEST_P(QpSolverContract, WarmStartFromANeighbouringSolutionNeedsNoMoreIterations
   RecordProperty("warm_iterations", warm_report.iterations);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, QpSolverContract,
-                         ::testing::Values("riccati_ipm", "sparse_ipm"),
+INSTANTIATE_TEST_SUITE_P(Backends, QpSolverContract, ::testing::Values("riccati_ipm", "sparse_ipm"),
                          [](const auto& info) { return std::string(info.param); });
 
 TEST(QpSolverFactory, KnowsBothBackendsAndNothingElse) {

@@ -13,8 +13,8 @@
 namespace furrow::ocp::testing {
 
 struct RandomQpOptions {
-  bool input_bounds = true;   ///< |u_i| <= 0.4: tight enough that some are active.
-  bool state_bounds = true;   ///< Every other state bounded in [-0.8, 1.0].
+  bool input_bounds = true;  ///< |u_i| <= 0.4: tight enough that some are active.
+  bool state_bounds = true;  ///< Every other state bounded in [-0.8, 1.0].
   bool initial_state_fixed = true;
 };
 
@@ -62,8 +62,8 @@ inline OcpQp random_qp(const OcpQpDimensions& d, unsigned seed, const RandomQpOp
 /// One RK4 step of eq. (1) over `dt_s`, in any scalar (AutoDiff for the Jacobians).
 template <class Scalar>
 model::State<Scalar> rk4_step(const model::State<Scalar>& x, const model::Input<Scalar>& u,
-                              const model::Parameters<Scalar>& p,
-                              const model::VehicleConstants& c, double dt_s) {
+                              const model::Parameters<Scalar>& p, const model::VehicleConstants& c,
+                              double dt_s) {
   const auto k1 = model::derivative<Scalar>(x, u, p, c);
   const model::State<Scalar> x2 = x + (0.5 * dt_s) * k1;
   const auto k2 = model::derivative<Scalar>(x2, u, p, c);

@@ -45,15 +45,16 @@ struct OcpQp {
   std::vector<Eigen::VectorXd> u_lower;  ///< N of nu.
   std::vector<Eigen::VectorXd> u_upper;  ///< N of nu.
   bool initial_state_fixed = true;
-  Eigen::VectorXd initial_state;         ///< nx.
+  Eigen::VectorXd initial_state;  ///< nx.
 };
 
 /// Primal-dual solution. Multipliers use the convention of the Lagrangian
 ///   L = cost + sum_k pi_k'(A_k x_k + B_k u_k + b_k - x_{k+1})
 ///       + lam_x_upper'(x - x_upper) + lam_x_lower'(x_lower - x) + (same for u),
-/// so bound multipliers are >= 0. A multiplier of an infinite bound is 0. With initial_state_fixed the
-/// term lam_initial'(initial_state - x_0) is added (the same sign as the dynamics, so lam_initial is
-/// the gradient of the optimal cost with respect to initial_state); without it lam_initial is 0.
+/// so bound multipliers are >= 0. A multiplier of an infinite bound is 0. With initial_state_fixed
+/// the term lam_initial'(initial_state - x_0) is added (the same sign as the dynamics, so
+/// lam_initial is the gradient of the optimal cost with respect to initial_state); without it
+/// lam_initial is 0.
 struct OcpQpSolution {
   OcpQpSolution() = default;
   explicit OcpQpSolution(const OcpQpDimensions& dimensions);

@@ -10,20 +10,20 @@
 namespace furrow::ocp {
 
 enum class QpStatus : int {
-  converged = 0,       ///< KKT residual below tolerance.
-  max_iterations = 1,  ///< Iteration limit hit; solution may still be usable (see report).
-  infeasible = 2,      ///< Bounds inconsistent (lower > upper) or no feasible point found.
-  non_finite = 3,      ///< NaN or infinity appeared in data or iterates.
-  numerical_error = 4, ///< Factorisation failed.
-  invalid_input = 5,   ///< Dimensions differ from setup.
+  converged = 0,        ///< KKT residual below tolerance.
+  max_iterations = 1,   ///< Iteration limit hit; solution may still be usable (see report).
+  infeasible = 2,       ///< Bounds inconsistent (lower > upper) or no feasible point found.
+  non_finite = 3,       ///< NaN or infinity appeared in data or iterates.
+  numerical_error = 4,  ///< Factorisation failed.
+  invalid_input = 5,    ///< Dimensions differ from setup.
 };
 
 std::string_view qp_status_name(QpStatus status) noexcept;
 
 struct QpSolverOptions {
   int max_iterations = 50;
-  double tolerance = 1e-8;       ///< On kkt_residual() of the returned solution (absolute max-norm).
-  bool warm_start = false;       ///< Start from the solution passed in, where the method can.
+  double tolerance = 1e-8;  ///< On kkt_residual() of the returned solution (absolute max-norm).
+  bool warm_start = false;  ///< Start from the solution passed in, where the method can.
   /// Static regularisation added to the Newton systems' Hessian diagonal (and, negated, to the dual
   /// block of sparse_ipm's KKT matrix) so that PSD Q with zero rows stays factorisable. The
   /// iterates are corrected against the unregularised residuals, so the solution is unaffected.
@@ -33,7 +33,7 @@ struct QpSolverOptions {
 struct QpSolveReport {
   QpStatus status = QpStatus::converged;
   int iterations = 0;
-  double kkt_residual = 0.0;   ///< Max-norm of stationarity, primal residual, complementarity.
+  double kkt_residual = 0.0;  ///< Max-norm of stationarity, primal residual, complementarity.
   double objective = 0.0;
   std::string_view message{};  ///< String literal.
   /// Usable by a controller: converged, or max_iterations with a finite, feasible iterate.
@@ -57,11 +57,12 @@ std::unique_ptr<OcpQpSolver> make_qp_solver(std::string_view name);
 
 /// The parts of the KKT residual, each a max-norm over all stages.
 struct KktResiduals {
-  double stationarity = 0.0;     ///< Gradient of the Lagrangian w.r.t. x_k, u_k.
-  double dynamics = 0.0;         ///< A x + B u + b - x_next.
-  double bounds = 0.0;           ///< Bound violation max(0, lower - z, z - upper).
-  double complementarity = 0.0;  ///< |lam * (z - bound)| for finite bounds; |lam| for infinite ones.
-  double dual_sign = 0.0;        ///< max(0, -lam): violation of lam >= 0.
+  double stationarity = 0.0;  ///< Gradient of the Lagrangian w.r.t. x_k, u_k.
+  double dynamics = 0.0;      ///< A x + B u + b - x_next.
+  double bounds = 0.0;        ///< Bound violation max(0, lower - z, z - upper).
+  double complementarity =
+      0.0;                 ///< |lam * (z - bound)| for finite bounds; |lam| for infinite ones.
+  double dual_sign = 0.0;  ///< max(0, -lam): violation of lam >= 0.
   double max() const noexcept;
 };
 
