@@ -1,0 +1,60 @@
+#pragma once
+// The paper's NMPC problem (eq. 9) as a ShootingOcp, in an input-rate formulation:
+//   z = (x^t, y^t, psi^t, x^i, y^i, psi^i, v, delta^t_prev, delta^i_prev, HP_prev)   nx = 10
+//   du = change of (delta^t, delta^i, HP) over one interval                            nu = 3
+//   stage    ||x_k - x_ref(t + k dt)||^2_Q + ||du_k||^2_R                       k = 0..N-1
+//   terminal ||x_N - x_ref(t + N dt)||^2_S
+//   bounds   on the applied input u_k = u_prev_k + du_k, i.e. on the u_prev part of z_{k+1}
+//   x_0 = (x_hat, u applied at the previous tick).
+// It also builds the feed-forward guess used at a start from standstill and after a jump.
+
+#include "furrow/model/vehicle_constants.hpp"
+#include "furrow/model/vehicle_layout.hpp"
+#include "furrow/nmpc/nmpc_settings.hpp"
+#include "furrow/ocp/input_rate_dynamics.hpp"
+#include "furrow/ocp/rk4_integrator.hpp"
+#include "furrow/ocp/shooting_ocp.hpp"
+#include "furrow/ocp/vehicle_kinematics.hpp"
+#include "furrow/reference/reference.hpp"
+
+namespace furrow::nmpc {
+
+inline constexpr int kAugmentedStateSize = model::kStateSize + model::kInputSize;
+using AugmentedState = Eigen::Matrix<double, kAugmentedStateSize, 1>;
+
+class NmpcProblem {
+ public:
+  /// Throws std::invalid_argument for inconsistent settings.
+  NmpcProblem(const NmpcSettings& settings, const model::VehicleConstants& vehicle);
+  NmpcProblem(const NmpcProblem&) = delete;
+  NmpcProblem& operator=(const NmpcProblem&) = delete;
+
+  ocp::ShootingOcp& ocp() noexcept { return ocp_; }
+  const ocp::ShootingOcp& ocp() const noexcept { return ocp_; }
+  int horizon() const noexcept { return ocp_.horizon(); }
+  double interval_s() const noexcept { return interval_s_; }
+
+  static AugmentedState augment(const model::StateVector& x, const model::InputVector& u_prev);
+
+  /// Stage k tracks reference.at(time_s + k dt), the terminal node reference.at(time_s + N dt).
+  void set_reference(const reference::Reference& reference, double time_s) noexcept;
+  void set_parameters(const model::ParameterVector& parameters) noexcept;
+  /// The applied input clamped into the actuator bounds.
+  model::InputVector clamp_input(const model::InputVector& u) const noexcept;
+
+  /// A guess without gaps from z_0: inputs from the reference (HP = v_ref / K, tractor steering
+  /// from the reference yaw rate, trailer steering 0), clamped to the bounds, written as rates
+  /// after the applied input in z_0, and integrated from z_0 with the current parameters.
+  void feedforward_guess(const reference::Reference& reference, double time_s,
+                         const AugmentedState& z0, ocp::ShootingTrajectory& guess) noexcept;
+
+ private:
+  model::VehicleConstants vehicle_;
+  NmpcSettings settings_;
+  double interval_s_;
+  ocp::Rk4Integrator<ocp::VehicleKinematics> integrator_;
+  ocp::InputRateDynamics dynamics_;
+  ocp::ShootingOcp ocp_;
+};
+
+}  // namespace furrow::nmpc

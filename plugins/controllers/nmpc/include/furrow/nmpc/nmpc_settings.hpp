@@ -1,0 +1,75 @@
+#pragma once
+// Every option of the "nmpc" controller, its parameter schema (defaults: the paper's eq. 9 and
+// Sec. III-B) and the reading of a validated ParameterSet into it.
+
+#include <array>
+#include <string>
+
+#include "furrow/runtime/parameters.hpp"
+#include "furrow/runtime/status.hpp"
+
+namespace furrow::nmpc {
+
+enum class NlpSolver { rti, ipopt };
+
+struct NmpcSettings {
+  /// Q on (x^t, y^t, psi^t, x^i, y^i, psi^i, v) - reference, per shooting node.
+  std::array<double, 7> state_weight{2, 2, 0, 4, 4, 0, 0};
+  /// S on the terminal node: 10 Q.
+  std::array<double, 7> terminal_weight{20, 20, 0, 40, 40, 0, 0};
+  /// R on (d delta^t, d delta^i, d HP) per interval.
+  std::array<double, 3> input_rate_weight{7, 7, 7};
+  double tractor_steer_max_rad = 35.0 * 3.14159265358979323846 / 180.0;
+  double trailer_steer_max_rad = 25.0 * 3.14159265358979323846 / 180.0;
+  double hydrostat_min_pct = 0.0;
+  double hydrostat_max_pct = 100.0;
+  double horizon_s = 3.0;
+  int intervals = 15;
+  int integrator_steps = 1;
+  NlpSolver solver = NlpSolver::rti;
+  std::string qp_solver = "riccati_ipm";
+  int qp_max_iterations = 30;
+  double qp_tolerance = 1e-6;
+  int ipopt_max_iterations = 200;
+  double ipopt_tolerance = 1e-8;
+  /// Re-initialise the guess by a rollout from x_hat when the estimate jumps by more than this
+  /// fraction of (predicted tractor path length over the horizon + recovery_scale_m).
+  double recovery_jump_ratio = 0.3;
+  double recovery_scale_m = 0.5;
+  /// ... or when a yaw angle jumps by more than this.
+  double recovery_yaw_jump_rad = 0.35;
+
+  double interval_s() const noexcept { return horizon_s / intervals; }
+};
+
+namespace keys {
+inline constexpr const char* kStateWeight = "weights.state";
+inline constexpr const char* kTerminalWeight = "weights.terminal";
+inline constexpr const char* kInputRateWeight = "weights.input_rate";
+inline constexpr const char* kTractorSteerMax = "bounds.tractor_steer_max_rad";
+inline constexpr const char* kTrailerSteerMax = "bounds.trailer_steer_max_rad";
+inline constexpr const char* kHydrostatMin = "bounds.hydrostat_min_pct";
+inline constexpr const char* kHydrostatMax = "bounds.hydrostat_max_pct";
+inline constexpr const char* kHorizon = "horizon_s";
+inline constexpr const char* kIntervals = "intervals";
+inline constexpr const char* kIntegratorSteps = "integrator_steps";
+inline constexpr const char* kSolver = "solver";
+inline constexpr const char* kQpSolver = "qp_solver";
+inline constexpr const char* kQpMaxIterations = "qp.max_iterations";
+inline constexpr const char* kQpTolerance = "qp.tolerance";
+inline constexpr const char* kIpoptMaxIterations = "ipopt.max_iterations";
+inline constexpr const char* kIpoptTolerance = "ipopt.tolerance";
+inline constexpr const char* kRecoveryJumpRatio = "recovery.jump_ratio";
+inline constexpr const char* kRecoveryScale = "recovery.scale_m";
+inline constexpr const char* kRecoveryYawJump = "recovery.yaw_jump_rad";
+}  // namespace keys
+
+runtime::ParameterSchema nmpc_parameter_schema();
+
+/// Reads `parameters` (validated against the schema) into `settings`; the message of an error
+/// names the key and the violated condition. The control period must be a whole number of
+/// shooting intervals so that the warm start shifts by whole intervals.
+runtime::Status read_settings(const runtime::ParameterSet& parameters, double period_s,
+                              NmpcSettings& settings);
+
+}  // namespace furrow::nmpc

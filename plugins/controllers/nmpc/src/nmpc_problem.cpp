@@ -1,0 +1,118 @@
+#include "furrow/nmpc/nmpc_problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace furrow::nmpc {
+
+namespace {
+
+ocp::LeastSquaresCost make_stage_cost(const NmpcSettings& s) {
+  constexpr int nx = model::kStateSize;
+  constexpr int nu = model::kInputSize;
+  Eigen::MatrixXd state_map = Eigen::MatrixXd::Zero(nx + nu, kAugmentedStateSize);
+  state_map.topLeftCorner(nx, nx).setIdentity();
+  Eigen::MatrixXd input_map = Eigen::MatrixXd::Zero(nx + nu, nu);
+  input_map.bottomRows(nu).setIdentity();
+  Eigen::VectorXd weights(nx + nu);
+  for (int i = 0; i < nx; ++i) weights(i) = s.state_weight[i];
+  for (int i = 0; i < nu; ++i) weights(nx + i) = s.input_rate_weight[i];
+  return ocp::LeastSquaresCost(std::move(state_map), std::move(input_map),
+                               weights.asDiagonal().toDenseMatrix());
+}
+
+ocp::LeastSquaresCost make_terminal_cost(const NmpcSettings& s) {
+  constexpr int nx = model::kStateSize;
+  Eigen::MatrixXd state_map = Eigen::MatrixXd::Zero(nx, kAugmentedStateSize);
+  state_map.leftCols(nx).setIdentity();
+  Eigen::VectorXd weights(nx);
+  for (int i = 0; i < nx; ++i) weights(i) = s.terminal_weight[i];
+  return ocp::LeastSquaresCost(std::move(state_map), Eigen::MatrixXd::Zero(nx, 0),
+                               weights.asDiagonal().toDenseMatrix());
+}
+
+double wrapped(double angle_rad) {
+  return std::atan2(std::sin(angle_rad), std::cos(angle_rad));
+}
+
+}  // namespace
+
+NmpcProblem::NmpcProblem(const NmpcSettings& settings, const model::VehicleConstants& vehicle)
+    : vehicle_(vehicle),
+      settings_(settings),
+      interval_s_(settings.interval_s()),
+      integrator_(ocp::VehicleKinematics{vehicle}, settings.interval_s(),
+                  settings.integrator_steps),
+      dynamics_(integrator_),
+      ocp_(dynamics_, settings.intervals, make_stage_cost(settings), make_terminal_cost(settings),
+           ocp::InitialState::fixed) {
+  constexpr int nx = model::kStateSize;
+  for (int k = 1; k <= ocp_.horizon(); ++k) {
+    ocp_.x_lower[k].tail<3>() << -settings.tractor_steer_max_rad, -settings.trailer_steer_max_rad,
+        settings.hydrostat_min_pct;
+    ocp_.x_upper[k].tail<3>() << settings.tractor_steer_max_rad, settings.trailer_steer_max_rad,
+        settings.hydrostat_max_pct;
+  }
+  for (auto& reference : ocp_.stage_reference) reference.setZero();
+  ocp_.terminal_reference.setZero();
+  ocp_.parameters = model::full_traction(0.0);
+  static_assert(nx + model::kInputSize == kAugmentedStateSize);
+}
+
+AugmentedState NmpcProblem::augment(const model::StateVector& x, const model::InputVector& u_prev) {
+  AugmentedState z;
+  z << x, u_prev;
+  return z;
+}
+
+void NmpcProblem::set_reference(const reference::Reference& reference, double time_s) noexcept {
+  const int n = ocp_.horizon();
+  for (int k = 0; k < n; ++k) {
+    ocp_.stage_reference[k].head<model::kStateSize>() =
+        reference.at(time_s + k * interval_s_).state;
+    ocp_.stage_reference[k].tail<model::kInputSize>().setZero();
+  }
+  ocp_.terminal_reference = reference.at(time_s + n * interval_s_).state;
+}
+
+void NmpcProblem::set_parameters(const model::ParameterVector& parameters) noexcept {
+  ocp_.parameters = parameters;
+}
+
+model::InputVector NmpcProblem::clamp_input(const model::InputVector& u) const noexcept {
+  model::InputVector clamped;
+  clamped(model::input::delta_t) = std::clamp(
+      u(model::input::delta_t), -settings_.tractor_steer_max_rad, settings_.tractor_steer_max_rad);
+  clamped(model::input::delta_i) = std::clamp(
+      u(model::input::delta_i), -settings_.trailer_steer_max_rad, settings_.trailer_steer_max_rad);
+  clamped(model::input::hp) =
+      std::clamp(u(model::input::hp), settings_.hydrostat_min_pct, settings_.hydrostat_max_pct);
+  return clamped;
+}
+
+void NmpcProblem::feedforward_guess(const reference::Reference& reference, double time_s,
+                                    const AugmentedState& z0,
+                                    ocp::ShootingTrajectory& guess) noexcept {
+  const int n = ocp_.horizon();
+  model::InputVector previous = z0.tail<model::kInputSize>();
+  guess.x[0] = z0;
+  for (int k = 0; k < n; ++k) {
+    const reference::ReferencePoint here = reference.at(time_s + k * interval_s_);
+    const reference::ReferencePoint next = reference.at(time_s + (k + 1) * interval_s_);
+    const double speed_mps = here.state(model::state::v);
+    const double yaw_rate_rad_s =
+        wrapped(next.state(model::state::psit) - here.state(model::state::psit)) / interval_s_;
+    model::InputVector u;
+    u(model::input::delta_t) =
+        speed_mps > 0.05 ? std::atan(vehicle_.tractor_wheelbase_m * yaw_rate_rad_s / speed_mps)
+                         : 0.0;
+    u(model::input::delta_i) = 0.0;
+    u(model::input::hp) = speed_mps / vehicle_.hydrostat_gain_mps_per_pct;
+    u = clamp_input(u);
+    guess.u[k] = u - previous;
+    previous = u;
+    dynamics_.simulate(guess.x[k], guess.u[k], ocp_.parameters, guess.x[k + 1]);
+  }
+}
+
+}  // namespace furrow::nmpc

@@ -1,0 +1,161 @@
+#include "furrow/nmpc/nmpc_settings.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace furrow::nmpc {
+
+namespace {
+using runtime::ParameterSpec;
+using runtime::ParameterType;
+
+template <std::size_t n>
+std::vector<double> as_vector(const std::array<double, n>& values) {
+  return std::vector<double>(values.begin(), values.end());
+}
+
+template <std::size_t n>
+void copy_array(const std::vector<double>& from, std::array<double, n>& to) {
+  for (std::size_t i = 0; i < n; ++i) to[i] = from.at(i);
+}
+
+ParameterSpec real_spec(const char* key, double value, std::optional<double> minimum,
+                        std::optional<double> maximum, const char* unit, const char* doc) {
+  return ParameterSpec{.key = key,
+                       .type = ParameterType::real,
+                       .default_value = value,
+                       .minimum = minimum,
+                       .maximum = maximum,
+                       .unit = unit,
+                       .doc = doc};
+}
+
+ParameterSpec integer_spec(const char* key, int value, double minimum, double maximum,
+                           const char* doc) {
+  return ParameterSpec{.key = key,
+                       .type = ParameterType::integer,
+                       .default_value = std::int64_t{value},
+                       .minimum = minimum,
+                       .maximum = maximum,
+                       .doc = doc};
+}
+
+ParameterSpec weights_spec(const char* key, std::vector<double> value, const char* doc) {
+  const std::size_t size = value.size();
+  return ParameterSpec{.key = key,
+                       .type = ParameterType::real_array,
+                       .default_value = std::move(value),
+                       .minimum = 0.0,
+                       .array_size = size,
+                       .doc = doc};
+}
+}  // namespace
+
+runtime::ParameterSchema nmpc_parameter_schema() {
+  const NmpcSettings d;
+  runtime::ParameterSchema schema;
+  schema.add(weights_spec(keys::kStateWeight, as_vector(d.state_weight),
+                          "Q: diagonal weight of (xt, yt, psit, xi, yi, psii, v) minus the "
+                          "reference at every node (paper eq. 9)"));
+  schema.add(weights_spec(keys::kTerminalWeight, as_vector(d.terminal_weight),
+                          "S: diagonal weight of the terminal state error (paper: 10 Q)"));
+  schema.add(weights_spec(keys::kInputRateWeight, as_vector(d.input_rate_weight),
+                          "R: diagonal weight of the input change (d delta_t rad, d delta_i rad, "
+                          "d HP %) per interval"));
+  schema.add(real_spec(keys::kTractorSteerMax, d.tractor_steer_max_rad, 0.0, 1.5, "rad",
+                       "|delta_t| bound (paper: 35 deg)"));
+  schema.add(real_spec(keys::kTrailerSteerMax, d.trailer_steer_max_rad, 0.0, 1.5, "rad",
+                       "|delta_i| bound (paper: 25 deg)"));
+  schema.add(real_spec(keys::kHydrostatMin, d.hydrostat_min_pct, -100.0, 100.0, "%",
+                       "lower bound of the hydrostat position"));
+  schema.add(real_spec(keys::kHydrostatMax, d.hydrostat_max_pct, -100.0, 100.0, "%",
+                       "upper bound of the hydrostat position"));
+  schema.add(real_spec(keys::kHorizon, d.horizon_s, 0.01, 60.0, "s", "prediction horizon t_h"));
+  schema.add(
+      integer_spec(keys::kIntervals, d.intervals, 1, 200, "shooting intervals N over the horizon"));
+  schema.add(integer_spec(keys::kIntegratorSteps, d.integrator_steps, 1, 50,
+                          "RK4 steps per shooting interval"));
+  schema.add(ParameterSpec{.key = keys::kSolver,
+                           .type = ParameterType::string,
+                           .default_value = std::string("rti"),
+                           .choices = {"rti", "ipopt"},
+                           .doc = "one Gauss-Newton QP per tick (rti), or the NLP solved to "
+                                  "convergence by Ipopt (allocates; for comparison)"});
+  schema.add(ParameterSpec{.key = keys::kQpSolver,
+                           .type = ParameterType::string,
+                           .default_value = d.qp_solver,
+                           .choices = {"riccati_ipm", "sparse_ipm"},
+                           .doc = "QP backend of the RTI"});
+  schema.add(integer_spec(keys::kQpMaxIterations, d.qp_max_iterations, 1, 1000,
+                          "QP iteration limit per tick"));
+  schema.add(real_spec(keys::kQpTolerance, d.qp_tolerance, 1e-14, 1.0, "",
+                       "QP KKT residual tolerance (max-norm)"));
+  schema.add(integer_spec(keys::kIpoptMaxIterations, d.ipopt_max_iterations, 1, 100000,
+                          "Ipopt iteration limit per tick"));
+  schema.add(real_spec(keys::kIpoptTolerance, d.ipopt_tolerance, 1e-14, 1.0, "", "Ipopt tol"));
+  schema.add(real_spec(keys::kRecoveryJumpRatio, d.recovery_jump_ratio, 0.0, std::nullopt, "",
+                       "re-initialise by a rollout from the estimate when it jumps by more than "
+                       "this fraction of (predicted path length + recovery.scale_m)"));
+  schema.add(real_spec(keys::kRecoveryScale, d.recovery_scale_m, 0.0, std::nullopt, "m",
+                       "length added to the predicted path length in the jump test"));
+  schema.add(real_spec(keys::kRecoveryYawJump, d.recovery_yaw_jump_rad, 0.0, std::nullopt, "rad",
+                       "re-initialise when a yaw estimate jumps by more than this"));
+  return schema;
+}
+
+runtime::Status read_settings(const runtime::ParameterSet& parameters, double period_s,
+                              NmpcSettings& settings) {
+  try {
+    NmpcSettings s;
+    copy_array(parameters.reals(keys::kStateWeight), s.state_weight);
+    copy_array(parameters.reals(keys::kTerminalWeight), s.terminal_weight);
+    copy_array(parameters.reals(keys::kInputRateWeight), s.input_rate_weight);
+    for (double w : s.input_rate_weight) {
+      if (!(w > 0.0)) {
+        return runtime::Status::error(std::string("nmpc: ") + keys::kInputRateWeight +
+                                      " must be > 0 in every entry (the QP needs R > 0)");
+      }
+    }
+    s.tractor_steer_max_rad = parameters.real(keys::kTractorSteerMax);
+    s.trailer_steer_max_rad = parameters.real(keys::kTrailerSteerMax);
+    s.hydrostat_min_pct = parameters.real(keys::kHydrostatMin);
+    s.hydrostat_max_pct = parameters.real(keys::kHydrostatMax);
+    if (!(s.hydrostat_min_pct < s.hydrostat_max_pct)) {
+      return runtime::Status::error(std::string("nmpc: ") + keys::kHydrostatMin + " = " +
+                                    std::to_string(s.hydrostat_min_pct) + " must be below " +
+                                    keys::kHydrostatMax + " = " +
+                                    std::to_string(s.hydrostat_max_pct));
+    }
+    s.horizon_s = parameters.real(keys::kHorizon);
+    s.intervals = static_cast<int>(parameters.integer(keys::kIntervals));
+    s.integrator_steps = static_cast<int>(parameters.integer(keys::kIntegratorSteps));
+    s.solver = parameters.string(keys::kSolver) == "ipopt" ? NlpSolver::ipopt : NlpSolver::rti;
+    s.qp_solver = parameters.string(keys::kQpSolver);
+    s.qp_max_iterations = static_cast<int>(parameters.integer(keys::kQpMaxIterations));
+    s.qp_tolerance = parameters.real(keys::kQpTolerance);
+    s.ipopt_max_iterations = static_cast<int>(parameters.integer(keys::kIpoptMaxIterations));
+    s.ipopt_tolerance = parameters.real(keys::kIpoptTolerance);
+    s.recovery_jump_ratio = parameters.real(keys::kRecoveryJumpRatio);
+    s.recovery_scale_m = parameters.real(keys::kRecoveryScale);
+    s.recovery_yaw_jump_rad = parameters.real(keys::kRecoveryYawJump);
+    if (!(s.intervals >= 1) || !(s.horizon_s > 0.0)) {
+      return runtime::Status::error("nmpc: horizon_s and intervals must be positive");
+    }
+    const double ratio = period_s / s.interval_s();
+    if (!(period_s > 0.0) || std::round(ratio) < 1.0 ||
+        std::abs(ratio - std::round(ratio)) > 1e-9 * std::max(1.0, ratio)) {
+      return runtime::Status::error("nmpc: the control period " + std::to_string(period_s) +
+                                    " s must be a whole multiple of horizon_s / intervals = " +
+                                    std::to_string(s.interval_s()) + " s");
+    }
+    settings = s;
+    return runtime::Status::ok();
+  } catch (const std::exception& error) {
+    return runtime::Status::error(std::string("nmpc: ") + error.what());
+  }
+}
+
+}  // namespace furrow::nmpc

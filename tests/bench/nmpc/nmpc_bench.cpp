@@ -1,0 +1,128 @@
+// nmpc_prepare / nmpc_feedback: the two halves of one RTI tick of the paper's NMPC (nx = 10
+// with the input-rate augmentation, nu = 3, N = 15, default settings) in closed loop with the
+// kinematic model on a circle. Each iteration runs a full tick; only the named half is timed
+// (manual time, steady_clock).
+
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "furrow/nmpc/nmpc_controller.hpp"
+#include "furrow/ocp/rk4_integrator.hpp"
+#include "furrow/ocp/vehicle_kinematics.hpp"
+
+namespace {
+
+using furrow::model::ParameterVector;
+using furrow::model::StateVector;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kPeriodS = 0.2;
+constexpr double kRadiusM = 8.0;
+
+class Circle final : public furrow::reference::Reference {
+ public:
+  furrow::reference::ReferencePoint at(double time_s) const noexcept override {
+    const double a = std::max(time_s, 0.0) / kRadiusM;
+    const double b = a - 2.4 / kRadiusM;
+    furrow::reference::ReferencePoint point;
+    point.time_s = time_s;
+    point.state << kRadiusM * std::sin(a), kRadiusM * (1 - std::cos(a)), a, kRadiusM * std::sin(b),
+        kRadiusM * (1 - std::cos(b)), b, 1.0;
+    return point;
+  }
+  double duration_s() const noexcept override { return 1e9; }
+};
+
+class Loop {
+ public:
+  Loop() : plant_(furrow::ocp::VehicleKinematics{}, kPeriodS, 10) {
+    furrow::runtime::ParameterSet parameters;
+    for (const auto& spec : furrow::nmpc::NmpcController::schema().specs()) {
+      parameters.set(spec.key, *spec.default_value);
+    }
+    furrow::runtime::PluginContext context;
+    context.period_s = kPeriodS;
+    context.reference = &circle_;
+    if (!controller_.configure(parameters, context)) std::abort();
+    state_ = circle_.at(0.0).state;
+    command_.input << std::atan(1.4 / kRadiusM), 0.0, 62.5;
+    estimate_.parameters = furrow::model::full_traction(0.0);
+    for (int i = 0; i < 20; ++i) {
+      feedback();
+      prepare();
+    }
+  }
+
+  double feedback() {
+    estimate_.time_s = time_s_;
+    estimate_.state = state_;
+    const furrow::runtime::ControlRequest request{time_s_, &estimate_, &circle_, &command_};
+    furrow::runtime::Command next = command_;
+    const Clock::time_point start = Clock::now();
+    const furrow::runtime::TickStatus status = controller_.feedback(request, next);
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    if (status.usable()) command_ = next;
+    Eigen::VectorXd x_next(7);
+    plant_.simulate(state_, command_.input, slip_, x_next);
+    state_ = x_next;
+    return elapsed;
+  }
+
+  double prepare() {
+    const Clock::time_point start = Clock::now();
+    const furrow::runtime::TickStatus status = controller_.prepare(time_s_ + kPeriodS);
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    benchmark::DoNotOptimize(status);
+    time_s_ += kPeriodS;
+    return elapsed;
+  }
+
+  const furrow::nmpc::NmpcController& controller() const { return controller_; }
+
+ private:
+  Circle circle_;
+  furrow::nmpc::NmpcController controller_;
+  furrow::ocp::Rk4Integrator<furrow::ocp::VehicleKinematics> plant_;
+  ParameterVector slip_ = (ParameterVector() << 0.95, 0.9, 0.9, 0.0).finished();
+  StateVector state_;
+  furrow::runtime::Estimate estimate_;
+  furrow::runtime::Command command_;
+  double time_s_ = 0.0;
+};
+
+void nmpc_prepare(benchmark::State& state) {
+  Loop loop;
+  for (auto _ : state) {
+    loop.feedback();
+    state.SetIterationTime(loop.prepare());
+  }
+}
+BENCHMARK(nmpc_prepare)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(2000)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+void nmpc_feedback(benchmark::State& state) {
+  Loop loop;
+  double iterations = 0.0;
+  for (auto _ : state) {
+    state.SetIterationTime(loop.feedback());
+    loop.prepare();
+    iterations += loop.controller().last_result().iterations;
+  }
+  state.counters["qp_iterations"] = iterations / static_cast<double>(state.iterations());
+}
+BENCHMARK(nmpc_feedback)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(2000)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,3 @@
+# tests/unit/nmpc: the nmpc controller's schema, safety and diagnostics, and closed-loop tracking.
+furrow_add_test(nmpc_controller_test SOURCES nmpc_controller_test.cpp LIBRARIES furrow_nmpc_core)
+furrow_add_test(nmpc_closed_loop_test SOURCES nmpc_closed_loop_test.cpp LIBRARIES furrow_nmpc_core)

@@ -1,0 +1,165 @@
+// The nmpc controller's contract outside closed-loop tracking: schema defaults are the
+// paper's, configuration errors are named, failed solves never reach the command, and the
+// diagnostics are filled.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "closed_loop.hpp"
+
+namespace furrow::nmpc {
+namespace {
+
+using testing::CircleReference;
+using testing::defaults_of;
+
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+
+runtime::PluginContext context_for(const reference::Reference& reference) {
+  runtime::PluginContext context;
+  context.instance_name = "controller";
+  context.period_s = 0.2;
+  context.reference = &reference;
+  return context;
+}
+
+TEST(NmpcSchema, DefaultsAreThePapersEquationNine) {
+  NmpcSettings settings;
+  ASSERT_TRUE(read_settings(defaults_of(NmpcController::schema()), 0.2, settings));
+  EXPECT_EQ(settings.state_weight, (std::array<double, 7>{2, 2, 0, 4, 4, 0, 0}));
+  EXPECT_EQ(settings.terminal_weight, (std::array<double, 7>{20, 20, 0, 40, 40, 0, 0}));
+  EXPECT_EQ(settings.input_rate_weight, (std::array<double, 3>{7, 7, 7}));
+  EXPECT_DOUBLE_EQ(settings.tractor_steer_max_rad, 35 * kDegree);
+  EXPECT_DOUBLE_EQ(settings.trailer_steer_max_rad, 25 * kDegree);
+  EXPECT_EQ(settings.hydrostat_min_pct, 0.0);
+  EXPECT_EQ(settings.hydrostat_max_pct, 100.0);
+  EXPECT_EQ(settings.horizon_s, 3.0);
+  EXPECT_EQ(settings.intervals, 15);
+  EXPECT_EQ(settings.solver, NlpSolver::rti);
+  EXPECT_EQ(settings.qp_solver, "riccati_ipm");
+}
+
+TEST(NmpcSchema, RejectsAPeriodThatIsNotAWholeNumberOfIntervals) {
+  NmpcSettings settings;
+  const runtime::Status status =
+      read_settings(defaults_of(NmpcController::schema()), 0.3, settings);
+  ASSERT_FALSE(status);
+  EXPECT_EQ(status.message(),
+            "nmpc: the control period 0.300000 s must be a whole multiple of horizon_s / "
+            "intervals = 0.200000 s");
+}
+
+TEST(NmpcSchema, RejectsAnEmptyHydrostatRange) {
+  runtime::ParameterSet parameters = defaults_of(NmpcController::schema());
+  parameters.set(keys::kHydrostatMin, 100.0);
+  NmpcSettings settings;
+  const runtime::Status status = read_settings(parameters, 0.2, settings);
+  ASSERT_FALSE(status);
+  EXPECT_EQ(status.message(),
+            "nmpc: bounds.hydrostat_min_pct = 100.000000 must be below bounds.hydrostat_max_pct "
+            "= 100.000000");
+}
+
+TEST(NmpcController, NamesItsDiagnosticsAndFillsThemAfterATick) {
+  const CircleReference circle(8.0, 1.0);
+  NmpcController controller;
+  ASSERT_TRUE(controller.configure(defaults_of(NmpcController::schema()), context_for(circle)));
+  EXPECT_EQ(controller.diagnostic_names(),
+            (std::vector<std::string>{"qp_iterations", "kkt_residual", "status", "cost",
+                                      "reinitialisations"}));
+  runtime::Estimate estimate;
+  estimate.state = circle.at(0.0).state;
+  estimate.parameters = model::full_traction(0.0);
+  runtime::Command previous;
+  previous.input << std::atan(1.4 / 8.0), 0.0, 62.5;
+  runtime::Command command = previous;
+  const runtime::TickStatus status =
+      controller.feedback({0.0, &estimate, &circle, &previous}, command);
+  ASSERT_TRUE(status.usable()) << status.message;
+  std::array<double, 5> values{};
+  controller.diagnostics(values);
+  EXPECT_GE(values[0], 1.0);  // QP iterations
+  EXPECT_LE(values[0], controller.settings().qp_max_iterations);
+  EXPECT_LT(values[1], controller.settings().qp_tolerance);  // converged QP
+  EXPECT_EQ(values[2], 0.0);                                 // QpStatus::converged
+  EXPECT_GT(values[3], 0.0);                                 // cost
+  EXPECT_EQ(values[4], 1.0);                                 // the start's rollout
+}
+
+TEST(NmpcController, ANonFiniteEstimateFailsAndLeavesTheCommandUntouched) {
+  const CircleReference circle(8.0, 1.0);
+  NmpcController controller;
+  ASSERT_TRUE(controller.configure(defaults_of(NmpcController::schema()), context_for(circle)));
+  runtime::Estimate estimate;
+  estimate.state = circle.at(0.0).state;
+  estimate.parameters = model::full_traction(0.0);
+  runtime::Command previous;
+  previous.input << 0.1, -0.05, 60.0;
+  runtime::Command command = previous;
+  ASSERT_TRUE(controller.feedback({0.0, &estimate, &circle, &previous}, command).usable());
+  ASSERT_TRUE(controller.prepare(0.2).usable());
+
+  estimate.state(model::state::psit) = std::nan("");
+  runtime::Command untouched;
+  untouched.input << 0.3, 0.2, 10.0;
+  runtime::Command sent = untouched;
+  const runtime::TickStatus status =
+      controller.feedback({0.2, &estimate, &circle, &previous}, sent);
+  EXPECT_EQ(status.code, runtime::TickCode::failed);
+  EXPECT_EQ(status.message, "nmpc: non-finite estimate or previous command");
+  EXPECT_EQ(sent.input, untouched.input);
+  EXPECT_EQ(sent.mode, untouched.mode);
+
+  // The next good estimate is served again, from a fresh rollout.
+  estimate.state = circle.at(0.4).state;
+  const long rollouts = controller.reinitialisations();
+  EXPECT_TRUE(controller.prepare(0.4).usable());
+  EXPECT_TRUE(controller.feedback({0.4, &estimate, &circle, &previous}, sent).usable());
+  EXPECT_EQ(controller.reinitialisations(), rollouts + 1);
+  EXPECT_TRUE(sent.input.allFinite());
+}
+
+TEST(NmpcController, ReportsAnUnknownQpSolverAtConfiguration) {
+  const CircleReference circle(8.0, 1.0);
+  runtime::ParameterSet parameters = defaults_of(NmpcController::schema());
+  parameters.set(keys::kQpSolver, std::string("qpoases"));
+  NmpcController controller;
+  const runtime::Status status = controller.configure(parameters, context_for(circle));
+  ASSERT_FALSE(status);
+  EXPECT_EQ(status.message(), "nmpc: qp_solver = \"qpoases\" is not a known QP solver");
+}
+
+TEST(NmpcController, IpoptModeSolvesTheSameProblemToConvergence) {
+  const CircleReference circle(8.0, 1.0);
+  runtime::ParameterSet parameters = defaults_of(NmpcController::schema());
+  parameters.set(keys::kSolver, std::string("ipopt"));
+  NmpcController ipopt;
+  ASSERT_TRUE(ipopt.configure(parameters, context_for(circle)));
+  runtime::Estimate estimate;
+  estimate.state = circle.at(0.0).state;
+  estimate.state(model::state::yt) += 0.3;
+  estimate.parameters = model::full_traction(0.0);
+  runtime::Command previous;
+  previous.input << std::atan(1.4 / 8.0), 0.0, 62.5;
+  runtime::Command from_ipopt = previous;
+  ASSERT_EQ(ipopt.feedback({0.0, &estimate, &circle, &previous}, from_ipopt).code,
+            runtime::TickCode::ok);
+  EXPECT_EQ(ipopt.last_result().termination, ocp::OcpTermination::converged);
+
+  // RTI ticks on a frozen estimate and time converge to the same NLP solution: compare the
+  // first input. Prepared at the same time (no shift) by re-sending the same request.
+  NmpcController rti;
+  ASSERT_TRUE(rti.configure(defaults_of(NmpcController::schema()), context_for(circle)));
+  runtime::Command from_rti = previous;
+  for (int round = 0; round < 30; ++round) {
+    ASSERT_TRUE(rti.feedback({0.0, &estimate, &circle, &previous}, from_rti).usable());
+  }
+  // The QP tolerance (1e-6) bounds how close RTI gets; inputs agree to ~1e-4 in rad and %.
+  EXPECT_NEAR(from_rti.input(0), from_ipopt.input(0), 1e-4);
+  EXPECT_NEAR(from_rti.input(1), from_ipopt.input(1), 1e-4);
+  EXPECT_NEAR(from_rti.input(2), from_ipopt.input(2), 1e-3);
+}
+
+}  // namespace
+}  // namespace furrow::nmpc
