@@ -46,7 +46,8 @@ class ReusingLdlt : public Eigen::CholmodSimplicialLDLT<SparseMatrix, Eigen::Low
 
   long factor_nonzeros() const {
     if (m_cholmodFactor == nullptr || m_cholmodFactor->is_super) return 0;
-    const int* column_counts = static_cast<const int*>(m_cholmodFactor->nz);
+    // ColCount holds the column counts of L from the symbolic analysis (nz is numeric-only).
+    const int* column_counts = static_cast<const int*>(m_cholmodFactor->ColCount);
     long sum = 0;
     for (std::size_t j = 0; j < m_cholmodFactor->n; ++j) sum += column_counts[j];
     return sum;

@@ -1,6 +1,7 @@
 # Unit tests of the OCP QP solvers (riccati_ipm, sparse_ipm), the KKT yardstick and the QP file.
 furrow_add_test(furrow_qp_test
   SOURCES qp_solver_test.cpp qp_backends_agree_test.cpp kkt_residual_test.cpp qp_file_test.cpp
+    sparse_ipm_kkt_test.cpp
   LIBRARIES Furrow::ocp TIMEOUT 120)
 furrow_add_test(furrow_qp_allocation_test
   SOURCES qp_solve_allocation_test.cpp
