@@ -29,6 +29,25 @@ function(run_step name)
   set(step_output "${output}" PARENT_SCOPE)
 endfunction()
 
+# Fails unless `library` resolves libfurrow_runtime.so.0 from its own RUNPATH to `expected_dir`
+# (no search directories are given, so the system paths and RUNPATH are all there is).
+function(expect_runtime_resolved library expected_dir)
+  file(GET_RUNTIME_DEPENDENCIES LIBRARIES "${library}"
+    RESOLVED_DEPENDENCIES_VAR resolved UNRESOLVED_DEPENDENCIES_VAR unresolved)
+  foreach(dependency IN LISTS resolved)
+    if(dependency MATCHES "/libfurrow_runtime\\.so")
+      get_filename_component(directory "${dependency}" DIRECTORY)
+      file(REAL_PATH "${directory}" directory)
+      file(REAL_PATH "${expected_dir}" expected)
+      if(NOT directory STREQUAL expected)
+        message(FATAL_ERROR "${library} resolves the runtime in ${directory}, not ${expected}")
+      endif()
+      return()
+    endif()
+  endforeach()
+  message(FATAL_ERROR "${library} does not resolve libfurrow_runtime (unresolved: ${unresolved})")
+endfunction()
+
 function(expect_file path)
   if(NOT EXISTS "${path}")
     message(FATAL_ERROR "expected ${path} after install; it is missing")
@@ -49,6 +68,7 @@ foreach(relative
     share/furrow/docs/plugin-guide.md)
   expect_file("${prefix}/${relative}")
 endforeach()
+expect_runtime_resolved("${prefix}/lib/furrow/plugins/libfurrow_pure_pursuit.so" "${prefix}/lib")
 # The in-tree copy of the example must not be what gets described below.
 file(REMOVE "${prefix}/lib/furrow/plugins/libfurrow_pure_pursuit.so")
 
@@ -103,6 +123,7 @@ endforeach()
 run_step("install the example" "${CMAKE_COMMAND}" --install "${example_build}")
 set(installed_plugin "${example_prefix}/lib/furrow/plugins/libfurrow_pure_pursuit.so")
 expect_file("${installed_plugin}")
+expect_runtime_resolved("${installed_plugin}" "${prefix}/lib")
 run_step("furrow describe the installed example"
   ${clean_env} "${prefix}/bin/furrow" describe "${installed_plugin}")
 string(FIND "${step_output}" "pure_pursuit 1.0.0 (controller)" position)
