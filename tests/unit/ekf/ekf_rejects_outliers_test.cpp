@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <numbers>
 
 #include "furrow/ekf/ekf.hpp"
 #include "synthetic_vehicle.hpp"
@@ -115,6 +116,42 @@ TEST(EkfOutliers, RestartsFromTheFixAfterTwoSecondsOfRejectionsOfAPersistentJump
   shifted_truth(model::state::yt) += 3.0;
   shifted_truth(model::state::yi) += 3.0;
   EXPECT_LT(testing::position_error_m(estimate.state, shifted_truth), 0.08);
+}
+
+TEST(EkfOutliers, RestartKeepsTheYawOnTheTurnOfThePreviousEstimate) {
+  testing::SyntheticVehicleOptions truth_options;
+  truth_options.seed = 13;
+  testing::Excitation none;
+  none.tractor_steer_amplitude_rad = 0.0;
+  none.trailer_steer_amplitude_rad = 0.0;
+  none.hydrostat_amplitude_pct = 0.0;
+  testing::SyntheticVehicle vehicle(truth_options, none);
+  const model::InputVector turn(0.4, 0.0, 60.0);  // ~0.26 rad/s: two laps in 60 s.
+  Ekf filter(EkfOptions{}, model::VehicleConstants{});
+  runtime::Estimate estimate;
+  (void)filter.feedback(vehicle.measurement(), vehicle.previous_command(), estimate);
+  for (int step = 1; step <= 300; ++step) {
+    vehicle.advance_with(turn);
+    (void)filter.feedback(vehicle.measurement(), vehicle.previous_command(), estimate);
+  }
+  double trailer_yaw_before_rad = 0.0;
+  for (int step = 1; step <= 10; ++step) {  // Ten rejected fixes: the tenth restarts.
+    trailer_yaw_before_rad = filter.state()(model::state::psii);
+    vehicle.advance_with(turn);
+    runtime::Measurement shifted = vehicle.measurement();
+    shifted.values(out::xt) -= 3.0;
+    shifted.values(out::xi) -= 3.0;
+    (void)filter.feedback(shifted, vehicle.previous_command(), estimate);
+  }
+  ASSERT_EQ(filter.counters().reinitialisations, 1u);
+  ASSERT_GT(trailer_yaw_before_rad, 4.0 * std::numbers::pi);
+  // The restart takes the antenna vector's direction on the turn nearest to the previous
+  // estimate (atan2 alone would land in (-pi, pi], more than 3 pi away). How far within pi it
+  // lands depends on the antenna vector, which eq. (1)'s truth does not keep rigid.
+  EXPECT_LE(std::abs(filter.state()(model::state::psii) - trailer_yaw_before_rad),
+            std::numbers::pi);
+  EXPECT_NEAR(filter.state()(model::state::psit) - filter.state()(model::state::psii),
+              vehicle.measurement().values(out::beta), 1e-12);
 }
 
 TEST(EkfOutliers, RejectsASpeedSpikeAndCountsIt) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "furrow/model/adaptive_kinematic_model.hpp"
@@ -147,7 +148,13 @@ void Ekf::initialise(const runtime::Measurement& measurement,
   const double xi = measurement.values(output::xi);
   const double yi = measurement.values(output::yi);
   // The trailer-to-tractor antenna vector points along psi^i when the vehicle is aligned.
-  const double trailer_yaw_rad = std::atan2(yt - yi, xt - xi);
+  double trailer_yaw_rad = std::atan2(yt - yi, xt - xi);
+  if (initialised_) {
+    // A restart keeps the yaw continuous: the turn nearest to the previous estimate.
+    const double previous_rad = state_(state::psii);
+    trailer_yaw_rad += 2.0 * std::numbers::pi *
+                       std::round((previous_rad - trailer_yaw_rad) / (2.0 * std::numbers::pi));
+  }
   const double trailer_steer_rad = channel_usable(measurement, output::delta_i)
                                        ? measurement.values(output::delta_i)
                                        : previous_command.input(model::input::delta_i);
