@@ -39,7 +39,8 @@ class Loop {
  public:
   Loop() : plant_(furrow::ocp::VehicleKinematics{}, kPeriodS, 10) {
     furrow::runtime::ParameterSet parameters;
-    for (const auto& spec : furrow::nmpc::NmpcController::schema().specs()) {
+    const furrow::runtime::ParameterSchema schema = furrow::nmpc::NmpcController::schema();
+    for (const auto& spec : schema.specs()) {
       parameters.set(spec.key, *spec.default_value);
     }
     furrow::runtime::PluginContext context;
