@@ -1,0 +1,33 @@
+#pragma once
+// The LMPC's configuration (paper eq. 13 and Sec. IV-B defaults) and its parameter schema.
+
+#include <array>
+#include <string>
+
+#include "furrow/runtime/parameters.hpp"
+#include "furrow/runtime/status.hpp"
+
+namespace furrow::lmpc {
+
+struct LmpcSettings {
+  double horizon_s = 3.0;  ///< t_h; N = round(horizon_s / period_s) intervals.
+  /// Q on (z - z_r), z = (x^t, y^t, w cos psi^t, w sin psi^t, x^i, y^i, w cos psi^i, w sin psi^i).
+  std::array<double, 8> state_weights{1.0, 1.0, 0.0, 0.0, 0.01, 0.0, 0.0, 0.0};
+  double terminal_weight_factor = 10.0;  ///< S = terminal_weight_factor * Q.
+  /// R on the change of u_z between samples.
+  std::array<double, 4> input_change_weights{1.0, 1.0, 0.01, 0.01};
+  double max_velocity_mps = 2.0;  ///< |z3|, |z4|, |z7|, |z8| <= this over the horizon.
+  std::string qp_solver = "riccati_ipm";
+  int qp_max_iterations = 50;
+  double qp_tolerance = 1e-8;
+  /// Below this ground speed steering is held at the previous command (w^2 divides).
+  double min_steering_speed_mps = 0.1;
+  bool use_traction_estimates = false;
+};
+
+runtime::ParameterSchema lmpc_schema();
+
+/// Reads validated parameters; the error names the parameter and the violated relation.
+runtime::Status read_lmpc_settings(const runtime::ParameterSet& parameters, LmpcSettings& settings);
+
+}  // namespace furrow::lmpc

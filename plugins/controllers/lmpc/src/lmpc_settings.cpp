@@ -1,0 +1,97 @@
+#include "furrow/lmpc/lmpc_settings.hpp"
+
+#include <algorithm>
+
+namespace furrow::lmpc {
+
+namespace fr = furrow::runtime;
+
+namespace {
+fr::ParameterSpec real_spec(std::string key, double value, double minimum, double maximum,
+                            std::string unit, std::string doc) {
+  return {.key = std::move(key),
+          .type = fr::ParameterType::real,
+          .default_value = value,
+          .minimum = minimum,
+          .maximum = maximum,
+          .unit = std::move(unit),
+          .doc = std::move(doc)};
+}
+
+template <std::size_t N>
+fr::ParameterSpec weights_spec(std::string key, const std::array<double, N>& value,
+                               std::string doc) {
+  return {.key = std::move(key),
+          .type = fr::ParameterType::real_array,
+          .default_value = std::vector<double>(value.begin(), value.end()),
+          .minimum = 0.0,
+          .maximum = 1e6,
+          .array_size = N,
+          .doc = std::move(doc)};
+}
+}  // namespace
+
+fr::ParameterSchema lmpc_schema() {
+  const LmpcSettings d;
+  fr::ParameterSchema schema;
+  schema
+      .add(real_spec("horizon_s", d.horizon_s, 0.2, 30.0, "s",
+                     "Prediction horizon t_h; N = round(horizon_s / period_s) intervals"))
+      .add(weights_spec("state_weights", d.state_weights,
+                        "Q diagonal on z - z_r, z = (x^t, y^t, v cos psi^t, v sin psi^t, x^i, "
+                        "y^i, v cos psi^i, v sin psi^i)"))
+      .add(real_spec("terminal_weight_factor", d.terminal_weight_factor, 0.0, 1e6, "",
+                     "Terminal weight S = factor * Q"))
+      .add(weights_spec("input_change_weights", d.input_change_weights,
+                        "R diagonal on the change of the virtual inputs u_z between samples; "
+                        "each entry > 0"))
+      .add(real_spec("max_velocity_mps", d.max_velocity_mps, 0.1, 10.0, "m/s",
+                     "Bound on |z3|, |z4|, |z7|, |z8| over the horizon and at its end"))
+      .add({.key = "qp_solver",
+            .type = fr::ParameterType::string,
+            .default_value = d.qp_solver,
+            .choices = {"riccati_ipm", "sparse_ipm"},
+            .doc = "QP backend of core/ocp"})
+      .add({.key = "qp_max_iterations",
+            .type = fr::ParameterType::integer,
+            .default_value = std::int64_t{d.qp_max_iterations},
+            .minimum = 1.0,
+            .maximum = 1000.0,
+            .doc = "Interior-point iteration limit per tick"})
+      .add(real_spec("qp_tolerance", d.qp_tolerance, 1e-14, 1e-2, "",
+                     "KKT residual (max-norm) at which the QP counts as converged"))
+      .add(real_spec("min_steering_speed_mps", d.min_steering_speed_mps, 1e-3, 2.0, "m/s",
+                     "Below this ground speed the steering angles hold their previous values "
+                     "(the transform divides by v^2); HP still follows the linear design"))
+      .add({.key = "use_traction_estimates",
+            .type = fr::ParameterType::boolean,
+            .default_value = d.use_traction_estimates,
+            .doc = "Use mu, kappa, eta in the transforms when the estimator learns them "
+                   "(false: 1, the paper's version)"});
+  return schema;
+}
+
+fr::Status read_lmpc_settings(const fr::ParameterSet& parameters, LmpcSettings& s) {
+  s.horizon_s = parameters.real("horizon_s");
+  const auto& q = parameters.reals("state_weights");
+  const auto& r = parameters.reals("input_change_weights");
+  if (q.size() != s.state_weights.size() || r.size() != s.input_change_weights.size()) {
+    return fr::Status::error("state_weights needs 8 entries and input_change_weights 4");
+  }
+  std::copy(q.begin(), q.end(), s.state_weights.begin());
+  std::copy(r.begin(), r.end(), s.input_change_weights.begin());
+  if (*std::min_element(r.begin(), r.end()) <= 0.0) {
+    return fr::Status::error(
+        "input_change_weights: every entry must be > 0 (R must be positive definite)");
+  }
+  s.terminal_weight_factor = parameters.real("terminal_weight_factor");
+  s.max_velocity_mps = parameters.real("max_velocity_mps");
+  s.qp_solver = parameters.string("qp_solver");
+  s.qp_max_iterations = static_cast<int>(parameters.integer("qp_max_iterations"));
+  s.qp_tolerance = parameters.real("qp_tolerance");
+  s.min_steering_speed_mps = parameters.real("min_steering_speed_mps");
+  s.use_traction_estimates = parameters.boolean("use_traction_estimates");
+  return fr::Status::ok();
+}
+
+}  // namespace furrow::lmpc

@@ -1,0 +1,7 @@
+# tests/unit/lmpc: the ISL-LMPC's transforms, linear model, QP and controller (plugins/controllers/lmpc).
+furrow_add_test(lmpc_linear_model_test SOURCES linear_model_test.cpp LIBRARIES furrow_lmpc_core)
+furrow_add_test(lmpc_transform_test SOURCES transform_test.cpp LIBRARIES furrow_lmpc_core)
+furrow_add_test(lmpc_linearisation_accuracy_test SOURCES linearisation_accuracy_test.cpp
+  LIBRARIES furrow_lmpc_core)
+furrow_add_test(lmpc_controller_test SOURCES lmpc_controller_test.cpp
+  LIBRARIES furrow_lmpc_core Furrow::reference)

@@ -1,0 +1,220 @@
+// The LMPC controller on eq. (1) in closed loop (RK4 plant, perfect estimate): follows the
+// figure-8 from standstill and stops at its end, inputs within bounds; selectable QP backend;
+// configuration errors; failures on bad input; diagnostics.
+
+#include "furrow/lmpc/lmpc_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "furrow/model/adaptive_kinematic_model.hpp"
+#include "furrow/reference/figure8_reference.hpp"
+
+namespace furrow::lmpc {
+namespace {
+
+namespace fm = furrow::model;
+namespace fr = furrow::runtime;
+
+fr::ParameterSet defaults_of(const fr::ParameterSchema& schema) {
+  fr::ParameterSet set;
+  for (const auto& spec : schema.specs()) set.set(spec.key, *spec.default_value);
+  return set;
+}
+
+/// Eq. (1) with the drawbar angle closed by the hitch geometry, beta = psi^t - psi^i - delta^i
+/// (common sign convention), so the plant is self-contained.
+double drawbar_angle_rad(const fm::StateVector& x, const fm::InputVector& u) {
+  return std::remainder(x(fm::state::psit) - x(fm::state::psii) - u(fm::input::delta_i),
+                        2.0 * M_PI);
+}
+
+fm::StateVector step_plant(const fm::StateVector& x, const fm::InputVector& u, double period_s,
+                           const fm::VehicleConstants& c) {
+  constexpr int kSubsteps = 10;
+  const double h = period_s / kSubsteps;
+  fm::StateVector s = x;
+  auto rate = [&](const fm::StateVector& y) {
+    return fm::derivative<double>(y, u, fm::full_traction(drawbar_angle_rad(y, u)), c);
+  };
+  for (int i = 0; i < kSubsteps; ++i) {
+    const fm::StateVector k1 = rate(s);
+    const fm::StateVector k2 = rate(s + 0.5 * h * k1);
+    const fm::StateVector k3 = rate(s + 0.5 * h * k2);
+    const fm::StateVector k4 = rate(s + h * k3);
+    s += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  return s;
+}
+
+struct ClosedLoopResult {
+  double tractor_mean_m = 0.0;
+  double tractor_max_m = 0.0;
+  double final_speed_mps = 0.0;
+  double final_distance_to_end_m = 0.0;
+  bool inputs_in_bounds = true;
+  bool all_ok = true;
+  int held_ticks_at_start = 0;
+};
+
+ClosedLoopResult run_closed_loop(const fr::ParameterSet& parameters, double extra_time_s) {
+  const fm::VehicleConstants vehicle{};
+  reference::Figure8Options options;
+  const reference::Figure8Reference figure8(options, vehicle);
+  fr::PluginContext context;
+  context.vehicle = vehicle;
+  context.period_s = 0.2;
+  context.reference = &figure8;
+  LmpcController controller;
+  EXPECT_TRUE(controller.configure(parameters, context));
+  EXPECT_TRUE(controller.activate());
+
+  fm::StateVector x = figure8.at(0.0).state;
+  x(fm::state::v) = 0.0;  // Standstill.
+  fr::Command command;
+  fr::Estimate estimate;
+  ClosedLoopResult result;
+  const int ticks = static_cast<int>((figure8.duration_s() + extra_time_s) / context.period_s);
+  int moving_ticks = 0;
+  bool starting = true;
+  for (int k = 0; k < ticks; ++k) {
+    const double t = k * context.period_s;
+    estimate.time_s = t;
+    estimate.state = x;
+    estimate.parameters = fm::full_traction(drawbar_angle_rad(x, command.input));
+    const fr::Command previous = command;
+    const fr::ControlRequest request{t, &estimate, &figure8, &previous};
+    const fr::TickStatus status = controller.feedback(request, command);
+    if (status.code != fr::TickCode::ok) result.all_ok = false;
+    if (starting && controller.last_steering_held()) ++result.held_ticks_at_start;
+    if (!controller.last_steering_held()) starting = false;
+    const fm::InputVector& u = command.input;
+    if (!u.allFinite() || std::abs(u(0)) > 35.0 * M_PI / 180.0 + 1e-12 ||
+        std::abs(u(1)) > 25.0 * M_PI / 180.0 + 1e-12 || u(2) < 0.0 || u(2) > 100.0) {
+      result.inputs_in_bounds = false;
+    }
+    EXPECT_TRUE(controller.prepare(t + context.period_s).usable());
+    x = step_plant(x, u, context.period_s, vehicle);
+    if (t + context.period_s <= figure8.duration_s()) {
+      const fm::StateVector r = figure8.at(t + context.period_s).state;
+      const double e_t = std::hypot(x(0) - r(0), x(1) - r(1));
+      result.tractor_mean_m += e_t;
+      result.tractor_max_m = std::max(result.tractor_max_m, e_t);
+      ++moving_ticks;
+    }
+  }
+  result.tractor_mean_m /= moving_ticks;
+  result.final_speed_mps = x(fm::state::v);
+  const fm::StateVector end = figure8.at(figure8.duration_s()).state;
+  result.final_distance_to_end_m = std::hypot(x(0) - end(0), x(1) - end(1));
+  return result;
+}
+
+TEST(LmpcController, FollowsTheFigureEightFromStandstillAndStopsAtItsEnd) {
+  const ClosedLoopResult r = run_closed_loop(defaults_of(LmpcController::schema()), 20.0);
+  EXPECT_TRUE(r.all_ok);
+  EXPECT_TRUE(r.inputs_in_bounds);
+  // Starting at v = 0, the first tick cannot steer (v < 0.1 m/s) and holds delta = 0; the
+  // hydrostat gets the vehicle moving at once.
+  EXPECT_GE(r.held_ticks_at_start, 1);
+  EXPECT_LE(r.held_ticks_at_start, 3);
+  // Perfect estimate, no noise, no slip: the tractor lags the time-based reference while it
+  // accelerates (tau = 2.05 s) and on the 6 m arcs; the paper's real vehicle had 19-37 cm.
+  std::printf("tractor mean %.3f max %.3f m, final v %.4f m/s, %.3f m past the end\n",
+              r.tractor_mean_m, r.tractor_max_m, r.final_speed_mps, r.final_distance_to_end_m);
+  EXPECT_LT(r.tractor_mean_m, 0.25);
+  EXPECT_LT(r.tractor_max_m, 1.0);
+  // No assertion on the trailer here: eq. (1) integrates the trailer's position on its own
+  // (no hitch constraint), so this plant's trailer drifts metres from any towed trailer over a
+  // lap whatever the controller does. The trailer is checked on the simulated vehicle
+  // (tests/integration/lmpc).
+  // The reference stops at its end: HP to 0, the wheel speed decays with tau, steering held.
+  // Coasting from 1 m/s with HP = 0 covers v tau = 2.05 m; the LMPC sees the stop 3 s ahead
+  // and brakes early, so the vehicle overshoots the end by about half of that (1.09 m).
+  EXPECT_LT(r.final_speed_mps, 0.01);
+  EXPECT_LT(r.final_distance_to_end_m, 1.5);
+}
+
+TEST(LmpcController, SparseBackendGivesTheSameClosedLoop) {
+  fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  parameters.set("qp_solver", std::string("sparse_ipm"));
+  const ClosedLoopResult sparse = run_closed_loop(parameters, 0.0);
+  const ClosedLoopResult banded = run_closed_loop(defaults_of(LmpcController::schema()), 0.0);
+  EXPECT_TRUE(sparse.all_ok);
+  // Both converge to 1e-8 KKT residual on the same QPs; closed loops agree to ~1e-6 m.
+  EXPECT_NEAR(sparse.tractor_mean_m, banded.tractor_mean_m, 1e-4);
+}
+
+TEST(LmpcController, HorizonIsThreeSecondsAtTheRunsPeriod) {
+  fr::PluginContext context;
+  context.period_s = 0.2;
+  LmpcController controller;
+  ASSERT_TRUE(controller.configure(defaults_of(LmpcController::schema()), context));
+  EXPECT_EQ(controller.horizon(), 15);
+  context.period_s = 0.1;
+  ASSERT_TRUE(controller.configure(defaults_of(LmpcController::schema()), context));
+  EXPECT_EQ(controller.horizon(), 30);
+}
+
+TEST(LmpcController, RejectsAZeroInputChangeWeight) {
+  fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  parameters.set("input_change_weights", std::vector<double>{1.0, 0.0, 0.01, 0.01});
+  LmpcController controller;
+  const fr::Status status = controller.configure(parameters, fr::PluginContext{});
+  EXPECT_FALSE(status);
+  EXPECT_EQ(status.message(),
+            "input_change_weights: every entry must be > 0 (R must be positive definite)");
+}
+
+TEST(LmpcController, NonFiniteEstimateFailsAndHoldsSteeringWithHydrostatOff) {
+  const fm::VehicleConstants vehicle{};
+  const reference::Figure8Reference figure8(reference::Figure8Options{}, vehicle);
+  fr::PluginContext context;
+  context.reference = &figure8;
+  LmpcController controller;
+  ASSERT_TRUE(controller.configure(defaults_of(LmpcController::schema()), context));
+  ASSERT_TRUE(controller.activate());
+  fr::Estimate estimate;
+  estimate.state(fm::state::v) = std::nan("");
+  fr::Command previous;
+  previous.input << 0.1, -0.05, 60.0;
+  fr::Command command;
+  const fr::TickStatus status = controller.feedback({1.0, &estimate, &figure8, &previous}, command);
+  EXPECT_EQ(status.code, fr::TickCode::failed);
+  EXPECT_EQ(status.message, "lmpc: non-finite estimate");
+  EXPECT_EQ(command.input, fm::InputVector(0.1, -0.05, 0.0));
+}
+
+TEST(LmpcController, CountsClampsInItsDiagnostics) {
+  const fm::VehicleConstants vehicle{};
+  const reference::Figure8Reference figure8(reference::Figure8Options{}, vehicle);
+  fr::PluginContext context;
+  context.reference = &figure8;
+  LmpcController controller;
+  ASSERT_TRUE(controller.configure(defaults_of(LmpcController::schema()), context));
+  ASSERT_TRUE(controller.activate());
+  const std::vector<std::string> names = controller.diagnostic_names();
+  ASSERT_EQ(names.size(), 7u);
+  EXPECT_EQ(names[3], "clamped_delta_t");
+  // 5 m left of the reference, at speed, heading along it: the LMPC asks for a hard left turn.
+  fr::Estimate estimate;
+  estimate.state = figure8.at(10.0).state;
+  estimate.state(fm::state::yt) += 5.0;
+  estimate.state(fm::state::yi) += 5.0;
+  estimate.parameters = fm::full_traction(0.0);
+  fr::Command previous;
+  fr::Command command;
+  ASSERT_TRUE(controller.feedback({10.0, &estimate, &figure8, &previous}, command).usable());
+  std::vector<double> values(names.size());
+  controller.diagnostics(values);
+  EXPECT_EQ(values[2], 0.0);  // qp_status converged.
+  EXPECT_GT(values[0], 0.0);
+  EXPECT_LT(values[1], 1e-8);
+  EXPECT_EQ(values[3], 1.0);  // One tick, one tractor steering clamp.
+  EXPECT_DOUBLE_EQ(command.input(fm::input::delta_t), -35.0 * M_PI / 180.0);
+}
+
+}  // namespace
+}  // namespace furrow::lmpc
