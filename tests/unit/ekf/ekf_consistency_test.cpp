@@ -50,11 +50,16 @@ MonteCarloStatistics run_monte_carlo() {
   MonteCarloStatistics statistics;
   statistics.nees_sum_at_checkpoint.assign(std::size(kCheckpoints), 0.0);
   for (int run = 0; run < kRuns; ++run) {
-    testing::SyntheticVehicleOptions truth_options;  // Same noise as the filter's defaults.
+    testing::SyntheticVehicleOptions truth_options;
     truth_options.seed = 1000 + static_cast<std::uint64_t>(run);
     truth_options.initial_yaw_rad = 0.3 + 0.01 * run;
     testing::SyntheticVehicle vehicle(truth_options);
-    Ekf filter(EkfOptions{}, model::VehicleConstants{});
+    // The filter is told the truth's process noise; measurement noise is the paper's in both.
+    EkfOptions options;
+    options.process_position_m_per_sqrt_s = truth_options.process_position_m_per_sqrt_s;
+    options.process_yaw_rad_per_sqrt_s = truth_options.process_yaw_rad_per_sqrt_s;
+    options.process_speed_mps_per_sqrt_s = truth_options.process_speed_mps_per_sqrt_s;
+    Ekf filter(options, model::VehicleConstants{});
     runtime::Estimate estimate;
     EXPECT_TRUE(
         filter.feedback(vehicle.measurement(), vehicle.previous_command(), estimate).usable());

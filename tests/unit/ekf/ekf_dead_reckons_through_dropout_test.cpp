@@ -66,12 +66,12 @@ TEST(EkfDropout, DeadReckonsThroughAFiveSecondGnssDropoutAndReconverges) {
   // position by <= 0.1 m, plus the 0.02 m position error: 0.15 m bounds it with margin.
   EXPECT_LT(error_at_dropout_end_m, 0.15);
   // The filter knows it is uncertain: its covariance grew by the integrated process noise
-  // (0.05 m/sqrt(s) over 5 s alone gives 0.11 m).
+  // (the default 0.1 m/sqrt(s) over 5 s alone gives 0.22 m).
   EXPECT_GT(position_std_at_dropout_end_m, 0.1);
   // The grown covariance keeps the returning fixes inside the gate.
   EXPECT_EQ(filter.counters().rejected_gnss, 0u);
-  // Reconverged 5 s later: the filter's steady state is ~0.021 m per coordinate (Q = 0.0005 m^2
-  // per period against R = 0.0009 m^2); 0.08 m is ~4 sigma of either point's Euclidean error.
+  // Reconverged 5 s later: the filter's steady state is ~0.026 m per coordinate (Q = 0.002 m^2
+  // per period against R = 0.0009 m^2); 0.08 m is ~3 sigma of either point's Euclidean error.
   EXPECT_LT(testing::position_error_m(estimate.state, vehicle.truth()), 0.08);
 }
 

@@ -36,8 +36,11 @@ struct EkfOptions {
 
   /// Process noise as white-noise intensities: each period adds a zero-mean Gaussian with
   /// variance std^2 * period_s to the state (positions, yaws, wheel speed).
-  double process_position_m_per_sqrt_s = 0.05;
-  double process_yaw_rad_per_sqrt_s = 0.05;
+  /// The defaults cover what the model leaves out (slip down to mu = 0.8, the real hitch
+  /// geometry, actuator lag within a period): on the simulated wet figure-8, 0.05 let the
+  /// estimate drift out of its gate; 0.1 fuses every fix.
+  double process_position_m_per_sqrt_s = 0.1;
+  double process_yaw_rad_per_sqrt_s = 0.1;
   double process_speed_mps_per_sqrt_s = 0.1;
 
   /// Measurement noise standard deviations (paper Sec. III-A: 0.03 m, 0.1 m/s).
