@@ -116,10 +116,11 @@ TEST(LmpcController, FollowsTheFigureEightFromStandstillAndStopsAtItsEnd) {
   const ClosedLoopResult r = run_closed_loop(defaults_of(LmpcController::schema()), 20.0);
   EXPECT_TRUE(r.all_ok);
   EXPECT_TRUE(r.inputs_in_bounds);
-  // Starting at v = 0, the first tick cannot steer (v < 0.1 m/s) and holds delta = 0; the
-  // hydrostat gets the vehicle moving at once.
+  // Starting at v = 0 the steering is held at 0 until v reaches 0.3 m/s; the hydrostat opens
+  // at once (HP 100 %: v' = K 100 / tau = 0.78 m/s^2), so that takes ~0.4 s, 2-3 ticks.
   EXPECT_GE(r.held_ticks_at_start, 1);
-  EXPECT_LE(r.held_ticks_at_start, 3);
+  EXPECT_LE(r.held_ticks_at_start, 4);
+  std::printf("steering held for %d ticks at the start\n", r.held_ticks_at_start);
   // Perfect estimate, no noise, no slip: the tractor lags the time-based reference while it
   // accelerates (tau = 2.05 s) and on the 6 m arcs; the paper's real vehicle had 19-37 cm.
   std::printf("tractor mean %.3f max %.3f m, final v %.4f m/s, %.3f m past the end\n",

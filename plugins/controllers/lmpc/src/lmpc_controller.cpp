@@ -15,6 +15,21 @@ namespace {
 /// Learned traction below this makes the inverse transform ill-conditioned (it divides by mu,
 /// kappa, eta); an estimate that low means the vehicle is stuck and no transform helps.
 constexpr double kMinTraction = 0.2;
+
+/// The trailer's pose from the hitch (common sign convention): RJ1 is the tractor's reference
+/// point, the drawbar points back along psi^d = psi^t - beta, the trailer along
+/// psi^i = psi^d - delta^i, its wheel L^i behind RJ2.
+fm::StateVector with_trailer_from_hitch(fm::StateVector x, double beta_rad, double delta_i_rad,
+                                        const fm::VehicleConstants& c) noexcept {
+  const double drawbar_yaw_rad = x(fm::state::psit) - beta_rad;
+  const double trailer_yaw_rad = drawbar_yaw_rad - delta_i_rad;
+  x(fm::state::xi) = x(fm::state::xt) - c.hitch_offset_m * std::cos(drawbar_yaw_rad) -
+                     c.trailer_length_m * std::cos(trailer_yaw_rad);
+  x(fm::state::yi) = x(fm::state::yt) - c.hitch_offset_m * std::sin(drawbar_yaw_rad) -
+                     c.trailer_length_m * std::sin(trailer_yaw_rad);
+  x(fm::state::psii) = trailer_yaw_rad;
+  return x;
+}
 }  // namespace
 
 fr::Status LmpcController::configure(const fr::ParameterSet& parameters,
@@ -115,7 +130,6 @@ fr::TickStatus LmpcController::feedback(const fr::ControlRequest& request,
   }
   prepared_ = false;
 
-  const fm::StateVector& x = estimate.state;
   const fm::ParameterVector& p = estimate.parameters;
   Traction traction;
   if (settings_.use_traction_estimates && estimate.traction_estimated) {
@@ -131,6 +145,13 @@ fr::TickStatus LmpcController::feedback(const fr::ControlRequest& request,
   if (request.previous_command != nullptr && request.previous_command->input.allFinite()) {
     previous = request.previous_command->input;
   }
+  // Estimators built on eq. (1) let the trailer's states drift from the physical hitch while
+  // the trailer steers (eq. (1) has no joint-rate term; docs/sim.md); a controller fed by them
+  // feeds that drift back. The hitch geometry with the measured beta does not drift.
+  const fm::StateVector x = settings_.trailer_pose == TrailerPose::hitch_geometry
+                                ? with_trailer_from_hitch(estimate.state, beta_rad,
+                                                          previous(fm::input::delta_i), vehicle_)
+                                : estimate.state;
   const VirtualInput previous_virtual = virtual_input(x, previous, beta_rad, traction, vehicle_);
   const LinearState state = to_linear_state<double>(x, traction.mu);
 

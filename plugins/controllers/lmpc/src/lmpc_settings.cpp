@@ -67,7 +67,13 @@ fr::ParameterSchema lmpc_schema() {
             .type = fr::ParameterType::boolean,
             .default_value = d.use_traction_estimates,
             .doc = "Use mu, kappa, eta in the transforms when the estimator learns them "
-                   "(false: 1, the paper's version)"});
+                   "(false: 1, the paper's version)"})
+      .add({.key = "trailer_pose",
+            .type = fr::ParameterType::string,
+            .default_value = std::string("hitch_geometry"),
+            .choices = {"hitch_geometry", "estimate"},
+            .doc = "Trailer pose for z5..z8: from the tractor pose, beta and the last delta^i, "
+                   "or the estimator's x^i, y^i, psi^i"});
   return schema;
 }
 
@@ -91,6 +97,8 @@ fr::Status read_lmpc_settings(const fr::ParameterSet& parameters, LmpcSettings& 
   s.qp_tolerance = parameters.real("qp_tolerance");
   s.min_steering_speed_mps = parameters.real("min_steering_speed_mps");
   s.use_traction_estimates = parameters.boolean("use_traction_estimates");
+  s.trailer_pose = parameters.string("trailer_pose") == "estimate" ? TrailerPose::estimate
+                                                                   : TrailerPose::hitch_geometry;
   return fr::Status::ok();
 }
 

@@ -9,6 +9,8 @@
 
 namespace furrow::lmpc {
 
+enum class TrailerPose { hitch_geometry, estimate };
+
 struct LmpcSettings {
   double horizon_s = 3.0;  ///< t_h; N = round(horizon_s / period_s) intervals.
   /// Q on (z - z_r), z = (x^t, y^t, w cos psi^t, w sin psi^t, x^i, y^i, w cos psi^i, w sin psi^i).
@@ -20,9 +22,13 @@ struct LmpcSettings {
   std::string qp_solver = "riccati_ipm";
   int qp_max_iterations = 50;
   double qp_tolerance = 1e-8;
-  /// Below this ground speed steering is held at the previous command (w^2 divides).
-  double min_steering_speed_mps = 0.1;
+  /// Below this ground speed steering is held at the previous command (w^2 divides). 0.3 m/s
+  /// is 3 sigma of the paper's wheel-speed noise, so a vehicle at rest does not steer on noise.
+  double min_steering_speed_mps = 0.3;
   bool use_traction_estimates = false;
+  /// Where the trailer's pose (x^i, y^i, psi^i) comes from: the tractor's pose, beta and the
+  /// last commanded delta^i through the hitch geometry, or the estimator's trailer states.
+  TrailerPose trailer_pose = TrailerPose::hitch_geometry;
 };
 
 runtime::ParameterSchema lmpc_schema();
