@@ -8,7 +8,9 @@ furrow_add_test(nmhe_mhe_matches_kalman_filter_test
 # Closed on the simulated vehicle.
 foreach(contract
     learns_traction
-    tick_path)
+    tick_path
+    estimator_plugin
+    survives_gnss_faults)
   furrow_add_test(nmhe_${contract}_test
     SOURCES nmhe_${contract}_test.cpp
     LIBRARIES furrow_nmhe_core furrow_sim_core

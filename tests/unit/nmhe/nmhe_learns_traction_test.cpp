@@ -66,7 +66,8 @@ void print(const char* label, const Errors& e) {
 }
 
 TEST(NmheLearnsTraction, ConvergesToWetGroundWithinTenSecondsOfTheStep) {
-  Nmhe nmhe(NmheOptions{}, model::VehicleConstants{});
+  NmheOptions options;  // The paper's values.
+  Nmhe nmhe(options, model::VehicleConstants{});
   const auto records = testing::drive(nmhe, testing::wet_ground_parameters(kWetFromS), kTicks);
   ASSERT_EQ(records.size(), static_cast<std::size_t>(kTicks));
   int failed = 0;
@@ -80,7 +81,32 @@ TEST(NmheLearnsTraction, ConvergesToWetGroundWithinTenSecondsOfTheStep) {
   const Errors wet = errors_between(records, kWetFromS + 10.0, 60.0);
   print("dry 10-20 s", dry);
   print("wet 30-60 s", wet);
-  print("wet 20-30 s", errors_between(records, kWetFromS, kWetFromS + 10.0));
+  const Errors settling = errors_between(records, kWetFromS, kWetFromS + 10.0);
+  print("wet 20-30 s", settling);
+
+  // mu is observable whenever the vehicle moves (GNSS track against wheel speed): within
+  // 0.08 (10 % of the wet value; EKF-style mu = 1 would be off by 0.2) from 10 s after the
+  // step to the end, and on dry ground once the window is full and the speed is up.
+  // Measured: worst 0.046 wet, 0.045 dry.
+  EXPECT_LT(wet.worst_mu, 0.08);
+  EXPECT_LT(dry.worst_mu, 0.08);
+  EXPECT_LT(wet.mean_mu, 0.03);  // Measured 0.015.
+  // Positions (0.03 m GNSS noise): measured worst 0.069 m wet, 0.125 m in the 10 s after the
+  // step, 0.116 m dry; speed 0.035 m/s (sigma 0.1 m/s).
+  EXPECT_LT(wet.worst_position_m, 0.12);
+  EXPECT_LT(settling.worst_position_m, 0.18);
+  EXPECT_LT(dry.worst_position_m, 0.18);
+  EXPECT_LT(wet.worst_speed_mps, 0.06);
+  // The yaw angles are not measured; they follow from the GNSS tracks and the model, and the
+  // sim's trailer (exact hitch geometry, joint-rate term) is not eq. (1)'s: measured worst
+  // 0.28 rad.
+  EXPECT_LT(wet.worst_yaw_rad, 0.4);
+  // kappa and eta: the same model mismatch of the trailer's yaw rate is absorbed by the two
+  // steering tractions, which therefore swing between their bounds within the slalom instead of
+  // settling (measured mean errors 0.25 and 0.41 wet). These are regression bounds that catch a
+  // worse estimator, not an accuracy claim; see docs/nmhe.md.
+  EXPECT_LT(wet.mean_kappa, 0.35);
+  EXPECT_LT(wet.mean_eta, 0.55);
 }
 
 }  // namespace

@@ -35,6 +35,10 @@ bool usable(const runtime::Measurement& m, int output) noexcept {
 }  // namespace
 
 Nmhe::Nmhe(const NmheOptions& options, const model::VehicleConstants& constants)
+    : Nmhe(options, constants, ocp::make_qp_solver(options.qp_solver)) {}
+
+Nmhe::Nmhe(const NmheOptions& options, const model::VehicleConstants& constants,
+           std::unique_ptr<ocp::OcpQpSolver> qp_backend)
     : options_(options),
       constants_(constants),
       integrator_(ocp::VehicleKinematics{constants}, options.period_s,
@@ -96,11 +100,10 @@ Nmhe::Nmhe(const NmheOptions& options, const model::VehicleConstants& constants)
   ocp::QpSolverOptions qp;
   qp.max_iterations = options_.qp_max_iterations;
   qp.tolerance = options_.qp_tolerance;
-  std::unique_ptr<ocp::OcpQpSolver> backend = ocp::make_qp_solver(options_.qp_solver);
-  if (!backend) throw std::invalid_argument("nmhe: unknown QP solver " + options_.qp_solver);
+  if (!qp_backend) throw std::invalid_argument("nmhe: no QP backend for " + options_.qp_solver);
   solver_ =
       std::make_unique<ocp::MheRtiSolver>(dynamics_, options_.intervals(), std::move(output_map),
-                                          std::move(backend), qp, std::move(arrival));
+                                          std::move(qp_backend), qp, std::move(arrival));
   for (int i = 0; i < 3; ++i) {  // mu, kappa, eta in [0, 1].
     solver_->state_lower(nx + i) = 0.0;
     solver_->state_upper(nx + i) = 1.0;

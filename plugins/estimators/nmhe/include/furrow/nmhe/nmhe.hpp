@@ -19,6 +19,7 @@
 #include "furrow/nmhe/nmhe_options.hpp"
 #include "furrow/ocp/mhe_augmented_dynamics.hpp"
 #include "furrow/ocp/mhe_rti_solver.hpp"
+#include "furrow/ocp/qp_solver.hpp"
 #include "furrow/ocp/rk4_integrator.hpp"
 #include "furrow/ocp/vehicle_kinematics.hpp"
 #include "furrow/runtime/signals.hpp"
@@ -43,6 +44,9 @@ class Nmhe {
  public:
   /// `options` must be valid (validate()); throws std::invalid_argument otherwise.
   Nmhe(const NmheOptions& options, const model::VehicleConstants& constants);
+  /// With a given QP backend in place of options.qp_solver's (tests inject failures this way).
+  Nmhe(const NmheOptions& options, const model::VehicleConstants& constants,
+       std::unique_ptr<ocp::OcpQpSolver> qp_backend);
   Nmhe(const Nmhe&) = delete;
   Nmhe& operator=(const Nmhe&) = delete;
 

@@ -1,0 +1,103 @@
+// nmhe_prepare / nmhe_feedback: the two halves of one NMHE real-time iteration (N = 15,
+// 10 augmented states, 4 augmented inputs) on measurements of the simulated vehicle driving
+// a slalom on wet ground with the paper's noise. Each phase is timed on its own
+// (manual time), the other runs untimed in between.
+
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <vector>
+
+#include "../../unit/nmhe/nmhe_sim_drive.hpp"
+#include "furrow/nmhe/nmhe.hpp"
+
+namespace {
+
+using furrow::nmhe::Nmhe;
+using furrow::nmhe::NmheOptions;
+namespace runtime = furrow::runtime;
+
+constexpr int kSamples = 1500;  // 300 s; the estimator restarts (untimed) when it wraps.
+
+const std::vector<runtime::Measurement>& recorded_measurements() {
+  static const std::vector<runtime::Measurement> measurements = [] {
+    std::vector<runtime::Measurement> out;
+    static const furrow::nmhe::testing::StartPose start;
+    furrow::sim::SimulatedVehicle vehicle;
+    if (!vehicle.configure(furrow::nmhe::testing::wet_ground_parameters(20.0),
+                           furrow::nmhe::testing::drive_context(start, 9))) {
+      return out;
+    }
+    if (!vehicle.activate()) return out;
+    runtime::Measurement m;
+    for (int k = 0; k < kSamples; ++k) {
+      (void)vehicle.read(0.2 * k, m);
+      out.push_back(m);
+      (void)vehicle.write(furrow::nmhe::testing::slalom_command(0.2 * k));
+    }
+    return out;
+  }();
+  return measurements;
+}
+
+double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+enum class Phase { prepare, feedback };
+
+void run(benchmark::State& state, Phase phase) {
+  const auto& samples = recorded_measurements();
+  if (samples.size() != static_cast<std::size_t>(kSamples)) {
+    state.SkipWithError("could not simulate the measurements");
+    return;
+  }
+  Nmhe nmhe(NmheOptions{}, furrow::model::VehicleConstants{});
+  runtime::Estimate estimate;
+  int next = 0;
+  // Fill the window first: the numbers are for the steady state.
+  for (; next < 20; ++next) {
+    (void)nmhe.feedback(samples[next], estimate);
+    (void)nmhe.prepare();
+  }
+  long qp_iterations = 0;
+  long ticks = 0;
+  for (auto _ : state) {
+    if (next == kSamples) {
+      nmhe.reset();
+      for (next = 0; next < 20; ++next) {
+        (void)nmhe.feedback(samples[next], estimate);
+        (void)nmhe.prepare();
+      }
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    runtime::TickStatus status = nmhe.feedback(samples[next], estimate);
+    const auto t1 = std::chrono::steady_clock::now();
+    runtime::TickStatus prepared = nmhe.prepare();
+    const auto t2 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(status);
+    benchmark::DoNotOptimize(prepared);
+    benchmark::DoNotOptimize(estimate);
+    state.SetIterationTime(phase == Phase::feedback ? seconds(t0, t1) : seconds(t1, t2));
+    qp_iterations += nmhe.counters().qp_iterations;
+    ++ticks;
+    ++next;
+  }
+  if (ticks > 0) {
+    state.counters["qp_iterations"] = static_cast<double>(qp_iterations) / ticks;
+  }
+}
+
+void BM_nmhe_prepare(benchmark::State& state) {
+  run(state, Phase::prepare);
+}
+void BM_nmhe_feedback(benchmark::State& state) {
+  run(state, Phase::feedback);
+}
+
+BENCHMARK(BM_nmhe_prepare)->UseManualTime()->Unit(benchmark::kMicrosecond)->Repetitions(5);
+BENCHMARK(BM_nmhe_feedback)->UseManualTime()->Unit(benchmark::kMicrosecond)->Repetitions(5);
+
+}  // namespace
+
+BENCHMARK_MAIN();

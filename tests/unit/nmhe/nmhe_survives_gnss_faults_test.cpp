@@ -1,0 +1,75 @@
+// A 5 s GNSS dropout (the GNSS residuals drop out of the cost through zero weights) and a 1 s
+// burst of 1 m outliers do not make the NMHE diverge: every estimate stays finite and within
+// its bounds, the position error stays bounded through the dropout, and the estimate comes
+// back to the truth once the faults end.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "nmhe_sim_drive.hpp"
+
+namespace furrow::nmhe {
+namespace {
+
+double position_error_m(const testing::DriveRecord& r) {
+  namespace st = model::state;
+  const auto& x = r.estimate.state;
+  const auto& t = r.truth.state;
+  return std::max(std::hypot(x(st::xt) - t(st::xt), x(st::yt) - t(st::yt)),
+                  std::hypot(x(st::xi) - t(st::xi), x(st::yi) - t(st::yi)));
+}
+
+double worst_between(const std::vector<testing::DriveRecord>& records, double from_s, double to_s) {
+  double worst = 0.0;
+  for (const auto& r : records) {
+    if (r.time_s >= from_s - 1e-9 && r.time_s < to_s - 1e-9) {
+      worst = std::max(worst, position_error_m(r));
+    }
+  }
+  return worst;
+}
+
+TEST(NmheSurvivesGnssFaults, FiveSecondDropoutAndOutlierBurstStayBoundedAndRecover) {
+  runtime::ParameterSet sim = testing::wet_ground_parameters(10.0);
+  sim.set("gnss.dropouts", std::vector<runtime::ParameterSet>{
+                               testing::table({{"start_s", 20.0}, {"duration_s", 5.0}})});
+  sim.set("gnss.outliers", std::vector<runtime::ParameterSet>{testing::table(
+                               {{"start_s", 35.0}, {"duration_s", 1.0}, {"offset_m", 1.0}})});
+  Nmhe nmhe(NmheOptions{}, model::VehicleConstants{});
+  const auto records = testing::drive(nmhe, sim, 250);
+  ASSERT_EQ(records.size(), 250u);
+  int failed = 0;
+  int dropout_ticks = 0;
+  for (const auto& r : records) {
+    failed += r.status.code == runtime::TickCode::failed;
+    dropout_ticks += !r.gnss_valid;
+    ASSERT_TRUE(testing::within_bounds(r.estimate, NmheOptions{}.drawbar_limit_rad))
+        << "t = " << r.time_s;
+  }
+  EXPECT_EQ(failed, 0);
+  EXPECT_EQ(dropout_ticks, 25);
+  const double before = worst_between(records, 15.0, 20.0);
+  const double dropout = worst_between(records, 20.0, 25.0);
+  const double after_dropout = worst_between(records, 28.0, 35.0);
+  const double outliers = worst_between(records, 35.0, 36.0);
+  const double after_outliers = worst_between(records, 40.0, 50.0);
+  std::printf(
+      "worst position error: before %.3f, dropout %.3f, after %.3f, outliers %.3f, "
+      "after %.3f m\n",
+      before, dropout, after_dropout, outliers, after_outliers);
+  // Measured: 0.064 / 0.80 / 0.068 / 1.33 / 0.055 m. During the dropout the positions are
+  // dead-reckoned on the model with unmeasured yaw (errors up to ~0.15 rad at 1 m/s for 5 s:
+  // ~0.75 m); 3 s after the fix returns the error is back at the GNSS-noise level. The NMHE
+  // has no outlier gate (the paper's has none): during the burst it follows the 1 m offset
+  // (and the model's extrapolation of it), and recovers once the burst ends.
+  EXPECT_LT(before, 0.12);
+  EXPECT_LT(dropout, 1.2);
+  EXPECT_LT(after_dropout, 0.12);
+  EXPECT_LT(outliers, 2.0);
+  EXPECT_LT(after_outliers, 0.12);
+}
+
+}  // namespace
+}  // namespace furrow::nmhe
