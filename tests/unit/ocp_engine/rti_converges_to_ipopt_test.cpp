@@ -34,10 +34,11 @@ Gap max_difference(const ShootingTrajectory& a, const ShootingTrajectory& b) {
   return gap;
 }
 
-// Ipopt stops at tol = 1e-10 on its scaled error; the GN contraction makes the last RTI
-// steps < 1e-12. What is left is Ipopt's own accuracy: its L-BFGS iterate sits ~1e-7 from the
-// optimum in the HP rate (%, the least-curved direction, weight 7 over a 0..100 range) and
-// ~1e-8 in metres. The tolerances below are a decade above what was measured.
+// Ipopt stops at tol = 1e-10 on its scaled NLP error and the Gauss-Newton contraction makes
+// the last RTI steps < 1e-10, so what is left is Ipopt's own accuracy. Its L-BFGS iterate is
+// least accurate in the flattest direction, the HP rate (%, weight 7 over a 0..100 range);
+// 1e-6 in states (m, rad, m/s) and 1e-5 in inputs (rad, %) allow for that and still fail on
+// any difference in model, cost, bounds or sensitivities (those move the solution by >1e-3).
 constexpr double kStateTolerance = 1e-6;
 constexpr double kInputTolerance = 1e-5;
 
