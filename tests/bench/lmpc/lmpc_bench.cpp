@@ -17,8 +17,9 @@ namespace fr = furrow::runtime;
 using furrow::lmpc::LmpcController;
 
 fr::ParameterSet defaults() {
+  const fr::ParameterSchema schema = LmpcController::schema();
   fr::ParameterSet set;
-  for (const auto& spec : LmpcController::schema().specs()) set.set(spec.key, *spec.default_value);
+  for (const auto& spec : schema.specs()) set.set(spec.key, *spec.default_value);
   return set;
 }
 
