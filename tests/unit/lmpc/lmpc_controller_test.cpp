@@ -219,3 +219,49 @@ TEST(LmpcController, CountsClampsInItsDiagnostics) {
 
 }  // namespace
 }  // namespace furrow::lmpc
+
+namespace furrow::lmpc {
+namespace {
+
+/// Tractor part of the virtual input the command realises on a plant with traction `plant`,
+/// against the one the LMPC asked for.
+double tractor_virtual_input_miss(bool use_traction_estimates, const Traction& plant) {
+  const fm::VehicleConstants vehicle{};
+  const reference::Figure8Reference figure8(reference::Figure8Options{}, vehicle);
+  fr::PluginContext context;
+  context.reference = &figure8;
+  fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  parameters.set("use_traction_estimates", use_traction_estimates);
+  LmpcController controller;
+  EXPECT_TRUE(controller.configure(parameters, context));
+  EXPECT_TRUE(controller.activate());
+  fr::Estimate estimate;
+  estimate.state = figure8.at(30.0).state;  // On the first arc, 10 cm off: no clamp.
+  estimate.state(fm::state::yt) += 0.1;
+  estimate.parameters << plant.mu, plant.kappa, plant.eta, 0.0;
+  estimate.traction_estimated = true;
+  fr::Command previous;
+  previous.input << 0.2, 0.0, 62.0;
+  fr::Command command;
+  EXPECT_EQ(controller.feedback({30.0, &estimate, &figure8, &previous}, command).code,
+            fr::TickCode::ok);
+  std::vector<double> d(controller.diagnostic_names().size());
+  controller.diagnostics(d);
+  EXPECT_EQ(d[3] + d[5], 0.0);  // Neither tractor steering nor HP clamped.
+  const VirtualInput realised = virtual_input(estimate.state, command.input, 0.0, plant, vehicle);
+  return (realised.head<2>() - controller.last_virtual_input().head<2>()).norm();
+}
+
+TEST(LmpcController, WithLearnedTractionTheCommandRealisesTheWantedVirtualInput) {
+  // Inverse and forward maps with the same mu, kappa: the tractor's u_z comes back to rounding.
+  const Traction wet{0.8, 0.7, 0.7};
+  EXPECT_LT(tractor_virtual_input_miss(true, wet), 1e-9);
+  // The paper's version inverts with 1: on wet ground the realised u_z misses (HP acts at
+  // 0.8, the steering at 0.7 of the assumed effect).
+  EXPECT_GT(tractor_virtual_input_miss(false, wet), 0.01);
+  // With full traction both versions are the same controller.
+  EXPECT_LT(tractor_virtual_input_miss(false, Traction{}), 1e-9);
+}
+
+}  // namespace
+}  // namespace furrow::lmpc
