@@ -1,11 +1,13 @@
 // nmhe_prepare / nmhe_feedback: the two halves of one NMHE real-time iteration (N = 15,
 // 10 augmented states, 4 augmented inputs) on measurements of the simulated vehicle driving
-// a slalom on wet ground with the paper's noise. Each phase is timed on its own
-// (manual time), the other runs untimed in between.
+// a slalom on wet ground with the paper's noise. Each phase is timed on its own (manual time),
+// the other runs untimed in between. The clock is the thread's CPU time, so that time the
+// process spends descheduled on a loaded machine does not count.
 
 #include <benchmark/benchmark.h>
 
-#include <chrono>
+#include <time.h>
+
 #include <vector>
 
 #include "../../unit/nmhe/nmhe_sim_drive.hpp"
@@ -40,8 +42,10 @@ const std::vector<runtime::Measurement>& recorded_measurements() {
   return measurements;
 }
 
-double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
-  return std::chrono::duration<double>(b - a).count();
+double thread_cpu_s() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
 enum class Phase { prepare, feedback };
@@ -70,15 +74,15 @@ void run(benchmark::State& state, Phase phase) {
         (void)nmhe.prepare();
       }
     }
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = thread_cpu_s();
     runtime::TickStatus status = nmhe.feedback(samples[next], estimate);
-    const auto t1 = std::chrono::steady_clock::now();
+    const double t1 = thread_cpu_s();
     runtime::TickStatus prepared = nmhe.prepare();
-    const auto t2 = std::chrono::steady_clock::now();
+    const double t2 = thread_cpu_s();
     benchmark::DoNotOptimize(status);
     benchmark::DoNotOptimize(prepared);
     benchmark::DoNotOptimize(estimate);
-    state.SetIterationTime(phase == Phase::feedback ? seconds(t0, t1) : seconds(t1, t2));
+    state.SetIterationTime(phase == Phase::feedback ? t1 - t0 : t2 - t1);
     qp_iterations += nmhe.counters().qp_iterations;
     ++ticks;
     ++next;
