@@ -117,6 +117,29 @@ TEST(NmheEstimatorPlugin, WaitsForTheFirstGnssFixThenPublishesALearntTractionEst
   EXPECT_EQ(diagnostics[5], 16.0);  // full window
 }
 
+TEST(NmheEstimatorPlugin, WindowConstantDrawbarModelEstimatesBetaAsAnAugmentedState) {
+  NmheEstimator estimator;
+  runtime::ParameterSet parameters;
+  parameters.set(keys::kDrawbarModel, std::string("window_constant"));
+  ASSERT_TRUE(estimator.configure(parameters, context_with_period(0.2)).is_ok());
+  ASSERT_TRUE(estimator.activate().is_ok());
+  EXPECT_EQ(estimator.estimator()->solver().state_size(), 11);  // x, mu, kappa, eta, beta.
+  EXPECT_EQ(estimator.estimator()->solver().input_size(), 3);
+  const auto samples = slalom_measurements(40);
+  runtime::Estimate estimate;
+  for (const auto& m : samples) {
+    const runtime::TickStatus status = estimator.feedback(m, runtime::Command{}, estimate);
+    EXPECT_TRUE(status.usable()) << status.message;
+    EXPECT_TRUE(testing::within_bounds(estimate, NmheOptions{}.drawbar_limit_rad));
+    EXPECT_TRUE(estimator.prepare().usable());
+  }
+  // One beta for the whole window (its bound checked on every tick above); the tractor is
+  // still within 0.15 m (5 GNSS sigmas) of its last fix.
+  EXPECT_LT(std::hypot(estimate.state(0) - samples.back().values(0),
+                       estimate.state(1) - samples.back().values(1)),
+            0.15);
+}
+
 /// Solves with riccati_ipm until told to fail, then reports a numerical error and leaves NaN
 /// in the solution, as a broken backend might.
 class SwitchableQpSolver final : public ocp::OcpQpSolver {
