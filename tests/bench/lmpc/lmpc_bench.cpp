@@ -24,10 +24,12 @@ fr::ParameterSet defaults() {
 }
 
 struct Fixture {
-  explicit Fixture(const std::string& solver) : figure8({}, fm::VehicleConstants{}) {
+  Fixture(const std::string& solver, bool unconstrained_first)
+      : figure8({}, fm::VehicleConstants{}) {
     context.reference = &figure8;
     fr::ParameterSet parameters = defaults();
     parameters.set("qp_solver", solver);
+    parameters.set("unconstrained_first", unconstrained_first);
     if (!controller.configure(parameters, context) || !controller.activate()) std::abort();
     // On the first arc, 10 cm off and 0.05 rad rotated: a typical tick.
     estimate.state = figure8.at(30.0).state;
@@ -45,14 +47,14 @@ struct Fixture {
 };
 
 void lmpc_prepare(benchmark::State& state) {
-  Fixture f("riccati_ipm");
+  Fixture f("riccati_ipm", true);
   for (auto _ : state) {
     benchmark::DoNotOptimize(f.controller.prepare(30.0));
   }
 }
 
-void lmpc_feedback(benchmark::State& state, const std::string& solver) {
-  Fixture f(solver);
+void lmpc_feedback(benchmark::State& state, const std::string& solver, bool unconstrained_first) {
+  Fixture f(solver, unconstrained_first);
   const fr::ControlRequest request{30.0, &f.estimate, &f.figure8, &f.previous};
   for (auto _ : state) {
     state.PauseTiming();
@@ -70,7 +72,10 @@ void lmpc_feedback(benchmark::State& state, const std::string& solver) {
 }  // namespace
 
 BENCHMARK(lmpc_prepare);
-BENCHMARK_CAPTURE(lmpc_feedback, riccati_ipm, std::string("riccati_ipm"));
-BENCHMARK_CAPTURE(lmpc_feedback, sparse_ipm, std::string("sparse_ipm"));
+// The default: the precomputed unconstrained optimum, valid here (no speed bound binds).
+BENCHMARK_CAPTURE(lmpc_feedback, default, std::string("riccati_ipm"), true);
+// Every solve through the interior point solvers, as when a speed bound binds.
+BENCHMARK_CAPTURE(lmpc_feedback, riccati_ipm, std::string("riccati_ipm"), false);
+BENCHMARK_CAPTURE(lmpc_feedback, sparse_ipm, std::string("sparse_ipm"), false);
 
 BENCHMARK_MAIN();

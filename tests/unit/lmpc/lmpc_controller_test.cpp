@@ -9,6 +9,7 @@
 #include <cmath>
 #include <memory>
 
+#include "furrow/lmpc/state_transform.hpp"
 #include "furrow/model/adaptive_kinematic_model.hpp"
 #include "furrow/reference/figure8_reference.hpp"
 
@@ -138,11 +139,15 @@ TEST(LmpcController, FollowsTheFigureEightFromStandstillAndStopsAtItsEnd) {
   EXPECT_LT(r.final_distance_to_end_m, 1.5);
 }
 
-TEST(LmpcController, SparseBackendGivesTheSameClosedLoop) {
+TEST(LmpcController, BandedAndSparseBackendsGiveTheSameClosedLoop) {
+  // Every tick through the interior point solvers (no unconstrained shortcut).
   fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  parameters.set("unconstrained_first", false);
+  const ClosedLoopResult banded = run_closed_loop(parameters, 0.0);
   parameters.set("qp_solver", std::string("sparse_ipm"));
   const ClosedLoopResult sparse = run_closed_loop(parameters, 0.0);
-  const ClosedLoopResult banded = run_closed_loop(defaults_of(LmpcController::schema()), 0.0);
+  EXPECT_TRUE(banded.all_ok);
+  EXPECT_LT(banded.tractor_mean_m, 0.1);
   EXPECT_TRUE(sparse.all_ok);
   // Both converge to 1e-8 KKT residual on the same QPs; closed loops agree to ~1e-6 m.
   EXPECT_NEAR(sparse.tractor_mean_m, banded.tractor_mean_m, 1e-4);
@@ -261,6 +266,57 @@ TEST(LmpcController, WithLearnedTractionTheCommandRealisesTheWantedVirtualInput)
   EXPECT_GT(tractor_virtual_input_miss(false, wet), 0.01);
   // With full traction both versions are the same controller.
   EXPECT_LT(tractor_virtual_input_miss(false, Traction{}), 1e-9);
+}
+
+}  // namespace
+}  // namespace furrow::lmpc
+
+namespace furrow::lmpc {
+namespace {
+
+LmpcQp paper_qp(bool unconstrained_first, double max_velocity_mps) {
+  LmpcSettings settings;
+  settings.unconstrained_first = unconstrained_first;
+  settings.max_velocity_mps = max_velocity_mps;
+  return LmpcQp(discretise_exactly(2.05, 0.2), 15, settings);
+}
+
+/// Figure-8 window at t = 30 s, start 10 cm off, previous u_z = 0.
+double first_input_difference(double max_velocity_mps, bool* fast_path_used) {
+  const reference::Figure8Reference figure8(reference::Figure8Options{}, fm::VehicleConstants{});
+  LmpcQp fast = paper_qp(true, max_velocity_mps);
+  LmpcQp ipm = paper_qp(false, max_velocity_mps);
+  for (int j = 0; j <= 15; ++j) {
+    const LinearState r = to_linear_state<double>(figure8.at(30.0 + 0.2 * j).state, 1.0);
+    fast.set_reference(j, r);
+    ipm.set_reference(j, r);
+  }
+  fm::StateVector x = figure8.at(30.0).state;
+  x(fm::state::yt) += 0.1;
+  const LinearState z0 = to_linear_state<double>(x, 1.0);
+  const ocp::QpSolveReport a = fast.solve(z0, VirtualInput::Zero());
+  const ocp::QpSolveReport b = ipm.solve(z0, VirtualInput::Zero());
+  EXPECT_TRUE(a.solution_usable);
+  EXPECT_TRUE(b.solution_usable);
+  EXPECT_LT(a.kkt_residual, 1e-8);
+  *fast_path_used = fast.last_solve_was_unconstrained();
+  return (fast.first_input() - ipm.first_input()).cwiseAbs().maxCoeff();
+}
+
+TEST(LmpcQp, UnconstrainedOptimumEqualsTheInteriorPointSolutionWhenNoBoundBinds) {
+  // At 2 m/s no speed bound binds on the 1 m/s figure-8: the precomputed map is used and
+  // agrees with riccati_ipm (converged to 1e-8 KKT residual) to 1e-6.
+  bool fast_path_used = false;
+  EXPECT_LT(first_input_difference(2.0, &fast_path_used), 1e-6);
+  EXPECT_TRUE(fast_path_used);
+}
+
+TEST(LmpcQp, InteriorPointSolverRunsWhenASpeedBoundBinds) {
+  // At 0.9 m/s the 1 m/s reference needs more: the prediction violates the bound, the
+  // interior point solver takes over and both give the same constrained solution.
+  bool fast_path_used = true;
+  EXPECT_LT(first_input_difference(0.9, &fast_path_used), 1e-6);
+  EXPECT_FALSE(fast_path_used);
 }
 
 }  // namespace

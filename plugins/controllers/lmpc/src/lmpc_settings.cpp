@@ -52,6 +52,11 @@ fr::ParameterSchema lmpc_schema() {
             .default_value = d.qp_solver,
             .choices = {"riccati_ipm", "sparse_ipm"},
             .doc = "QP backend of core/ocp"})
+      .add({.key = "unconstrained_first",
+            .type = fr::ParameterType::boolean,
+            .default_value = d.unconstrained_first,
+            .doc = "Use the precomputed unconstrained optimum when it keeps every speed bound "
+                   "(then it is the QP's exact solution); else run qp_solver"})
       .add({.key = "qp_max_iterations",
             .type = fr::ParameterType::integer,
             .default_value = std::int64_t{d.qp_max_iterations},
@@ -93,6 +98,7 @@ fr::Status read_lmpc_settings(const fr::ParameterSet& parameters, LmpcSettings& 
   s.terminal_weight_factor = parameters.real("terminal_weight_factor");
   s.max_velocity_mps = parameters.real("max_velocity_mps");
   s.qp_solver = parameters.string("qp_solver");
+  s.unconstrained_first = parameters.boolean("unconstrained_first");
   s.qp_max_iterations = static_cast<int>(parameters.integer("qp_max_iterations"));
   s.qp_tolerance = parameters.real("qp_tolerance");
   s.min_steering_speed_mps = parameters.real("min_steering_speed_mps");

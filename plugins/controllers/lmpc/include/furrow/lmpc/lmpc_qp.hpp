@@ -6,7 +6,11 @@
 //   min sum_{k<N} 0.5 |z_k - z_r,k|^2_Q + 0.5 |du_k|^2_R + 0.5 |z_N - z_r,N|^2_S
 //   s.t. |z3|, |z4|, |z7|, |z8| <= v_max at k = 1..N (k = 0 is the fixed estimate)
 // The matrices are constant (the model is LTI); per tick only the linear cost terms
-// (reference) and the initial state change.
+// (reference) and the initial state change. So the unconstrained optimum is an affine map of
+// (xi_0, z_r), precomputed once: with `unconstrained_first` each solve evaluates it and checks
+// the speed bounds along its prediction; if none is violated it is the QP's exact solution
+// (a strictly convex QP whose unconstrained minimiser is feasible), otherwise the interior
+// point solver runs.
 
 #include <memory>
 #include <string>
@@ -36,13 +40,34 @@ class LmpcQp {
 
   const ocp::OcpQp& qp() const noexcept { return qp_; }
   const ocp::OcpQpSolution& solution() const noexcept { return solution_; }
+  /// True when the last solve was the precomputed unconstrained optimum (then solution()
+  /// holds its primal trajectory; the multipliers are not computed).
+  bool last_solve_was_unconstrained() const noexcept { return last_unconstrained_; }
 
  private:
+  void condense(const LmpcSettings& settings);
+  bool solve_unconstrained() noexcept;
+
   ocp::OcpQp qp_;
   ocp::OcpQpSolution solution_;
   std::unique_ptr<ocp::OcpQpSolver> solver_;
   LinearStateMatrix stage_weight_;
   LinearStateMatrix terminal_weight_;
+
+  bool unconstrained_first_ = true;
+  bool last_unconstrained_ = false;
+  double max_velocity_mps_ = 2.0;
+  Eigen::VectorXd references_;      ///< z_r stacked, 8 (N+1).
+  Eigen::MatrixXd gain_state_;      ///< du* = gain_state_ xi_0 + gain_reference_ z_r.
+  Eigen::MatrixXd gain_reference_;  ///< 4N x 8(N+1).
+  Eigen::MatrixXd velocity_state_;  ///< Bounded speeds = velocity_state_ xi_0 + velocity_input_ du.
+  Eigen::MatrixXd velocity_input_;  ///< 4N x 4N.
+  Eigen::VectorXd inputs_;          ///< du stacked, 4N.
+  Eigen::VectorXd velocities_;      ///< 4N.
+  Eigen::MatrixXd hessian_;         ///< Condensed H, 4N x 4N.
+  Eigen::MatrixXd gradient_state_;  ///< g = gradient_state_ xi_0 + gradient_reference_ z_r.
+  Eigen::MatrixXd gradient_reference_;
+  Eigen::VectorXd gradient_;  ///< H du + g of the last unconstrained solve.
 };
 
 }  // namespace furrow::lmpc

@@ -20,6 +20,8 @@ struct LmpcSettings {
   std::array<double, 4> input_change_weights{1.0, 1.0, 0.01, 0.01};
   double max_velocity_mps = 2.0;  ///< |z3|, |z4|, |z7|, |z8| <= this over the horizon.
   std::string qp_solver = "riccati_ipm";
+  /// Try the precomputed unconstrained optimum first; the QP solver runs when a bound binds.
+  bool unconstrained_first = true;
   int qp_max_iterations = 50;
   double qp_tolerance = 1e-8;
   /// Below this ground speed steering is held at the previous command (w^2 divides). 0.3 m/s
