@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -78,6 +80,44 @@ TEST_F(EkfLmpcRun, TracksTheWetFigureEightWithinThePapersErrorRange) {
   EXPECT_LT(tractor_max, 2.3);
   EXPECT_LT(trailer_straight, 0.6);
   EXPECT_LT(trailer_curve, 0.5);
+}
+
+TEST_F(EkfLmpcRun, EveryCommandIsFiniteAndWithinTheActuatorBounds) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  std::stringstream log(read_file(*directory_ + "/log.csv"));
+  std::string line;
+  ASSERT_TRUE(std::getline(log, line));
+  std::vector<std::string> header;
+  {
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) header.push_back(cell);
+  }
+  auto column = [&](const std::string& name) {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return i;
+    }
+    ADD_FAILURE() << "log.csv has no column " << name;
+    return std::size_t{0};
+  };
+  const std::size_t delta_t = column("cmd_delta_t"), delta_i = column("cmd_delta_i"),
+                    hp = column("cmd_hp");
+  const double max_delta_t = 35.0 * M_PI / 180.0 + 1e-9, max_delta_i = 25.0 * M_PI / 180.0 + 1e-9;
+  int rows = 0;
+  while (std::getline(log, line)) {
+    std::vector<std::string> cells;
+    std::stringstream stream(line);
+    for (std::string cell; std::getline(stream, cell, ',');) cells.push_back(cell);
+    ASSERT_GT(cells.size(), std::max({delta_t, delta_i, hp}));
+    const double dt = std::stod(cells[delta_t]), di = std::stod(cells[delta_i]),
+                 h = std::stod(cells[hp]);
+    ASSERT_TRUE(std::isfinite(dt) && std::isfinite(di) && std::isfinite(h)) << line;
+    EXPECT_LE(std::abs(dt), max_delta_t);
+    EXPECT_LE(std::abs(di), max_delta_i);
+    EXPECT_GE(h, 0.0);
+    EXPECT_LE(h, 100.0);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 907);  // 2 laps of the figure-8 at 0.2 s plus the stop.
 }
 
 }  // namespace
