@@ -14,23 +14,6 @@
 namespace furrow::testing {
 namespace {
 
-/// The number after the dotted path of keys in summary.json, each searched after the previous.
-double json_number(const std::string& json, const std::vector<std::string>& keys) {
-  std::size_t at = 0;
-  for (const auto& key : keys) {
-    at = json.find("\"" + key + "\"", at);
-    if (at == std::string::npos) {
-      ADD_FAILURE() << "summary.json has no key " << key;
-      return std::nan("");
-    }
-    at += key.size() + 2;
-  }
-  at = json.find(':', at) + 1;
-  while (json[at] == ' ') ++at;
-  if (json.compare(at, 4, "null") == 0) return std::nan("");
-  return std::stod(json.substr(at));
-}
-
 class EkfLmpcRun : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {

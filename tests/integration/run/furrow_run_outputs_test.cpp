@@ -67,23 +67,6 @@ CsvTable read_csv(const std::string& path, bool* last_line_complete = nullptr) {
   return table;
 }
 
-/// The number after the dotted path of keys, each searched after the previous one.
-double json_number(const std::string& json, const std::vector<std::string>& keys) {
-  std::size_t at = 0;
-  for (const auto& key : keys) {
-    at = json.find("\"" + key + "\"", at);
-    if (at == std::string::npos) {
-      ADD_FAILURE() << "summary.json has no key " << key;
-      return std::nan("");
-    }
-    at += key.size() + 2;
-  }
-  at = json.find(':', at) + 1;
-  while (json[at] == ' ') ++at;
-  if (json.compare(at, 4, "null") == 0) return std::nan("");
-  return std::stod(json.substr(at));
-}
-
 struct SegmentMeans {
   double straight_mean = 0, curve_mean = 0, max = 0;
 };

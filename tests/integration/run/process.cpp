@@ -1,11 +1,13 @@
 #include "process.hpp"
 
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -60,6 +62,22 @@ std::string read_file(const std::string& path) {
   std::stringstream text;
   text << file.rdbuf();
   return text.str();
+}
+
+double json_number(const std::string& json, const std::vector<std::string>& keys) {
+  std::size_t at = 0;
+  for (const auto& key : keys) {
+    at = json.find("\"" + key + "\"", at);
+    if (at == std::string::npos) {
+      ADD_FAILURE() << "summary.json has no key " << key;
+      return std::nan("");
+    }
+    at += key.size() + 2;
+  }
+  at = json.find(':', at) + 1;
+  while (json[at] == ' ') ++at;
+  if (json.compare(at, 4, "null") == 0) return std::nan("");
+  return std::stod(json.substr(at));
 }
 
 std::string temporary_directory(const std::string& name) {

@@ -21,6 +21,10 @@ ProcessResult run_furrow_and_signal(const std::vector<std::string>& arguments, d
                                     int signal_number);
 
 std::string read_file(const std::string& path);
+
+/// The number after the path of keys in summary.json, each key searched after the previous
+/// one (the summary's layout is fixed, docs/outputs.md); NaN for null, a test failure if absent.
+double json_number(const std::string& json, const std::vector<std::string>& keys);
 std::string temporary_directory(const std::string& name);
 
 }  // namespace furrow::testing
