@@ -28,7 +28,13 @@ struct CsvTable {
     return 0;
   }
   double number(std::size_t row, const std::string& name) const {
-    const std::string& cell = rows[row][column(name)];
+    const std::size_t index = column(name);
+    if (index >= rows[row].size()) {
+      ADD_FAILURE() << "row " << row << " has " << rows[row].size() << " cells, header has "
+                    << header.size();
+      return std::nan("");
+    }
+    const std::string& cell = rows[row][index];
     return cell.empty() ? std::nan("") : std::stod(cell);
   }
 };

@@ -51,8 +51,7 @@ ProcessResult collect(pid_t pid, const std::string& out_path, const std::string&
 
 std::string capture_prefix() {
   static int counter = 0;
-  return temporary_directory("process") + "/" + std::to_string(getpid()) + "_" +
-         std::to_string(counter++);
+  return temporary_directory("process") + "/" + std::to_string(counter++);
 }
 
 }  // namespace
@@ -81,8 +80,10 @@ double json_number(const std::string& json, const std::vector<std::string>& keys
 }
 
 std::string temporary_directory(const std::string& name) {
-  const std::filesystem::path path =
-      std::filesystem::path(FURROW_BINARY_DIR) / "test-output" / name;
+  // ctest runs each test case in its own process, several at once: the pid keeps their
+  // directories apart.
+  const std::filesystem::path path = std::filesystem::path(FURROW_BINARY_DIR) / "test-output" /
+                                     (name + "-" + std::to_string(getpid()));
   std::filesystem::create_directories(path);
   return path.string();
 }
