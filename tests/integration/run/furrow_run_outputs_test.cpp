@@ -251,6 +251,43 @@ TEST(FurrowRun, SetOverridesTheConfigFromTheCommandLine) {
   EXPECT_NE(read_file(directory + "/config.toml").find("duration_s = 4"), std::string::npos);
 }
 
+/// Every cell except the measured times (columns ending in _us), which depend on the machine.
+std::vector<std::vector<std::string>> deterministic_cells(const CsvTable& log) {
+  std::vector<std::vector<std::string>> cells;
+  for (const auto& row : log.rows) {
+    std::vector<std::string> kept;
+    for (std::size_t i = 0; i < row.size() && i < log.header.size(); ++i) {
+      const std::string& name = log.header[i];
+      if (name.size() < 3 || name.compare(name.size() - 3, 3, "_us") != 0) kept.push_back(row[i]);
+    }
+    cells.push_back(std::move(kept));
+  }
+  return cells;
+}
+
+TEST(FurrowRun, SameSeedGivesAnIdenticalLogAndAnotherSeedDoesNot) {
+  const std::string first = temporary_directory("seed_first");
+  const std::string second = temporary_directory("seed_second");
+  const std::string other = temporary_directory("seed_other");
+  const std::vector<std::string> common = {"--quiet", "--set", "run.duration_s=20"};
+  auto run_into = [&](const std::string& directory, const std::string& seed) {
+    std::vector<std::string> arguments = {"run", kDefaultConfig, "--out", directory};
+    arguments.insert(arguments.end(), common.begin(), common.end());
+    arguments.push_back("--set");
+    arguments.push_back("run.seed=" + seed);
+    const ProcessResult result = run_furrow(arguments);
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    return read_csv(directory + "/log.csv");
+  };
+  const CsvTable a = run_into(first, "11");
+  const CsvTable b = run_into(second, "11");
+  const CsvTable c = run_into(other, "12");
+  ASSERT_EQ(a.rows.size(), 101u);
+  EXPECT_EQ(a.header, b.header);
+  EXPECT_EQ(deterministic_cells(a), deterministic_cells(b));
+  EXPECT_NE(deterministic_cells(a), deterministic_cells(c));
+}
+
 TEST(FurrowRun, SigintInRealtimeModeStopsCleanlyWithExitCode7AndIntactOutputs) {
   const std::string directory = temporary_directory("sigint");
   const ProcessResult result = run_furrow_and_signal(
