@@ -10,6 +10,8 @@
 #include <cmath>
 #include <vector>
 
+#include "qp_solve_inputs.hpp"
+
 namespace furrow::ocp {
 
 class RiccatiIpmSolver::Kernel {
@@ -221,17 +223,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
 
   QpSolveReport solve(const OcpQp& qp, OcpQpSolution& solution) noexcept override {
     QpSolveReport report;
-    const QpDataCheck check = check_qp_data(qp, dims_);
-    if (!check.ok()) {
-      report.status = check.status;
-      report.message = check.message;
-      return report;
-    }
-    if (!has_dimensions(solution, dims_)) {
-      report.status = QpStatus::invalid_input;
-      report.message = "solution sizes differ from the dimensions given at setup";
-      return report;
-    }
+    if (!accept_solve_inputs(qp, solution, dims_, report)) return report;
     fixed_x0_ = qp.initial_state_fixed;
     load(qp);
     start(qp, solution, options_.warm_start);

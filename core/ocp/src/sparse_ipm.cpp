@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "qp_solve_inputs.hpp"
+
 namespace furrow::ocp {
 namespace {
 
@@ -542,17 +544,7 @@ QpSolveReport SparseIpmSolver::solve(const OcpQp& qp, OcpQpSolution& solution) n
     report.message = "solve() called before setup()";
     return report;
   }
-  const QpDataCheck check = check_qp_data(qp, dims_);
-  if (!check.ok()) {
-    report.status = check.status;
-    report.message = check.message;
-    return report;
-  }
-  if (!has_dimensions(solution, dims_)) {
-    report.status = QpStatus::invalid_input;
-    report.message = "solution sizes differ from the dimensions given at setup";
-    return report;
-  }
+  if (!accept_solve_inputs(qp, solution, dims_, report)) return report;
   return impl_[qp.initial_state_fixed ? 0 : 1]->solve(qp, solution);
 }
 
