@@ -41,7 +41,8 @@ plugins are searched in a config's [plugins] search_paths, then FURROW_PLUGIN_PA
 (':'-separated), then <furrow>/../lib/furrow/plugins and the install prefix.
 
 exit codes: 0 ok, 2 usage, 3 config, 4 plugin load, 5 plugin setup, 6 run-time fault,
-7 interrupted (SIGINT/SIGTERM; safe stop sent, logs flushed)
+7 interrupted (SIGINT/SIGTERM; safe stop sent, logs flushed), 8 sensor timeout
+(no fresh hardware data for run.sensor_timeout_s; safe stop sent, logs flushed)
 )";
 
 int usage_error(const std::string& message) {

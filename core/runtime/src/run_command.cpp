@@ -124,6 +124,7 @@ int run_command(const RunCommandOptions& options, RunRecord* record) {
   participants.estimator = &estimator.value().get();
   participants.controller = &controller.value().get();
   participants.reference = reference.get();
+  participants.hardware_name = run.hardware.type;
   participants.hardware_diagnostics = hardware.value().get().diagnostic_names();
   participants.estimator_diagnostics = estimator.value().get().diagnostic_names();
   participants.controller_diagnostics = controller.value().get().diagnostic_names();
@@ -135,9 +136,10 @@ int run_command(const RunCommandOptions& options, RunRecord* record) {
     report = loop.run(output_directory / "log.csv", g_stop_requested);
   }
 
-  const int exit_code = report.outcome == RunOutcome::completed     ? kExitOk
-                        : report.outcome == RunOutcome::interrupted ? kExitInterrupted
-                                                                    : kExitRuntimeFault;
+  const int exit_code = report.outcome == RunOutcome::completed        ? kExitOk
+                        : report.outcome == RunOutcome::interrupted    ? kExitInterrupted
+                        : report.outcome == RunOutcome::sensor_timeout ? kExitSensorTimeout
+                                                                       : kExitRuntimeFault;
   RunIdentity identity;
   identity.config_path = options.config_path.string();
   identity.estimator_type = run.estimator.type;

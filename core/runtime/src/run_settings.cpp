@@ -54,7 +54,47 @@ ParameterSchema run_schema() {
               .default_value = std::int64_t{5},
               .minimum = 1.0,
               .maximum = 1000.0,
-              .doc = "Consecutive failed hardware reads/writes after which the run stops."});
+              .doc = "Consecutive failed hardware writes after which the run stops (failed reads "
+                     "are judged by sensor_timeout_s)."});
+  schema.add({.key = "parallel_prepare",
+              .type = ParameterType::boolean,
+              .default_value = false,
+              .doc = "Run the estimator's and the controller's preparations concurrently, on the "
+                     "loop thread and a worker thread; the results are the same."});
+  schema.add({.key = "sensor_timeout_s",
+              .type = ParameterType::real,
+              .default_value = 1.0,
+              .minimum = 0.001,
+              .maximum = 3600.0,
+              .unit = "s",
+              .doc = "Hardware reads without fresh data for longer than this end the run with a "
+                     "safe stop (exit code 8)."});
+  schema.add({.key = "phase_deadline_action",
+              .type = ParameterType::string,
+              .default_value = std::string("fallback"),
+              .choices = {"fallback", "log"},
+              .doc = "realtime: a feedback phase longer than deadline_fraction x period sends the "
+                     "fallback command (fallback) or is only counted (log)."});
+  schema.add({.key = "realtime_priority",
+              .type = ParameterType::integer,
+              .default_value = std::int64_t{0},
+              .minimum = 0.0,
+              .maximum = 99.0,
+              .doc = "realtime: SCHED_FIFO priority of the loop and worker threads; 0 leaves "
+                     "the scheduling alone; without permission the run warns and continues."});
+  schema.add({.key = "loop_cpu",
+              .type = ParameterType::integer,
+              .default_value = std::int64_t{-1},
+              .minimum = -1.0,
+              .maximum = 1023.0,
+              .doc = "realtime: CPU the loop thread is pinned to; -1 does not pin."});
+  schema.add({.key = "worker_cpu",
+              .type = ParameterType::integer,
+              .default_value = std::int64_t{-1},
+              .minimum = -1.0,
+              .maximum = 1023.0,
+              .doc = "realtime with parallel_prepare: CPU the preparation worker is pinned to; "
+                     "-1 does not pin."});
   return schema;
 }
 
@@ -68,20 +108,28 @@ ParameterSchema vehicle_schema() {
               .maximum = 20.0,
               .unit = "m",
               .doc = "L^t: tractor front to rear wheels."});
-  schema.add({.key = "trailer_length_m",
-              .type = ParameterType::real,
-              .default_value = paper.trailer_length_m,
-              .minimum = 0.1,
-              .maximum = 20.0,
-              .unit = "m",
-              .doc = "L^i: trailer joint RJ2 to the trailer's rear wheel."});
+  schema.add(
+      {.key = "trailer_length_m",
+       .type = ParameterType::real,
+       .default_value = paper.trailer_length_m,
+       .minimum = 0.1,
+       .maximum = 20.0,
+       .unit = "m",
+       .doc = "L^i: trailer hinge (forward) or joint RJ2 (drawbar) to the trailer's wheel."});
   schema.add({.key = "hitch_offset_m",
               .type = ParameterType::real,
               .default_value = paper.hitch_offset_m,
               .minimum = 0.0,
               .maximum = 20.0,
               .unit = "m",
-              .doc = "L^d: tractor rear wheel to RJ2 (drawbar length)."});
+              .doc = "L^d: tractor rear wheel to the hinge (forward) or to RJ2 (drawbar)."});
+  schema.add({.key = "hitch_layout",
+              .type = ParameterType::string,
+              .default_value = std::string("forward"),
+              .choices = {"forward", "drawbar"},
+              .doc = "forward: trailer hinged L^d ahead of the tractor's rear wheel (eq. 1's "
+                     "kinematics); drawbar: RJ1 at the rear wheel, drawbar L^d to RJ2 "
+                     "(docs/model.md)."});
   schema.add({.key = "speed_time_constant_s",
               .type = ParameterType::real,
               .default_value = paper.speed_time_constant_s,
@@ -184,6 +232,14 @@ RunSettings run_settings_from(const ParameterSet& values) {
   settings.deadline_fraction = values.real("deadline_fraction");
   settings.fault_tolerance_ticks =
       static_cast<std::uint64_t>(values.integer("fault_tolerance_ticks"));
+  settings.parallel_prepare = values.boolean("parallel_prepare");
+  settings.sensor_timeout_s = values.real("sensor_timeout_s");
+  settings.phase_deadline_action = values.string("phase_deadline_action") == "log"
+                                       ? PhaseDeadlineAction::log
+                                       : PhaseDeadlineAction::fallback;
+  settings.realtime_priority = static_cast<int>(values.integer("realtime_priority"));
+  settings.loop_cpu = static_cast<int>(values.integer("loop_cpu"));
+  settings.worker_cpu = static_cast<int>(values.integer("worker_cpu"));
   return settings;
 }
 
@@ -194,6 +250,8 @@ model::VehicleConstants vehicle_constants_from(const ParameterSet& values) {
   constants.hitch_offset_m = values.real("hitch_offset_m");
   constants.speed_time_constant_s = values.real("speed_time_constant_s");
   constants.hydrostat_gain_mps_per_pct = values.real("hydrostat_gain_mps_per_pct");
+  constants.hitch_layout = values.string("hitch_layout") == "drawbar" ? model::HitchLayout::drawbar
+                                                                      : model::HitchLayout::forward;
   return constants;
 }
 

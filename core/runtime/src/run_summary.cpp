@@ -66,6 +66,8 @@ const char* outcome_name(RunOutcome outcome) {
       return "interrupted";
     case RunOutcome::fault:
       return "fault";
+    case RunOutcome::sensor_timeout:
+      return "sensor_timeout";
   }
   return "unknown";
 }
@@ -103,15 +105,30 @@ Status write_summary_json(const std::filesystem::path& path, const RunIdentity& 
        << "    \"hw_write\": " << phase_json(t.hw_write_us) << ",\n"
        << "    \"est_prepare\": " << phase_json(t.est_prepare_us) << ",\n"
        << "    \"ctl_prepare\": " << phase_json(t.ctl_prepare_us) << ",\n"
+       << "    \"prepare\": " << phase_json(t.prepare_us) << ",\n"
        << "    \"feedback_latency\": " << phase_json(t.feedback_latency_us) << ",\n"
        << "    \"tick_compute\": " << phase_json(t.tick_compute_us) << ",\n"
        << "    \"jitter\": " << phase_json(t.jitter_us) << "\n"
        << "  },\n"
        << "  \"deadline_misses\": " << report.deadline_misses << ",\n"
+       << "  \"overruns\": " << report.overruns << ",\n"
+       << "  \"phase_deadline_misses\": " << report.phase_deadline_misses << ",\n"
        << "  \"fallbacks\": " << report.fallbacks << ",\n"
        << "  \"faults\": " << report.faults << ",\n"
        << "  \"estimator_failures\": " << report.estimator_failures << ",\n"
-       << "  \"controller_failures\": " << report.controller_failures << "\n"
+       << "  \"controller_failures\": " << report.controller_failures << ",\n"
+       << "  \"prepare_failures\": {\"estimator\": " << report.estimator_prepare_failures
+       << ", \"controller\": " << report.controller_prepare_failures << "},\n"
+       << "  \"sensor\": {\"stale_reads\": " << report.stale_reads
+       << ", \"longest_gap_s\": " << json_number(report.longest_sensor_gap_s) << "},\n"
+       << "  \"scheduling\": {\"parallel_prepare\": "
+       << (report.parallel_prepare ? "true" : "false")
+       << ", \"realtime_priority\": " << report.realtime_priority_requested
+       << ", \"realtime_priority_applied\": "
+       << (report.realtime_priority_applied ? "true" : "false") << "},\n"
+       << "  \"safe_stop\": {\"sent\": " << (report.safe_stop.sent ? "true" : "false")
+       << ", \"result\": " << static_cast<int>(report.safe_stop.result.code)
+       << ", \"message\": " << json_string(std::string(report.safe_stop.result.message)) << "}\n"
        << "}\n";
 
   std::filesystem::path temporary = path;
@@ -177,7 +194,15 @@ void print_result_table(std::ostream& out, const RunIdentity& identity, const Ru
   row("feedback (max)", us(t.est_feedback_us.max()), us(t.ctl_feedback_us.max()), "");
   out << "\n  feedback latency " << us(t.feedback_latency_us.mean()) << " us mean, "
       << us(t.feedback_latency_us.max()) << " us max; deadline misses " << report.deadline_misses
-      << "; fallbacks " << report.fallbacks << "; faults " << report.faults << "\n";
+      << "; overruns " << report.overruns << "; fallbacks " << report.fallbacks << "; faults "
+      << report.faults << "\n";
+  if (report.phase_deadline_misses > 0) {
+    out << "  feedback phases past the deadline " << report.phase_deadline_misses << "\n";
+  }
+  if (report.stale_reads > 0) {
+    out << "  reads without fresh data " << report.stale_reads << "; longest gap "
+        << report.longest_sensor_gap_s << " s\n";
+  }
   if (t.jitter_us.count() > 0) {
     out << "  jitter " << us(t.jitter_us.mean()) << " us mean, " << us(t.jitter_us.max())
         << " us max\n";

@@ -6,12 +6,13 @@ namespace furrow::runtime {
 /// Exit codes, documented in the README.
 enum ExitCode : int {
   kExitOk = 0,
-  kExitUsage = 2,         ///< Bad command line.
-  kExitConfig = 3,        ///< Config file unreadable or invalid.
-  kExitPluginLoad = 4,    ///< A plugin could not be found, opened, checked or created.
-  kExitPluginSetup = 5,   ///< A plugin's configure() or activate() failed.
-  kExitRuntimeFault = 6,  ///< The run stopped on a fault (plugin fault with no fallback left).
-  kExitInterrupted = 7,   ///< SIGINT / SIGTERM: safe stop sent, logs flushed.
+  kExitUsage = 2,          ///< Bad command line.
+  kExitConfig = 3,         ///< Config file unreadable or invalid.
+  kExitPluginLoad = 4,     ///< A plugin could not be found, opened, checked or created.
+  kExitPluginSetup = 5,    ///< A plugin's configure() or activate() failed.
+  kExitRuntimeFault = 6,   ///< The run stopped on a fault (plugin fault with no fallback left).
+  kExitInterrupted = 7,    ///< SIGINT / SIGTERM: safe stop sent, logs flushed.
+  kExitSensorTimeout = 8,  ///< No fresh sensor data for run.sensor_timeout_s: safe stop sent.
 };
 
 int run_cli(int argc, char** argv);

@@ -1,14 +1,18 @@
 #pragma once
 // The scheduler: one tick per period with the real-time-iteration split of DESIGN.md
-//   read -> estimator feedback -> controller feedback -> write, then both preparations.
+//   read -> estimator feedback -> controller feedback -> write, then both preparations
+// (one after the other, or concurrently on a persistent worker thread).
 // `fast` mode steps time deterministically as fast as the CPU allows; `realtime` mode ticks
-// on the monotonic clock and measures jitter. Every phase is timed; a failed or non-finite
-// phase is handled by the fallback (hydrostat to 0, steering held). The loop never throws.
+// on the monotonic clock and measures jitter and overruns. Every phase is timed; a failed or
+// non-finite phase, or (realtime) a feedback phase past its deadline, is handled by the
+// fallback (hydrostat to 0, steering held). Stale sensor data beyond the timeout and a stop
+// request end the run with a safe stop written to the hardware. The loop never throws.
 
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "furrow/runtime/csv_log_writer.hpp"
@@ -18,11 +22,17 @@
 
 namespace furrow::runtime {
 
-enum class RunOutcome { completed, interrupted, fault };
+enum class RunOutcome { completed, interrupted, fault, sensor_timeout };
 
 struct PhaseTimes {
   MeanMax hw_read_us, est_feedback_us, ctl_feedback_us, hw_write_us, est_prepare_us, ctl_prepare_us,
-      feedback_latency_us, tick_compute_us, jitter_us;
+      prepare_us, feedback_latency_us, tick_compute_us, jitter_us;
+};
+
+/// The safe stop written when the run ended (whatever ended it).
+struct SafeStopReport {
+  bool sent = false;  ///< write() was called with mode safe_stop.
+  TickStatus result = TickStatus::failed("not sent");
 };
 
 struct RunReport {
@@ -33,11 +43,22 @@ struct RunReport {
   bool tracking_from_truth = false;
   TrackingError tractor, trailer;
   PhaseTimes timing;
-  std::uint64_t deadline_misses = 0;
-  std::uint64_t fallbacks = 0;  ///< Ticks whose command came from the fallback.
+  std::uint64_t deadline_misses = 0;  ///< Ticks whose compute exceeded deadline_fraction.
+  std::uint64_t overruns = 0;         ///< Ticks whose compute exceeded the whole period.
+  /// Realtime ticks whose feedback phase (estimator + controller) exceeded the deadline.
+  std::uint64_t phase_deadline_misses = 0;
+  std::uint64_t fallbacks = 0;  ///< Ticks whose command came from the fallback (any cause).
   std::uint64_t faults = 0;     ///< Failed hardware calls.
   std::uint64_t estimator_failures = 0;
   std::uint64_t controller_failures = 0;
+  std::uint64_t estimator_prepare_failures = 0;
+  std::uint64_t controller_prepare_failures = 0;
+  std::uint64_t stale_reads = 0;        ///< Reads that delivered no fresh data (non-ok).
+  double longest_sensor_gap_s = 0.0;    ///< Longest time without fresh sensor data.
+  bool parallel_prepare = false;        ///< The preparations ran concurrently.
+  int realtime_priority_requested = 0;  ///< 0: none asked for.
+  bool realtime_priority_applied = false;
+  SafeStopReport safe_stop;
 };
 
 struct LoopParticipants {
@@ -45,6 +66,7 @@ struct LoopParticipants {
   Estimator* estimator = nullptr;
   Controller* controller = nullptr;
   const reference::Reference* reference = nullptr;
+  std::string hardware_name = "hardware";          ///< The driver's type, for messages ("udp").
   std::vector<std::string> estimator_diagnostics;  ///< Names from diagnostic_names().
   std::vector<std::string> controller_diagnostics;
   std::vector<std::string> hardware_diagnostics;
@@ -54,8 +76,8 @@ class ControlLoop {
  public:
   ControlLoop(RunSettings settings, LoopParticipants participants);
 
-  /// Runs until the duration ends, `stop_requested` becomes true, or a fault ends the run.
-  /// Writes `log_path` row by row. Returns an error only when the log cannot be written.
+  /// Runs until the duration ends, `stop_requested` becomes true, the sensor data goes stale
+  /// for longer than the timeout, or a fault ends the run. Writes `log_path` row by row.
   RunReport run(const std::filesystem::path& log_path, const std::atomic<bool>& stop_requested);
 
   /// Columns of the log for the participants, in order (documented in docs/outputs.md).

@@ -14,6 +14,9 @@ namespace furrow::runtime {
 
 enum class ClockMode { fast, realtime };
 
+/// What a realtime feedback phase past its deadline does.
+enum class PhaseDeadlineAction { fallback, log };
+
 struct RunSettings {
   double period_s = 0.2;
   double duration_s = 0.0;  ///< 0: the reference's duration.
@@ -23,8 +26,24 @@ struct RunSettings {
   /// A tick whose computation (read .. last prepare) exceeds this fraction of the period is a
   /// deadline miss.
   double deadline_fraction = 1.0;
-  /// The run stops with a fault after this many consecutive failed hardware calls.
+  /// The run stops with a fault after this many consecutive failed hardware writes (reads are
+  /// judged by the sensor watchdog).
   std::uint64_t fault_tolerance_ticks = 5;
+  /// Estimator and controller preparations run concurrently (a worker thread runs the
+  /// controller's) instead of one after the other. The log is the same either way.
+  bool parallel_prepare = false;
+  /// Reads without fresh data (non-ok TickStatus) for longer than this end the run with a
+  /// safe stop.
+  double sensor_timeout_s = 1.0;
+  /// Realtime mode: what a feedback phase (estimator + controller feedback) longer than
+  /// deadline_fraction x period does: send the fallback command that tick, or only count it.
+  PhaseDeadlineAction phase_deadline_action = PhaseDeadlineAction::fallback;
+  /// Realtime mode: SCHED_FIFO priority of the loop and worker threads; 0 leaves the
+  /// scheduling alone. Without the permission the run warns once and continues.
+  int realtime_priority = 0;
+  /// Realtime mode: CPU to pin the loop thread / the preparation worker to; -1 does not pin.
+  int loop_cpu = -1;
+  int worker_cpu = -1;
 };
 
 struct ReferenceSettings {

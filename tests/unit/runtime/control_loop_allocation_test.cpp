@@ -1,0 +1,93 @@
+// The loop's tick path allocates nothing after the first tick (which opens the log), in the
+// serial and the parallel preparation order, so a realtime tick never waits on the heap.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "loop_test_doubles.hpp"
+
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (counting.load()) allocations.fetch_add(1);
+  if (void* memory = std::malloc(size == 0 ? 1 : size)) return memory;
+  throw std::bad_alloc();
+}
+void operator delete(void* memory) noexcept {
+  std::free(memory);
+}
+void operator delete(void* memory, std::size_t) noexcept {
+  std::free(memory);
+}
+
+namespace furrow::testing {
+namespace {
+
+constexpr int kTicks = 51;
+
+std::atomic<int> counted_reads{0};
+
+/// Counts from the second tick's read up to the last tick's read: ticks 1 .. 49 entirely.
+void count_ticks(int read_number) noexcept {
+  if (read_number == 2) counting = true;
+  if (read_number == kTicks) counting = false;
+  if (counting.load()) ++counted_reads;
+}
+
+/// The same window, with one allocation of the driver's own per tick: the counter's control.
+void count_ticks_and_allocate(int read_number) noexcept {
+  count_ticks(read_number);
+  ::operator delete(::operator new(sizeof(double) * static_cast<std::size_t>(read_number)));
+}
+
+long allocations_in_ticks(bool parallel_prepare, rt::ClockMode mode, const std::string& name,
+                          void (*on_read)(int) noexcept = &count_ticks) {
+  LoopDoubles doubles(10.0);
+  doubles.hardware.on_read = on_read;
+  // Stale reads in the middle exercise the watchdog and the fallback path too.
+  doubles.hardware.fresh_until_s = 4.0;
+  doubles.hardware.fresh_again_from_s = 4.6;
+  doubles.hardware.stale_status = rt::TickStatus::failed("no fresh packet");
+  rt::RunSettings settings = quiet_settings(mode == rt::ClockMode::realtime ? 0.01 : 0.2,
+                                            mode == rt::ClockMode::realtime ? 0.5 : 10.0);
+  settings.parallel_prepare = parallel_prepare;
+  settings.mode = mode;
+  rt::ControlLoop loop(settings, doubles.participants());
+  const std::atomic<bool> stop{false};
+  allocations = 0;
+  counted_reads = 0;
+  const rt::RunReport report = loop.run(log_path_for(name), stop);
+  counting = false;
+  EXPECT_EQ(report.outcome, rt::RunOutcome::completed) << report.message;
+  EXPECT_EQ(report.ticks, static_cast<std::uint64_t>(kTicks));
+  EXPECT_EQ(counted_reads.load(), kTicks - 2);  // Reads 2 .. 50 ran inside the window.
+  return allocations.load();
+}
+
+TEST(ControlLoopTickPath, TheCounterSeesAnAllocationInEveryCountedTick) {
+  // Reads 2 .. 50 allocate once each.
+  EXPECT_EQ(
+      allocations_in_ticks(false, rt::ClockMode::fast, "alloc_control", &count_ticks_and_allocate),
+      kTicks - 2);
+}
+
+TEST(ControlLoopTickPath, SerialPreparationsAllocateNothingAfterTheFirstTick) {
+  EXPECT_EQ(allocations_in_ticks(false, rt::ClockMode::fast, "alloc_serial"), 0);
+}
+
+TEST(ControlLoopTickPath, ParallelPreparationsAllocateNothingAfterTheFirstTick) {
+  EXPECT_EQ(allocations_in_ticks(true, rt::ClockMode::fast, "alloc_parallel"), 0);
+}
+
+TEST(ControlLoopTickPath, RealtimeTicksAllocateNothingAfterTheFirstTick) {
+  EXPECT_EQ(allocations_in_ticks(true, rt::ClockMode::realtime, "alloc_realtime"), 0);
+}
+
+}  // namespace
+}  // namespace furrow::testing
