@@ -6,3 +6,17 @@ target_include_directories(furrow_udp_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(furrow_udp_protocol PUBLIC Furrow::model)
 set_target_properties(furrow_udp_protocol PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
+# Sockets and endpoints, shared by the driver and the emulator.
+add_library(furrow_udp_net STATIC src/udp_socket.cpp)
+target_include_directories(furrow_udp_net PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+# The driver's classes: parameters, sequence filter, the Hardware implementation.
+add_library(furrow_udp_core STATIC src/udp_settings.cpp src/sensor_packet_filter.cpp
+  src/udp_vehicle.cpp)
+target_link_libraries(furrow_udp_core PUBLIC furrow_udp_protocol furrow_udp_net Furrow::runtime)
+
+set_target_properties(furrow_udp_net furrow_udp_core PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
+furrow_add_plugin(udp SOURCES src/udp_plugin.cpp LIBRARIES furrow_udp_core)

@@ -36,3 +36,9 @@ if(FURROW_BUILD_TESTS)
     add_test(NAME udp_fuzz_decode_replays_corpus COMMAND udp_fuzz_decode "${corpus}")
   endif()
 endif()
+
+furrow_add_test(udp_sensor_packet_filter_test SOURCES sensor_packet_filter_test.cpp
+  LIBRARIES furrow_udp_core)
+furrow_add_test(udp_vehicle_test SOURCES udp_vehicle_test.cpp LIBRARIES furrow_udp_core)
+furrow_add_test(udp_tick_allocation_test SOURCES udp_tick_allocation_test.cpp
+  LIBRARIES furrow_udp_core)

@@ -1,0 +1,29 @@
+#pragma once
+// The "udp" plugin's parameters: the schema it declares and the typed settings read from a
+// validated ParameterSet (absent keys take the schema's defaults). Addresses are checked here,
+// since the schema only knows they are strings.
+
+#include <string>
+
+#include "furrow/runtime/parameters.hpp"
+#include "furrow/runtime/status.hpp"
+#include "furrow/udp/udp_socket.hpp"
+#include "furrow/udp/wire_protocol.hpp"
+
+namespace furrow::udp {
+
+struct UdpSettings {
+  Ipv4Endpoint bind{0, 47001};
+  Ipv4Endpoint peer{0x7F000001, 47000};
+  double startup_timeout_s = 5.0;
+  double stale_after_s = 0.5;
+  FixQuality minimum_fix = FixQuality::fixed_rtk;
+};
+
+runtime::ParameterSchema udp_parameter_schema();
+
+/// Fills `settings`; errors read "<instance>.<key>: message", all of them at once, one a line.
+runtime::Status read_udp_settings(const runtime::ParameterSet& parameters,
+                                  const std::string& instance_name, UdpSettings& settings);
+
+}  // namespace furrow::udp

@@ -1,0 +1,81 @@
+#pragma once
+// The "udp" hardware: the real vehicle behind its gateway. read() drains the socket, keeps the
+// newest valid sensor packet from the configured peer and counts everything it drops; write()
+// sends the command packet. Neither allocates.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "furrow/runtime/plugin.hpp"
+#include "furrow/udp/codec.hpp"
+#include "furrow/udp/sensor_packet_filter.hpp"
+#include "furrow/udp/udp_settings.hpp"
+#include "furrow/udp/udp_socket.hpp"
+
+namespace furrow::udp {
+
+/// What read() and write() have seen since activate(); exposed as diagnostics columns.
+struct LinkCounters {
+  std::uint64_t rx_ok = 0;            ///< Sensor packets accepted (newest at their arrival).
+  std::uint64_t rx_malformed = 0;     ///< From the peer, not decodable (CRC failures excluded).
+  std::uint64_t rx_bad_crc = 0;       ///< From the peer, CRC trailer wrong.
+  std::uint64_t rx_foreign = 0;       ///< From any other address or port.
+  std::uint64_t rx_duplicate = 0;     ///< Sequence already seen.
+  std::uint64_t rx_out_of_order = 0;  ///< Older sequence arriving late.
+  std::uint64_t rx_stale = 0;         ///< Timestamp too far behind the newest.
+  std::uint64_t tx_ok = 0;            ///< Command packets sent.
+  std::uint64_t tx_failed = 0;        ///< Command packets the kernel refused.
+};
+
+class UdpVehicle final : public runtime::Hardware {
+ public:
+  static runtime::ParameterSchema schema() { return udp_parameter_schema(); }
+
+  /// Validates the parameters and binds the socket.
+  runtime::Status configure(const runtime::ParameterSet& parameters,
+                            const runtime::PluginContext& context) override;
+  /// Resets the counters and waits up to startup_timeout_s for a valid sensor packet.
+  runtime::Status activate() override;
+  /// Sends a safe stop (hydrostat 0, steering held at the last command).
+  void deactivate() noexcept override;
+  void cleanup() noexcept override;
+
+  std::vector<std::string> diagnostic_names() const override;
+  void diagnostics(std::span<double> values) const noexcept override;
+
+  runtime::TickStatus read(double time_s, runtime::Measurement& measurement) noexcept override;
+  runtime::TickStatus write(const runtime::Command& command) noexcept override;
+
+  const LinkCounters& counters() const noexcept { return counters_; }
+  /// The socket's local endpoint (its actual port), for tests; {} before configure.
+  Ipv4Endpoint local_endpoint() const noexcept;
+
+ private:
+  /// Reads every queued datagram; true when a newer sensor packet was accepted.
+  bool drain() noexcept;
+  void handle(std::span<const std::uint8_t> bytes, const Datagram& datagram) noexcept;
+  double latest_age_s() const noexcept;
+  void fill(runtime::Measurement& measurement, double time_s) const noexcept;
+  runtime::TickStatus send(const runtime::Command& command) noexcept;
+
+  std::optional<UdpSettings> settings_;
+  std::string instance_name_;
+  std::optional<UdpSocket> socket_;
+  SensorPacketFilter filter_;
+  LinkCounters counters_;
+  std::array<std::uint8_t, kMaxDatagramSize> receive_buffer_{};
+  std::array<std::uint8_t, kCommandPacketSize> send_buffer_{};
+
+  std::optional<SensorPacket> latest_;
+  std::int64_t latest_arrival_realtime_ns_ = 0;
+  bool unread_packet_ = false;  ///< latest_ has not been returned by read() yet.
+  std::uint32_t used_sensor_sequence_ = 0;
+  std::uint32_t command_sequence_ = 0;
+  runtime::Command last_command_{};
+};
+
+}  // namespace furrow::udp
