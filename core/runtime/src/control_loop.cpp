@@ -60,6 +60,7 @@ void sleep_until(Clock::time_point deadline, const std::atomic<bool>& stop_reque
       static_cast<time_t>(std::chrono::duration_cast<std::chrono::seconds>(since_epoch).count());
   target.tv_nsec = static_cast<long>(
       std::chrono::duration_cast<std::chrono::nanoseconds>(since_epoch).count() % 1'000'000'000);
+  if (stop_requested.load(std::memory_order_relaxed)) return;  // Arrived during the last tick.
   // steady_clock is CLOCK_MONOTONIC with libstdc++ on Linux.
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &target, nullptr) == EINTR) {
     if (stop_requested.load(std::memory_order_relaxed)) return;

@@ -2,3 +2,15 @@
 furrow_add_test(furrow_cli_test SOURCES furrow_cli_test.cpp process.cpp TIMEOUT 300)
 furrow_add_test(furrow_run_outputs_test SOURCES furrow_run_outputs_test.cpp process.cpp
   TIMEOUT 600)
+
+# Real-time behaviour end to end: parallel preparations, watchdogs, scheduling.
+if(FURROW_BUILD_TESTS)
+  set(RUN_FIXTURE_DIR "${CMAKE_CURRENT_BINARY_DIR}/fixtures")
+  furrow_add_plugin(fixture_stale_hardware SOURCES fixtures/stale_hardware.cpp
+    OUTPUT_DIRECTORY "${RUN_FIXTURE_DIR}" NO_INSTALL)
+  furrow_add_test(furrow_realtime_run_test SOURCES furrow_realtime_run_test.cpp process.cpp
+    TIMEOUT 300)
+  target_compile_definitions(furrow_realtime_run_test PRIVATE
+    FURROW_RUN_FIXTURE_DIR="${RUN_FIXTURE_DIR}")
+  add_dependencies(furrow_realtime_run_test furrow_plugin_fixture_stale_hardware)
+endif()

@@ -303,6 +303,19 @@ TEST(FurrowRun, SigintInRealtimeModeStopsCleanlyWithExitCode7AndIntactOutputs) {
   EXPECT_NE(summary.find("\"outcome\": \"interrupted\""), std::string::npos) << summary;
   EXPECT_EQ(json_number(summary, {"ticks"}), static_cast<double>(log.rows.size()));
   EXPECT_TRUE(std::isfinite(json_number(summary, {"timing_us", "jitter", "mean"})));
+  // The last row is the stop itself: the safe stop (hydrostat 0) written to the hardware,
+  // whose write succeeded; every earlier row ran the controller.
+  ASSERT_FALSE(log.rows.empty());
+  const std::size_t last = log.rows.size() - 1;
+  EXPECT_EQ(log.number(last, "cmd_mode"), 1.0);
+  EXPECT_EQ(log.number(last, "cmd_hp"), 0.0);
+  EXPECT_EQ(log.number(last, "hw_result"), 0.0);
+  for (std::size_t row = 0; row < last; ++row) EXPECT_EQ(log.number(row, "cmd_mode"), 0.0) << row;
+  EXPECT_NE(summary.find("\"message\": \"interrupted by signal: safe stop sent\""),
+            std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("\"safe_stop\": {\"sent\": true, \"result\": 0"), std::string::npos)
+      << summary;
 }
 
 TEST(FurrowRun, LogKilledMidRunStillParsesRowByRow) {
