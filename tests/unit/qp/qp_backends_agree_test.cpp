@@ -41,7 +41,9 @@ TEST(QpBackends, AgreeOnTheNmpcShapedQpOverLongHorizons) {
 }
 
 TEST(QpBackends, AgreeOnSeededRandomQps) {
-  const OcpQpDimensions shapes[] = {{3, 2, 1}, {10, 5, 2}, {25, 7, 3}, {15, 10, 3}};
+  // The last four are the fixed-size kernels' shapes (NMPC, NMHE twice, LMPC).
+  const OcpQpDimensions shapes[] = {{3, 2, 1},   {10, 5, 2},  {25, 7, 3}, {15, 10, 3},
+                                    {15, 10, 4}, {15, 11, 3}, {15, 12, 4}};
   unsigned seed = 100;
   for (const auto& d : shapes) {
     for (const bool fixed : {true, false}) {

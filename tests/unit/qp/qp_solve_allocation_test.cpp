@@ -109,8 +109,11 @@ void expect_allocation_free(const char* backend, bool check_cholmod) {
   SuiteSparse_config.calloc_func = counting_calloc;
   SuiteSparse_config.realloc_func = counting_realloc;
 
-  for (const bool nmpc : {true, false}) {
-    OcpQp qp = nmpc ? testing::nmpc_shaped_qp() : testing::random_qp({12, 5, 2}, 3);
+  // The NMPC QP, a shape of the general kernel, and the other fixed-size kernels' shapes.
+  const OcpQp shapes[] = {testing::nmpc_shaped_qp(), testing::random_qp({12, 5, 2}, 3),
+                          testing::random_qp({15, 10, 4}, 4), testing::random_qp({15, 11, 3}, 5),
+                          testing::random_qp({15, 12, 4}, 6)};
+  for (const OcpQp& qp : shapes) {
     for (const bool warm : {false, true}) {
       QpSolverOptions options;
       options.warm_start = warm;
@@ -134,8 +137,9 @@ void expect_allocation_free(const char* backend, bool check_cholmod) {
       const OcpQp* problems[] = {&first, &changed, &free_start, &free_start, &broken};
       for (const OcpQp* problem : problems) {
         const Counts counts = counted_solve(*solver, *problem, solution, report);
-        SCOPED_TRACE(::testing::Message() << backend << " nmpc=" << nmpc << " warm=" << warm
-                                          << " status=" << qp_status_name(report.status));
+        SCOPED_TRACE(::testing::Message()
+                     << backend << " nx=" << qp.dims.nx << " nu=" << qp.dims.nu << " warm=" << warm
+                     << " status=" << qp_status_name(report.status));
         EXPECT_NE(report.status, QpStatus::max_iterations);
         EXPECT_EQ(counts.operator_new, 0);
         if (check_cholmod) EXPECT_EQ(counts.cholmod, 0);

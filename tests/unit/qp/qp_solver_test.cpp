@@ -312,12 +312,18 @@ TEST(QpSolverFactory, KnowsBothBackendsAndNothingElse) {
   EXPECT_EQ(make_qp_solver("qpOASES"), nullptr);
 }
 
-TEST(RiccatiIpm, PicksTheFixedSizeKernelForTheNmpcShapeOnly) {
+TEST(RiccatiIpm, PicksAFixedSizeKernelForTheShapesFurrowUsesOnly) {
   RiccatiIpmSolver solver;
-  solver.setup({15, 10, 3}, {});
-  EXPECT_TRUE(solver.uses_fixed_size_kernel());
-  solver.setup({15, 7, 3}, {});
-  EXPECT_FALSE(solver.uses_fixed_size_kernel());
+  for (const OcpQpDimensions d : {OcpQpDimensions{15, 10, 3}, OcpQpDimensions{15, 10, 4},
+                                  OcpQpDimensions{15, 11, 3}, OcpQpDimensions{15, 12, 4}}) {
+    solver.setup(d, {});
+    EXPECT_TRUE(solver.uses_fixed_size_kernel()) << d.nx << " x " << d.nu;
+  }
+  for (const OcpQpDimensions d :
+       {OcpQpDimensions{15, 7, 3}, OcpQpDimensions{15, 12, 3}, OcpQpDimensions{15, 10, 0}}) {
+    solver.setup(d, {});
+    EXPECT_FALSE(solver.uses_fixed_size_kernel()) << d.nx << " x " << d.nu;
+  }
 }
 
 }  // namespace

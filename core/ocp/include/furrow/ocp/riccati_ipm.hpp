@@ -20,7 +20,9 @@ class RiccatiIpmSolver final : public OcpQpSolver {
   void setup(const OcpQpDimensions& dimensions, const QpSolverOptions& options) override;
   QpSolveReport solve(const OcpQp& qp, OcpQpSolution& solution) noexcept override;
 
-  /// True when setup() chose the kernel compiled for fixed sizes (nx = 10, nu = 3: the NMPC QP).
+  /// True when setup() chose a kernel compiled for fixed sizes: (nx, nu) = (10, 3) the NMPC QP,
+  /// (10, 4) and (11, 3) the NMHE QP (drawbar angle per interval or window-constant), (12, 4) the
+  /// LMPC QP. Every other shape runs the general Eigen::Dynamic kernel.
   bool uses_fixed_size_kernel() const noexcept;
 
   class Kernel;

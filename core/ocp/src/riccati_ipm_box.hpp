@@ -1,0 +1,178 @@
+#pragma once
+// The box constraints lower <= z <= upper of one stage block of riccati_ipm: slacks, multipliers
+// and their share of every interior point step (see docs/qp-solvers.md for the formulas).
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+
+namespace furrow::ocp::riccati_detail {
+
+inline constexpr double kColdSlackFloor = 1.0;  // Slacks start at least this far inside.
+inline constexpr double kWarmFloor = 1e-3;      // Floor of warm-started slacks and multipliers.
+
+/// Absent (infinite) bounds have mask 0, bound 0, s = 1 and lam = 0, so that the masked formulas
+/// stay finite and contribute nothing; the masks are rebuilt at every solve. A block without any
+/// finite bound (every state of the NMPC QP) is skipped altogether: its steps, residuals and
+/// Hessian are zero by construction.
+template <typename Vec>
+struct Box {
+  Vec lower, upper, has_lower, has_upper;
+  Vec s_lower, s_upper, lam_lower, lam_upper;
+  Vec inv_s_lower, inv_s_upper;  // 1 / s of the current iterate: one division per iteration.
+  Vec ds_lower, ds_upper, dlam_lower, dlam_upper;
+  Vec res_lower, res_upper;    // z - lower - s_lower, upper - z - s_upper.
+  Vec corr_lower, corr_upper;  // Mehrotra's second-order term ds_aff .* dlam_aff.
+  Vec hessian;                 // lam_lower / s_lower + lam_upper / s_upper.
+  bool active = false;         // Some bound of this block is finite.
+
+  void resize(int n) {
+    for (Vec* v : {&lower, &upper, &has_lower, &has_upper, &s_lower, &s_upper, &lam_lower,
+                   &lam_upper, &inv_s_lower, &inv_s_upper, &ds_lower, &ds_upper, &dlam_lower,
+                   &dlam_upper, &res_lower, &res_upper, &corr_lower, &corr_upper, &hessian}) {
+      v->setZero(n);
+    }
+  }
+
+  /// Masks and finite copies of the bounds; `enforced` false drops both (fixed x_0).
+  void load(const Eigen::VectorXd& l, const Eigen::VectorXd& u, bool enforced) {
+    active = false;
+    for (Eigen::Index i = 0; i < lower.size(); ++i) {
+      const bool hl = enforced && std::isfinite(l[i]);
+      const bool hu = enforced && std::isfinite(u[i]);
+      has_lower[i] = hl ? 1.0 : 0.0;
+      has_upper[i] = hu ? 1.0 : 0.0;
+      lower[i] = hl ? l[i] : 0.0;
+      upper[i] = hu ? u[i] : 0.0;
+      active = active || hl || hu;
+    }
+    if (!active) {  // The state every skipped member keeps for the whole solve.
+      for (Vec* v : {&s_lower, &s_upper, &inv_s_lower, &inv_s_upper}) v->setOnes();
+      for (Vec* v : {&lam_lower, &lam_upper, &ds_lower, &ds_upper, &dlam_lower, &dlam_upper,
+                     &res_lower, &res_upper, &corr_lower, &corr_upper, &hessian}) {
+        v->setZero();
+      }
+    }
+  }
+
+  int count() const { return active ? static_cast<int>(has_lower.sum() + has_upper.sum()) : 0; }
+
+  /// Slacks from z (floored), multipliers either lam0 (warm) or 1 / s (cold, centred at mu = 1).
+  void start(const Vec& z, const Eigen::VectorXd* lam_lower0, const Eigen::VectorXd* lam_upper0) {
+    if (!active) return;
+    for (Eigen::Index i = 0; i < z.size(); ++i) {
+      const double floor = lam_lower0 != nullptr ? kWarmFloor : kColdSlackFloor;
+      s_lower[i] = has_lower[i] > 0.0 ? std::max(z[i] - lower[i], floor) : 1.0;
+      s_upper[i] = has_upper[i] > 0.0 ? std::max(upper[i] - z[i], floor) : 1.0;
+      if (lam_lower0 != nullptr) {
+        lam_lower[i] = has_lower[i] * std::max((*lam_lower0)[i], kWarmFloor);
+        lam_upper[i] = has_upper[i] * std::max((*lam_upper0)[i], kWarmFloor);
+      } else {
+        lam_lower[i] = has_lower[i] / s_lower[i];
+        lam_upper[i] = has_upper[i] / s_upper[i];
+      }
+    }
+  }
+
+  /// Primal residuals; returns their max-norm and raises `comp` to max s .* lam.
+  double residuals(const Vec& z, double& comp) {
+    if (!active) return 0.0;
+    res_lower = has_lower.cwiseProduct(z - lower - s_lower);
+    res_upper = has_upper.cwiseProduct(upper - z - s_upper);
+    comp = std::max(comp, std::max(s_lower.cwiseProduct(lam_lower).maxCoeff(),
+                                   s_upper.cwiseProduct(lam_upper).maxCoeff()));
+    return std::max(res_lower.cwiseAbs().maxCoeff(), res_upper.cwiseAbs().maxCoeff());
+  }
+
+  double complementarity_sum() const {
+    return active ? s_lower.dot(lam_lower) + s_upper.dot(lam_upper) : 0.0;
+  }
+
+  /// Condensed Hessian diagonal of the bounds, and 1 / s for this iteration's two directions.
+  void form_hessian() {
+    if (!active) return;
+    inv_s_lower = s_lower.cwiseInverse();
+    inv_s_upper = s_upper.cwiseInverse();
+    hessian = lam_lower.cwiseProduct(inv_s_lower) + lam_upper.cwiseProduct(inv_s_upper);
+  }
+
+  /// Adds the bounds' share of the Newton right-hand side to `gradient` (see docs/qp-solvers.md):
+  /// (r_c + lam r_p) / s with r_c = corr - sigma mu (corr = 0 in the predictor).
+  template <typename G>
+  void add_gradient(G& gradient, double sigma_mu, bool corrector) const {
+    if (!active) return;
+    if (corrector) {
+      gradient.array() += lam_lower.array() - lam_upper.array() +
+                          (has_lower.array() * (corr_lower.array() - sigma_mu) +
+                           lam_lower.array() * res_lower.array()) *
+                              inv_s_lower.array() -
+                          (has_upper.array() * (corr_upper.array() - sigma_mu) +
+                           lam_upper.array() * res_upper.array()) *
+                              inv_s_upper.array();
+    } else {
+      gradient.array() += lam_lower.array() - lam_upper.array() +
+                          (has_lower.array() * -sigma_mu + lam_lower.array() * res_lower.array()) *
+                              inv_s_lower.array() -
+                          (has_upper.array() * -sigma_mu + lam_upper.array() * res_upper.array()) *
+                              inv_s_upper.array();
+    }
+  }
+
+  /// Slack and multiplier steps from the primal step dz: dlam = -(r_c + s lam + lam ds) / s.
+  template <typename D>
+  void recover(const D& dz, double sigma_mu, bool corrector) {
+    if (!active) return;
+    ds_lower = has_lower.cwiseProduct(dz + res_lower);
+    ds_upper = has_upper.cwiseProduct(res_upper - dz);
+    if (corrector) {
+      dlam_lower.array() =
+          -lam_lower.array() - (has_lower.array() * (corr_lower.array() - sigma_mu) +
+                                lam_lower.array() * ds_lower.array()) *
+                                   inv_s_lower.array();
+      dlam_upper.array() =
+          -lam_upper.array() - (has_upper.array() * (corr_upper.array() - sigma_mu) +
+                                lam_upper.array() * ds_upper.array()) *
+                                   inv_s_upper.array();
+    } else {
+      dlam_lower.array() = -lam_lower.array() -
+                           (has_lower.array() * -sigma_mu + lam_lower.array() * ds_lower.array()) *
+                               inv_s_lower.array();
+      dlam_upper.array() = -lam_upper.array() -
+                           (has_upper.array() * -sigma_mu + lam_upper.array() * ds_upper.array()) *
+                               inv_s_upper.array();
+    }
+  }
+
+  /// Largest alpha <= alpha with s + alpha ds >= 0 and lam + alpha dlam >= 0.
+  void limit_step(double& alpha) const {
+    if (!active) return;
+    for (Eigen::Index i = 0; i < s_lower.size(); ++i) {
+      if (ds_lower[i] < 0.0) alpha = std::min(alpha, -s_lower[i] / ds_lower[i]);
+      if (ds_upper[i] < 0.0) alpha = std::min(alpha, -s_upper[i] / ds_upper[i]);
+      if (dlam_lower[i] < 0.0) alpha = std::min(alpha, -lam_lower[i] / dlam_lower[i]);
+      if (dlam_upper[i] < 0.0) alpha = std::min(alpha, -lam_upper[i] / dlam_upper[i]);
+    }
+  }
+
+  double complementarity_after(double alpha) const {
+    if (!active) return 0.0;
+    return (s_lower + alpha * ds_lower).dot(lam_lower + alpha * dlam_lower) +
+           (s_upper + alpha * ds_upper).dot(lam_upper + alpha * dlam_upper);
+  }
+
+  void store_corrector() {
+    if (!active) return;
+    corr_lower = ds_lower.cwiseProduct(dlam_lower);
+    corr_upper = ds_upper.cwiseProduct(dlam_upper);
+  }
+
+  void step(double alpha) {
+    if (!active) return;
+    s_lower += alpha * ds_lower;
+    s_upper += alpha * ds_upper;
+    lam_lower += alpha * dlam_lower;
+    lam_upper += alpha * dlam_upper;
+  }
+};
+
+}  // namespace furrow::ocp::riccati_detail

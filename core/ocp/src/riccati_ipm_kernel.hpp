@@ -1,0 +1,505 @@
+#pragma once
+// The Mehrotra predictor-corrector interior point of riccati_ipm as one template over the stage
+// sizes: Eigen::Dynamic for any shape, compile-time (NX, NU) for the shapes Furrow's controllers
+// and estimators use, whose small products then unroll. Each fixed shape is compiled in its own
+// translation unit (riccati_ipm_kernel_<nx>x<nu>.cpp); setup() picks one.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "furrow/ocp/riccati_ipm.hpp"
+#include "qp_solve_inputs.hpp"
+#include "riccati_ipm_box.hpp"
+
+namespace furrow::ocp {
+
+class RiccatiIpmSolver::Kernel {
+ public:
+  virtual ~Kernel() = default;
+  virtual QpSolveReport solve(const OcpQp& qp, OcpQpSolution& solution) noexcept = 0;
+  virtual bool fixed_size() const noexcept = 0;
+};
+
+namespace riccati_detail {
+
+inline constexpr double kFractionToBoundary = 0.995;
+
+/// inverse = h^-1 through the Cholesky factor of the symmetric h (its upper triangle is read);
+/// false when h is not positive definite (or holds NaN). Written out for small compile-time
+/// sizes, where Eigen's LLT and inverse go through generic blocked code.
+template <int N>
+bool spd_inverse(const Eigen::Matrix<double, N, N>& h, Eigen::Matrix<double, N, N>& inverse) {
+  Eigen::Matrix<double, N, N> l = Eigen::Matrix<double, N, N>::Zero();
+  for (int j = 0; j < N; ++j) {
+    double pivot = h(j, j);
+    for (int p = 0; p < j; ++p) pivot -= l(j, p) * l(j, p);
+    if (!(pivot > 0.0)) return false;
+    l(j, j) = std::sqrt(pivot);
+    const double inv_pivot = 1.0 / l(j, j);
+    for (int i = j + 1; i < N; ++i) {
+      double v = h(j, i);
+      for (int p = 0; p < j; ++p) v -= l(i, p) * l(j, p);
+      l(i, j) = v * inv_pivot;
+    }
+  }
+  // w = l^-1 (lower triangular), inverse = w' w.
+  Eigen::Matrix<double, N, N> w = Eigen::Matrix<double, N, N>::Zero();
+  for (int j = 0; j < N; ++j) {
+    w(j, j) = 1.0 / l(j, j);
+    for (int i = j + 1; i < N; ++i) {
+      double v = 0.0;
+      for (int p = j; p < i; ++p) v -= l(i, p) * w(p, j);
+      w(i, j) = v / l(i, i);
+    }
+  }
+  for (int j = 0; j < N; ++j) {
+    for (int i = 0; i <= j; ++i) {
+      double v = 0.0;
+      for (int p = j; p < N; ++p) v += w(p, i) * w(p, j);
+      inverse(i, j) = v;
+      inverse(j, i) = v;
+    }
+  }
+  return true;
+}
+
+template <int NX, int NU>
+class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
+  using VecX = Eigen::Matrix<double, NX, 1>;
+  using VecU = Eigen::Matrix<double, NU, 1>;
+  using MatXX = Eigen::Matrix<double, NX, NX>;
+  using MatXU = Eigen::Matrix<double, NX, NU>;
+  using MatUX = Eigen::Matrix<double, NU, NX>;
+  using MatUU = Eigen::Matrix<double, NU, NU>;
+  template <typename T>
+  using Stages = std::vector<T, Eigen::aligned_allocator<T>>;
+
+  /// Small fixed-size products are fastest coefficient-wise (unrolled); Eigen would otherwise
+  /// send 10 x 10 products through its blocked GEMM with packing.
+  static constexpr bool kFixedSize = NX != Eigen::Dynamic && NU != Eigen::Dynamic;
+
+  template <typename L, typename R>
+  static auto mul(const Eigen::MatrixBase<L>& l, const Eigen::MatrixBase<R>& r) {
+    if constexpr (kFixedSize) {
+      return l.lazyProduct(r);
+    } else {
+      return l * r;
+    }
+  }
+
+ public:
+  RiccatiKernel(const OcpQpDimensions& d, const QpSolverOptions& o)
+      : dims_(d), options_(o), n_(d.horizon), nx_(d.nx), nu_(d.nu) {
+    const auto states = static_cast<std::size_t>(n_ + 1);
+    const auto inputs = static_cast<std::size_t>(n_);
+    A_.assign(inputs, MatXX::Zero(nx_, nx_));
+    B_.assign(inputs, MatXU::Zero(nx_, nu_));
+    S_.assign(inputs, MatUX::Zero(nu_, nx_));
+    R_.assign(inputs, MatUU::Zero(nu_, nu_));
+    Huu_inv_.assign(kFixedSize ? inputs : 0, MatUU::Zero(nu_, nu_));
+    Q_.assign(states, MatXX::Zero(nx_, nx_));
+    P_.assign(states, MatXX::Zero(nx_, nx_));
+    K_.assign(inputs, MatUX::Zero(nu_, nx_));
+    Hux_.assign(inputs, MatUX::Zero(nu_, nx_));
+    llt_.assign(kFixedSize ? 0 : inputs, Eigen::LLT<MatUU>(nu_));
+    for (auto* v : {&b_, &pi_, &dpi_, &rdyn_}) v->assign(inputs, VecX::Zero(nx_));
+    for (auto* v : {&q_, &x_, &dx_, &rx_, &gx_, &p_}) v->assign(states, VecX::Zero(nx_));
+    for (auto* v : {&r_, &u_, &du_, &ru_, &gu_, &kff_}) v->assign(inputs, VecU::Zero(nu_));
+    xbox_.resize(states);
+    ubox_.resize(inputs);
+    for (auto& box : xbox_) box.resize(nx_);
+    for (auto& box : ubox_) box.resize(nu_);
+    PA_.setZero(nx_, nx_);
+    PB_.setZero(nx_, nu_);
+    Huu_.setZero(nu_, nu_);
+    P0_.setZero(nx_, nx_);
+    llt_p0_ = Eigen::LLT<MatXX>(nx_);
+    tmpx_.setZero(nx_);
+    tmpu_.setZero(nu_);
+  }
+
+  bool fixed_size() const noexcept override { return kFixedSize; }
+
+  QpSolveReport solve(const OcpQp& qp, OcpQpSolution& solution) noexcept override {
+    QpSolveReport report;
+    if (!accept_solve_inputs(qp, solution, dims_, report)) return report;
+    fixed_x0_ = qp.initial_state_fixed;
+    load(qp);
+    start(qp, solution, options_.warm_start);
+
+    for (int iteration = 0;; ++iteration) {
+      const double internal = residuals();
+      if (!std::isfinite(internal)) {
+        return finish(qp, solution, report, iteration, QpStatus::non_finite,
+                      "iterates became non-finite");
+      }
+      if (internal <= options_.tolerance) {
+        export_solution(solution);
+        report.kkt_residual = kkt_residual(qp, solution);
+        if (report.kkt_residual <= options_.tolerance) {
+          return finish(qp, solution, report, iteration, QpStatus::converged, "converged");
+        }
+      }
+      if (iteration == options_.max_iterations) {
+        return finish(qp, solution, report, iteration, QpStatus::max_iterations,
+                      "iteration limit reached before the KKT residual met the tolerance");
+      }
+      if (!factorize()) {
+        return finish(qp, solution, report, iteration, QpStatus::numerical_error,
+                      "Riccati factorisation failed (Hessian not positive definite)");
+      }
+      newton_step();
+    }
+  }
+
+ private:
+  void load(const OcpQp& qp) {
+    for (int k = 0; k < n_; ++k) {
+      A_[k] = qp.A[k];
+      B_[k] = qp.B[k];
+      b_[k] = qp.b[k];
+      S_[k] = qp.S[k];
+      R_[k] = qp.R[k];
+      r_[k] = qp.r[k];
+      ubox_[k].load(qp.u_lower[k], qp.u_upper[k], nu_ > 0);
+    }
+    for (int k = 0; k <= n_; ++k) {
+      Q_[k] = qp.Q[k];
+      q_[k] = qp.q[k];
+      xbox_[k].load(qp.x_lower[k], qp.x_upper[k], !(k == 0 && fixed_x0_));
+    }
+    bound_count_ = 0;
+    for (const auto& box : xbox_) bound_count_ += box.count();
+    for (const auto& box : ubox_) bound_count_ += box.count();
+  }
+
+  void start(const OcpQp& qp, const OcpQpSolution& guess, bool warm) {
+    for (int k = 0; k <= n_; ++k) {
+      if (warm) {
+        x_[k] = guess.x[k];
+      } else {
+        x_[k].setZero();
+      }
+      if (k == 0 && fixed_x0_) x_[0] = qp.initial_state;
+      xbox_[k].start(x_[k], warm ? &guess.lam_x_lower[k] : nullptr,
+                     warm ? &guess.lam_x_upper[k] : nullptr);
+      if (k == n_) break;
+      if (warm) {
+        u_[k] = guess.u[k];
+        pi_[k] = guess.pi[k];
+      } else {
+        u_[k].setZero();
+        pi_[k].setZero();
+      }
+      ubox_[k].start(u_[k], warm ? &guess.lam_u_lower[k] : nullptr,
+                     warm ? &guess.lam_u_upper[k] : nullptr);
+    }
+  }
+
+  /// All residuals of the current iterate; returns the max-norm of stationarity, dynamics,
+  /// bound residuals and max s .* lam, and sets mu_.
+  double residuals() {
+    double stat = 0.0, dyn = 0.0, prim = 0.0, comp = 0.0, comp_sum = 0.0;
+    for (int k = 0; k <= n_; ++k) {
+      auto& rx = rx_[k];
+      rx = q_[k] + xbox_[k].lam_upper - xbox_[k].lam_lower;
+      rx.noalias() += mul(Q_[k], x_[k]);
+      if (k < n_) {
+        rx.noalias() += mul(S_[k].transpose(), u_[k]);
+        rx.noalias() += mul(A_[k].transpose(), pi_[k]);
+      }
+      if (k > 0) rx -= pi_[k - 1];
+      if (k > 0 || !fixed_x0_) stat = std::max(stat, rx.cwiseAbs().maxCoeff());
+      prim = std::max(prim, xbox_[k].residuals(x_[k], comp));
+      comp_sum += xbox_[k].complementarity_sum();
+      if (k == n_) break;
+      auto& ru = ru_[k];
+      ru = r_[k] + ubox_[k].lam_upper - ubox_[k].lam_lower;
+      ru.noalias() += mul(S_[k], x_[k]);
+      ru.noalias() += mul(R_[k], u_[k]);
+      ru.noalias() += mul(B_[k].transpose(), pi_[k]);
+      if (nu_ > 0) stat = std::max(stat, ru.cwiseAbs().maxCoeff());
+      auto& c = rdyn_[k];
+      c = b_[k] - x_[k + 1];
+      c.noalias() += mul(A_[k], x_[k]);
+      c.noalias() += mul(B_[k], u_[k]);
+      dyn = std::max(dyn, c.cwiseAbs().maxCoeff());
+      prim = std::max(prim, ubox_[k].residuals(u_[k], comp));
+      comp_sum += ubox_[k].complementarity_sum();
+    }
+    mu_ = bound_count_ > 0 ? comp_sum / bound_count_ : 0.0;
+    return std::max({stat, dyn, prim, comp});
+  }
+
+  /// Riccati factorisation of the Newton matrix with the bounds' Hessian diagonal.
+  bool factorize() {
+    for (auto& box : xbox_) box.form_hessian();
+    for (auto& box : ubox_) box.form_hessian();
+    P_[n_] = Q_[n_];
+    P_[n_].diagonal() += xbox_[n_].hessian;
+    for (int k = n_ - 1; k >= 0; --k) {
+      const bool last = k == 0 && fixed_x0_;  // P_0 is not needed when dx_0 = 0.
+      if constexpr (kFixedSize) {
+        if (!factorize_stage_fixed(k, last)) return false;
+      } else {
+        if (!factorize_stage_dynamic(k, last)) return false;
+      }
+    }
+    if (!fixed_x0_) {
+      P0_ = P_[0];
+      P0_.diagonal().array() += options_.regularization;
+      llt_p0_.compute(P0_);
+      if (llt_p0_.info() != Eigen::Success) return false;
+    }
+    return true;
+  }
+
+  /// One stage for compile-time sizes: the symmetric blocks B'PB and A'PA - Hux'K are formed as
+  /// upper triangles and mirrored (which also keeps P exactly symmetric along the horizon), and
+  /// Huu^-1 comes from a written-out Cholesky factorisation.
+  bool factorize_stage_fixed(int k, bool last) {
+    const MatXX& P = P_[k + 1];
+    const MatXX& A = A_[k];
+    const MatXU& B = B_[k];
+    PA_.noalias() = P.lazyProduct(A);
+    PB_.noalias() = P.lazyProduct(B);
+    for (int j = 0; j < NU; ++j) {
+      for (int i = 0; i <= j; ++i) Huu_(i, j) = R_[k](i, j) + B.col(i).dot(PB_.col(j));
+      Huu_(j, j) += ubox_[k].hessian[j] + options_.regularization;
+    }
+    MatUX& Hux = Hux_[k];
+    Hux = S_[k];
+    Hux.noalias() += B.transpose().lazyProduct(PA_);
+    if constexpr (NU > 0) {
+      if (!spd_inverse<NU>(Huu_, Huu_inv_[k])) return false;
+      K_[k].noalias() = Huu_inv_[k].lazyProduct(Hux);
+    }
+    if (last) return true;
+    MatXX& Pk = P_[k];
+    const MatXX& Q = Q_[k];
+    const MatUX& K = K_[k];
+    for (int j = 0; j < NX; ++j) {
+      for (int i = 0; i <= j; ++i) {
+        double v = Q(i, j) + A.col(i).dot(PA_.col(j));
+        if constexpr (NU > 0) v -= Hux.col(i).dot(K.col(j));
+        Pk(i, j) = v;
+        Pk(j, i) = v;
+      }
+      Pk(j, j) += xbox_[k].hessian[j];
+    }
+    return true;
+  }
+
+  bool factorize_stage_dynamic(int k, bool last) {
+    PA_.noalias() = P_[k + 1] * A_[k];
+    PB_.noalias() = P_[k + 1] * B_[k];
+    Huu_ = R_[k];
+    Huu_.diagonal().array() += ubox_[k].hessian.array() + options_.regularization;
+    Huu_.noalias() += B_[k].transpose() * PB_;
+    Hux_[k] = S_[k];
+    Hux_[k].noalias() += B_[k].transpose() * PA_;
+    if (nu_ > 0) {  // Without inputs there is nothing to eliminate (and K is empty).
+      llt_[k].compute(Huu_);
+      if (llt_[k].info() != Eigen::Success) return false;
+      K_[k] = Hux_[k];
+      llt_[k].solveInPlace(K_[k]);
+    }
+    if (last) return true;
+    auto& P = P_[k];
+    P = Q_[k];
+    P.diagonal() += xbox_[k].hessian;
+    P.noalias() += A_[k].transpose() * PA_;
+    P.noalias() -= Hux_[k].transpose() * K_[k];
+    PA_ = P.transpose();  // Symmetrise against round-off growing along long horizons.
+    P = 0.5 * (P + PA_);
+    return true;
+  }
+
+  /// kff = Huu_k^-1 kff.
+  void solve_input_block(int k, VecU& v) {
+    if constexpr (kFixedSize) {
+      tmpu_.noalias() = Huu_inv_[k].lazyProduct(v);
+      v = tmpu_;
+    } else if (nu_ > 0) {
+      llt_[k].solveInPlace(v);
+    }
+  }
+
+  /// Newton step for the right-hand side in gx_, gu_, rdyn_: backward pass then rollout.
+  void back_solve() {
+    p_[n_] = gx_[n_];
+    for (int k = n_ - 1; k >= 0; --k) {
+      tmpx_ = p_[k + 1];
+      tmpx_.noalias() += mul(P_[k + 1], rdyn_[k]);
+      kff_[k] = gu_[k];
+      kff_[k].noalias() += mul(B_[k].transpose(), tmpx_);
+      solve_input_block(k, kff_[k]);
+      if (k == 0 && fixed_x0_) break;
+      p_[k] = gx_[k];
+      p_[k].noalias() += mul(A_[k].transpose(), tmpx_);
+      p_[k].noalias() -= mul(Hux_[k].transpose(), kff_[k]);
+    }
+    if (fixed_x0_) {
+      dx_[0].setZero();
+    } else {
+      dx_[0] = -p_[0];
+      llt_p0_.solveInPlace(dx_[0]);
+    }
+    for (int k = 0; k < n_; ++k) {
+      du_[k] = -kff_[k];
+      du_[k].noalias() -= mul(K_[k], dx_[k]);
+      dx_[k + 1] = rdyn_[k];
+      dx_[k + 1].noalias() += mul(A_[k], dx_[k]);
+      dx_[k + 1].noalias() += mul(B_[k], du_[k]);
+      dpi_[k] = p_[k + 1];
+      dpi_[k].noalias() += mul(P_[k + 1], dx_[k + 1]);
+    }
+  }
+
+  void direction(double sigma_mu, bool corrector) {
+    for (int k = 0; k <= n_; ++k) {
+      gx_[k] = rx_[k];
+      xbox_[k].add_gradient(gx_[k], sigma_mu, corrector);
+      if (k == n_) break;
+      gu_[k] = ru_[k];
+      ubox_[k].add_gradient(gu_[k], sigma_mu, corrector);
+    }
+    back_solve();
+    for (int k = 0; k <= n_; ++k) {
+      xbox_[k].recover(dx_[k], sigma_mu, corrector);
+      if (k < n_) ubox_[k].recover(du_[k], sigma_mu, corrector);
+    }
+  }
+
+  double max_step() const {
+    double alpha = 1.0 / kFractionToBoundary;
+    for (const auto& box : xbox_) box.limit_step(alpha);
+    for (const auto& box : ubox_) box.limit_step(alpha);
+    return std::min(1.0, kFractionToBoundary * alpha);
+  }
+
+  void newton_step() {
+    double alpha = 1.0;
+    if (bound_count_ == 0) {
+      direction(0.0, false);  // Equality-constrained QP: one exact Newton step.
+    } else {
+      direction(0.0, false);  // Predictor (affine scaling).
+      const double alpha_affine = max_step();
+      double comp_affine = 0.0;
+      for (const auto& box : xbox_) comp_affine += box.complementarity_after(alpha_affine);
+      for (const auto& box : ubox_) comp_affine += box.complementarity_after(alpha_affine);
+      const double mu_affine = comp_affine / bound_count_;
+      const double ratio = mu_ > 0.0 ? std::clamp(mu_affine / mu_, 0.0, 1.0) : 0.0;
+      const double sigma = ratio * ratio * ratio;
+      for (auto& box : xbox_) box.store_corrector();
+      for (auto& box : ubox_) box.store_corrector();
+      direction(sigma * mu_, true);  // Centring + second-order corrector.
+      alpha = max_step();
+    }
+    for (int k = 0; k <= n_; ++k) {
+      x_[k] += alpha * dx_[k];
+      xbox_[k].step(alpha);
+      if (k == n_) break;
+      u_[k] += alpha * du_[k];
+      pi_[k] += alpha * dpi_[k];
+      ubox_[k].step(alpha);
+    }
+  }
+
+  void export_solution(OcpQpSolution& s) const {
+    for (int k = 0; k <= n_; ++k) {
+      s.x[k] = x_[k];
+      s.lam_x_lower[k] = xbox_[k].lam_lower;
+      s.lam_x_upper[k] = xbox_[k].lam_upper;
+      if (k == n_) break;
+      s.u[k] = u_[k];
+      s.pi[k] = pi_[k];
+      s.lam_u_lower[k] = ubox_[k].lam_lower;
+      s.lam_u_upper[k] = ubox_[k].lam_upper;
+    }
+    if (fixed_x0_) {
+      // x_0's stationarity row without the multiplier: what lam_initial has to balance.
+      s.lam_initial = rx_[0];
+      s.lam_initial += xbox_[0].lam_lower - xbox_[0].lam_upper;
+    } else {
+      s.lam_initial.setZero();
+    }
+  }
+
+  QpSolveReport& finish(const OcpQp& qp, OcpQpSolution& solution, QpSolveReport& report,
+                        int iterations, QpStatus status, std::string_view message) {
+    report.iterations = iterations;
+    report.status = status;
+    report.message = message;
+    if (status == QpStatus::converged) {
+      report.objective = qp_objective(qp, solution);
+      report.solution_usable = true;
+      return report;
+    }
+    if (status == QpStatus::max_iterations) {
+      residuals();  // rx_[0] of the final iterate, for lam_initial.
+      export_solution(solution);
+      const KktResiduals parts = kkt_residuals(qp, solution);
+      report.kkt_residual = parts.max();
+      report.objective = qp_objective(qp, solution);
+      const double usable = std::max(1e-6, 100.0 * options_.tolerance);
+      report.solution_usable =
+          std::isfinite(report.kkt_residual) && parts.dynamics <= usable && parts.bounds <= usable;
+      return report;
+    }
+    report.kkt_residual = kInfinity;
+    report.solution_usable = false;
+    return report;
+  }
+
+  OcpQpDimensions dims_;
+  QpSolverOptions options_;
+  int n_, nx_, nu_;
+  bool fixed_x0_ = true;
+  int bound_count_ = 0;
+  double mu_ = 0.0;
+
+  Stages<MatXX> A_, Q_, P_;
+  Stages<MatXU> B_;
+  Stages<MatUX> S_, K_, Hux_;
+  Stages<MatUU> R_, Huu_inv_;
+  Stages<Eigen::LLT<MatUU>> llt_;
+  Stages<VecX> b_, q_, x_, dx_, pi_, dpi_, rx_, gx_, rdyn_, p_;
+  Stages<VecU> r_, u_, du_, ru_, gu_, kff_;
+  Stages<Box<VecX>> xbox_;
+  Stages<Box<VecU>> ubox_;
+  MatXX PA_, P0_;
+  MatXU PB_;
+  MatUU Huu_;
+  Eigen::LLT<MatXX> llt_p0_;
+  VecX tmpx_;
+  VecU tmpu_;
+};
+
+template <int NX, int NU>
+std::unique_ptr<RiccatiIpmSolver::Kernel> make_kernel(const OcpQpDimensions& dimensions,
+                                                      const QpSolverOptions& options) {
+  return std::make_unique<RiccatiKernel<NX, NU>>(dimensions, options);
+}
+
+// Instantiated once each, in riccati_ipm_kernel_<nx>x<nu>.cpp (so that they compile in parallel):
+// the NMPC QP (7 states + 3 previous inputs, 3 inputs), the NMHE QP with a per-interval drawbar
+// angle (7 states + mu, kappa, eta; 3 inputs + beta) and with a window-constant one (beta as an
+// 11th state), the LMPC QP (8 linear states + 4 previous virtual inputs, 4 inputs), and the rest.
+extern template std::unique_ptr<RiccatiIpmSolver::Kernel> make_kernel<10, 3>(
+    const OcpQpDimensions&, const QpSolverOptions&);
+extern template std::unique_ptr<RiccatiIpmSolver::Kernel> make_kernel<10, 4>(
+    const OcpQpDimensions&, const QpSolverOptions&);
+extern template std::unique_ptr<RiccatiIpmSolver::Kernel> make_kernel<11, 3>(
+    const OcpQpDimensions&, const QpSolverOptions&);
+extern template std::unique_ptr<RiccatiIpmSolver::Kernel> make_kernel<12, 4>(
+    const OcpQpDimensions&, const QpSolverOptions&);
+extern template std::unique_ptr<RiccatiIpmSolver::Kernel>
+make_kernel<Eigen::Dynamic, Eigen::Dynamic>(const OcpQpDimensions&, const QpSolverOptions&);
+
+}  // namespace riccati_detail
+}  // namespace furrow::ocp
