@@ -20,3 +20,7 @@ set_target_properties(furrow_udp_net furrow_udp_core PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 furrow_add_plugin(udp SOURCES src/udp_plugin.cpp LIBRARIES furrow_udp_core)
+
+# The emulator lives with the examples; it needs the sim's plant (hal/sim, configured first).
+add_subdirectory(${PROJECT_SOURCE_DIR}/examples/vehicle_emulator
+  ${CMAKE_CURRENT_BINARY_DIR}/vehicle_emulator)

@@ -1,0 +1,173 @@
+#include "emulator_setup.hpp"
+
+#include <string_view>
+
+#include "furrow/reference/csv_reference.hpp"
+#include "furrow/reference/figure8_reference.hpp"
+#include "furrow/runtime/config.hpp"
+#include "furrow/runtime/run_settings.hpp"
+#include "furrow/sim/sim_config.hpp"
+
+namespace furrow::emulator {
+
+using runtime::ParameterSchema;
+using runtime::ParameterSet;
+using runtime::ParameterType;
+
+ParameterSchema emulator_schema() {
+  ParameterSchema schema;
+  schema.add({.key = "bind",
+              .type = ParameterType::string,
+              .default_value = std::string("0.0.0.0:47000"),
+              .doc = "Local address:port; sensor packets leave from it, commands arrive on it"});
+  schema.add({.key = "peer",
+              .type = ParameterType::string,
+              .default_value = std::string("127.0.0.1:47001"),
+              .doc = "The core's address:port; commands from anyone else are dropped"});
+  schema.add({.key = "sensor_rate_hz",
+              .type = ParameterType::real,
+              .default_value = 5.0,
+              .minimum = 0.1,
+              .maximum = 1000.0,
+              .unit = "Hz",
+              .doc = "Sensor packets per second"});
+  schema.add({.key = "physics_rate_hz",
+              .type = ParameterType::real,
+              .default_value = 50.0,
+              .minimum = 1.0,
+              .maximum = 10000.0,
+              .unit = "Hz",
+              .doc = "Plant updates (and command polls) per second"});
+  schema.add({.key = "command_timeout_s",
+              .type = ParameterType::real,
+              .default_value = 1.0,
+              .minimum = 0.01,
+              .maximum = 600.0,
+              .unit = "s",
+              .doc = "No valid command for this long: hydrostat to 0, steering held"});
+  return schema;
+}
+
+namespace {
+
+ParameterSet defaults_of(const ParameterSchema& schema) {
+  ParameterSet values;
+  for (const auto& spec : schema.specs()) {
+    if (spec.default_value) values.set(spec.key, *spec.default_value);
+  }
+  return values;
+}
+
+std::unique_ptr<reference::Reference> make_reference(const runtime::ReferenceSettings& settings,
+                                                     const model::VehicleConstants& vehicle,
+                                                     std::string& error) {
+  if (settings.type == "csv") {
+    auto loaded = reference::CsvReference::load(settings.csv_path);
+    if (!loaded) {
+      error = loaded.error();
+      return nullptr;
+    }
+    return std::make_unique<reference::CsvReference>(std::move(loaded).value());
+  }
+  reference::Figure8Options options;
+  options.straight_length_m = settings.straight_length_m;
+  options.curve_radius_m = settings.curve_radius_m;
+  options.speed_mps = settings.speed_mps;
+  options.laps = settings.laps;
+  options.start_x_m = settings.start_x_m;
+  options.start_y_m = settings.start_y_m;
+  options.start_heading_rad = settings.start_heading_rad;
+  options.first_turn = settings.first_turn_left ? reference::Turn::left : reference::Turn::right;
+  auto created = reference::Figure8Reference::create(options, vehicle);
+  if (!created) {
+    error = created.error();
+    return nullptr;
+  }
+  return std::make_unique<reference::Figure8Reference>(std::move(created).value());
+}
+
+}  // namespace
+
+SetupResult load_setup(const CommandLine& command_line) {
+  SetupResult result;
+  auto setup = std::make_unique<EmulatorSetup>();
+  ParameterSet run = defaults_of(runtime::run_schema());
+  ParameterSet vehicle = defaults_of(runtime::vehicle_schema());
+  ParameterSet reference = defaults_of(runtime::reference_schema());
+  ParameterSet emulator = defaults_of(emulator_schema());
+  ParameterSet sim;  // The sim fills absent keys with its defaults.
+
+  if (!command_line.config.empty()) {
+    const runtime::ConfigLoadResult loaded = runtime::ConfigDocument::load(command_line.config);
+    for (const auto& error : loaded.errors) result.errors.push_back(error.to_string());
+    if (!loaded.document) return result;
+    const runtime::ConfigDocument& document = *loaded.document;
+    std::vector<runtime::ConfigError> errors;
+    run = document.validate("run", runtime::run_schema(), errors);
+    vehicle = document.validate("vehicle", runtime::vehicle_schema(), errors);
+    reference = document.validate("reference", runtime::reference_schema(), errors);
+    emulator = document.validate("emulator", emulator_schema(), errors);
+    const auto type = document.string_at("hardware.type");
+    if (type && *type != "sim") {
+      // Another driver's table: its keys are not the sim's, so only the type is reported.
+      runtime::ConfigError error;
+      error.where = document.location_of("hardware.type");
+      error.key_path = "hardware.type";
+      error.message =
+          "the emulator runs the simulated vehicle and reads its parameters here: "
+          "expected \"sim\", got \"" +
+          *type + "\" (try configs/scenarios/figure8_wet.toml)";
+      errors.push_back(error);
+    } else {
+      const std::string_view reserved[] = {"type"};
+      sim = document.validate("hardware", sim::sim_parameter_schema(), errors, reserved);
+    }
+    for (const auto& error : errors) result.errors.push_back(error.to_string());
+    setup->config_directory = document.directory_of("reference");
+  }
+
+  EmulatorSettings& settings = setup->settings;
+  auto endpoint = [&](const char* key, udp::Ipv4Endpoint& out) {
+    const std::string& text = emulator.string(key);
+    if (const auto parsed = parse_endpoint(text)) {
+      out = *parsed;
+    } else {
+      result.errors.push_back(std::string("emulator.") + key + ": '" + text +
+                              "' is not an IPv4 address and port (a.b.c.d:port)");
+    }
+  };
+  endpoint("bind", settings.bind);
+  endpoint("peer", settings.peer);
+  settings.sensor_rate_hz = emulator.real("sensor_rate_hz");
+  settings.physics_rate_hz = emulator.real("physics_rate_hz");
+  settings.command_timeout_s = emulator.real("command_timeout_s");
+  if (command_line.bind) settings.bind = *command_line.bind;
+  if (command_line.peer) settings.peer = *command_line.peer;
+  if (command_line.sensor_rate_hz) settings.sensor_rate_hz = *command_line.sensor_rate_hz;
+  if (command_line.physics_rate_hz) settings.physics_rate_hz = *command_line.physics_rate_hz;
+  if (command_line.command_timeout_s) settings.command_timeout_s = *command_line.command_timeout_s;
+  settings.duration_s = command_line.duration_s.value_or(0.0);
+  settings.truth_log = command_line.truth_log;
+  if (settings.physics_rate_hz < settings.sensor_rate_hz) {
+    result.errors.push_back("the physics rate (" + std::to_string(settings.physics_rate_hz) +
+                            " Hz) must be at least the sensor rate (" +
+                            std::to_string(settings.sensor_rate_hz) + " Hz)");
+  }
+  if (!result.errors.empty()) return result;
+
+  setup->vehicle = runtime::vehicle_constants_from(vehicle);
+  setup->seed = command_line.seed.value_or(runtime::run_settings_from(run).seed);
+  if (command_line.seed) sim.set("seed", static_cast<std::int64_t>(*command_line.seed));
+  setup->sim_parameters = std::move(sim);
+  std::string error;
+  setup->reference = make_reference(
+      runtime::reference_settings_from(reference, setup->config_directory), setup->vehicle, error);
+  if (!setup->reference) {
+    result.errors.push_back("reference: " + error);
+    return result;
+  }
+  result.setup = std::move(setup);
+  return result;
+}
+
+}  // namespace furrow::emulator
