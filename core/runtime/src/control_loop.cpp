@@ -321,7 +321,9 @@ RunReport ControlLoop::run(const std::filesystem::path& log_path,
       const Clock::time_point scheduled = start + std::chrono::duration_cast<Clock::duration>(
                                                       std::chrono::duration<double>(time_s));
       sleep_until(scheduled, stop_requested);
-      tick.jitter_us = microseconds_between(scheduled, Clock::now());
+      const double late_us = microseconds_between(scheduled, Clock::now());
+      // A stop request cuts the sleep short: that tick kept no schedule to measure.
+      if (late_us >= 0.0) tick.jitter_us = late_us;
     }
 
     const Clock::time_point t_read = Clock::now();
