@@ -5,3 +5,5 @@ furrow_add_test(lmpc_linearisation_accuracy_test SOURCES linearisation_accuracy_
   LIBRARIES furrow_lmpc_core)
 furrow_add_test(lmpc_controller_test SOURCES lmpc_controller_test.cpp
   LIBRARIES furrow_lmpc_core Furrow::reference)
+furrow_add_test(lmpc_tick_path_test SOURCES lmpc_tick_path_test.cpp
+  LIBRARIES furrow_lmpc_core Furrow::reference)

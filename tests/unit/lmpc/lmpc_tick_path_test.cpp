@@ -1,0 +1,141 @@
+// The LMPC's tick path (prepare, feedback) allocates nothing: from standstill along the figure-8,
+// with the precomputed unconstrained optimum, when a speed bound binds and the interior point
+// solver runs, with every tick through the interior point solver, and on a non-finite estimate.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <type_traits>
+
+#include "../reference/allocation_counter.hpp"
+#include "furrow/lmpc/lmpc_controller.hpp"
+#include "furrow/model/adaptive_kinematic_model.hpp"
+#include "furrow/reference/figure8_reference.hpp"
+
+namespace furrow::lmpc {
+namespace {
+
+namespace fm = furrow::model;
+namespace fr = furrow::runtime;
+
+static_assert(noexcept(std::declval<LmpcController&>().prepare(0.0)));
+static_assert(noexcept(std::declval<LmpcController&>().feedback(
+    std::declval<const fr::ControlRequest&>(), std::declval<fr::Command&>())));
+
+fr::ParameterSet defaults() {
+  const fr::ParameterSchema schema = LmpcController::schema();  // Outlives its specs' loop.
+  fr::ParameterSet set;
+  for (const auto& spec : schema.specs()) set.set(spec.key, *spec.default_value);
+  return set;
+}
+
+/// Eq. (1) over one period by RK4 (outside the counted calls), drawbar angle from the hitch.
+fm::StateVector step_plant(const fm::StateVector& x, const fm::InputVector& u, double period_s,
+                           const fm::VehicleConstants& c) {
+  auto rate = [&](const fm::StateVector& y) {
+    const double beta = std::remainder(y(fm::state::psit) - y(fm::state::psii) - u(1), 2 * M_PI);
+    return fm::derivative<double>(y, u, fm::full_traction(beta), c);
+  };
+  constexpr int kSubsteps = 4;
+  const double h = period_s / kSubsteps;
+  fm::StateVector s = x;
+  for (int i = 0; i < kSubsteps; ++i) {
+    const fm::StateVector k1 = rate(s);
+    const fm::StateVector k2 = rate(s + 0.5 * h * k1);
+    const fm::StateVector k3 = rate(s + 0.5 * h * k2);
+    const fm::StateVector k4 = rate(s + h * k3);
+    s += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  return s;
+}
+
+struct TickPathCounts {
+  long allocations = 0;
+  int failed_ticks = 0;
+  int interior_point_ticks = 0;  ///< Ticks whose QP went to the interior point solver.
+  int binding_ticks = 0;         ///< Of those, ticks with a speed bound's multiplier > 1e-6.
+};
+
+/// `ticks` closed-loop ticks from standstill on the figure-8; a NaN estimate at tick `nan_tick`.
+TickPathCounts run(const fr::ParameterSet& parameters, int ticks, int nan_tick = -1) {
+  const fm::VehicleConstants vehicle{};
+  const reference::Figure8Reference figure8(reference::Figure8Options{}, vehicle);
+  fr::PluginContext context;
+  context.vehicle = vehicle;
+  context.period_s = 0.2;
+  context.reference = &figure8;
+  LmpcController controller;
+  EXPECT_TRUE(controller.configure(parameters, context));
+  EXPECT_TRUE(controller.activate());
+
+  fm::StateVector x = figure8.at(0.0).state;
+  x(fm::state::v) = 0.0;
+  fr::Estimate estimate;
+  fr::Command command;
+  fr::Command previous;
+  TickPathCounts counts;
+  for (int k = 0; k < ticks; ++k) {
+    const double t = k * context.period_s;
+    estimate.time_s = t;
+    estimate.state = x;
+    if (k == nan_tick) estimate.state(fm::state::v) = std::numeric_limits<double>::quiet_NaN();
+    estimate.parameters = fm::full_traction(0.0);
+    previous = command;
+    const fr::ControlRequest request{t, &estimate, &figure8, &previous};
+    fr::TickStatus feedback_status, prepare_status;
+    counts.allocations += furrow::testing::allocations_during([&] {
+      feedback_status = controller.feedback(request, command);
+      prepare_status = controller.prepare(t + context.period_s);
+    });
+    if (k != nan_tick) {
+      counts.failed_ticks += !feedback_status.usable() + !prepare_status.usable();
+    } else {
+      EXPECT_FALSE(feedback_status.usable());  // The failure path is counted as well.
+    }
+    const LmpcQp& qp = controller.qp();
+    if (k != nan_tick && !qp.last_solve_was_unconstrained()) {
+      ++counts.interior_point_ticks;
+      double largest = 0.0;
+      for (const auto& lam : qp.solution().lam_x_upper) largest = std::max(largest, lam.maxCoeff());
+      for (const auto& lam : qp.solution().lam_x_lower) largest = std::max(largest, lam.maxCoeff());
+      counts.binding_ticks += largest > 1e-6;
+    }
+    x = step_plant(x, command.input, context.period_s, vehicle);
+  }
+  return counts;
+}
+
+// 75 ticks = 15 s: accelerating from standstill onto the first arc of the 1 m/s figure-8.
+constexpr int kTicks = 75;
+
+TEST(LmpcTickPath, PrepareAndFeedbackAllocateNothingWithTheUnconstrainedOptimum) {
+  const TickPathCounts counts = run(defaults(), kTicks);
+  EXPECT_EQ(counts.allocations, 0);
+  EXPECT_EQ(counts.failed_ticks, 0);
+}
+
+TEST(LmpcTickPath, PrepareAndFeedbackAllocateNothingWhenASpeedBoundBinds) {
+  // A 0.9 m/s bound under the 1 m/s reference: the unconstrained prediction violates it, the
+  // interior point solver (riccati_ipm, 12 x 4 kernel) runs with the bound active.
+  fr::ParameterSet parameters = defaults();
+  parameters.set("max_velocity_mps", 0.9);
+  const TickPathCounts counts = run(parameters, kTicks);
+  EXPECT_EQ(counts.allocations, 0);
+  EXPECT_EQ(counts.failed_ticks, 0);
+  EXPECT_GT(counts.binding_ticks, 10);
+  std::printf("interior point ticks %d, with a binding speed bound %d\n",
+              counts.interior_point_ticks, counts.binding_ticks);
+}
+
+TEST(LmpcTickPath, EveryTickThroughTheInteriorPointSolverAllocatesNothing) {
+  fr::ParameterSet parameters = defaults();
+  parameters.set("unconstrained_first", false);
+  parameters.set("max_velocity_mps", 0.9);
+  const TickPathCounts counts = run(parameters, kTicks, /*nan_tick=*/40);
+  EXPECT_EQ(counts.allocations, 0);
+  EXPECT_EQ(counts.failed_ticks, 0);
+  EXPECT_EQ(counts.interior_point_ticks, kTicks - 1);
+}
+
+}  // namespace
+}  // namespace furrow::lmpc
