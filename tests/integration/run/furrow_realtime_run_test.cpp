@@ -144,5 +144,20 @@ TEST(FurrowRealtimeRun, ARealtimePriorityThatCannotBeHadIsWarnedAboutOnceAndTheR
   EXPECT_EQ(warnings, applied ? 0u : 1u) << result.err;
 }
 
+TEST(FurrowRealtimeRun, TheRealTimeSettingsAreCheckedLikeEveryOtherKey) {
+  const ProcessResult result =
+      run_furrow({"check", "configs/ekf_pure_pursuit.toml", "--set", "run.sensor_timeout_s=0",
+                  "--set", "run.phase_deadline_action=abort", "--set", "run.realtime_priority=100",
+                  "--set", "run.parallel_prepare=1"});
+  EXPECT_EQ(result.exit_code, 3);
+  EXPECT_EQ(result.err,
+            "<command line>:1:22: run.sensor_timeout_s: value 0 is out of range [0.001, 3600]\n"
+            "<command line>:2:27: run.phase_deadline_action: \"abort\" is not one of: "
+            "\"fallback\", \"log\"\n"
+            "<command line>:3:23: run.realtime_priority: value 100 is out of range [0, 99]\n"
+            "<command line>:4:22: run.parallel_prepare: expected boolean, got integer\n"
+            "configs/ekf_pure_pursuit.toml: 4 errors\n");
+}
+
 }  // namespace
 }  // namespace furrow::testing
