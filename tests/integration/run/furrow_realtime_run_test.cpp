@@ -3,6 +3,7 @@
 // a realtime priority that cannot be had is warned about once without stopping the run.
 
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <cmath>
 #include <fstream>
@@ -142,6 +143,29 @@ TEST(FurrowRealtimeRun, ARealtimePriorityThatCannotBeHadIsWarnedAboutOnceAndTheR
     ++warnings;
   }
   EXPECT_EQ(warnings, applied ? 0u : 1u) << result.err;
+}
+
+TEST(FurrowRealtimeRun, SigtermWithThePreparationWorkerRunningEndsInASafeStopAndExitCode7) {
+  // With the worker thread alive, SIGTERM still ends the run on the next tick with a safe stop.
+  const std::string directory = temporary_directory("sigterm_parallel");
+  const ProcessResult result =
+      run_furrow_and_signal({"run", "configs/ekf_pure_pursuit.toml", "--out", directory, "--quiet",
+                             "--set", "run.mode=realtime", "--set", "run.parallel_prepare=true"},
+                            1.5, SIGTERM);
+  ASSERT_EQ(result.exit_code, 7) << result.err;
+  EXPECT_TRUE(contains(result.err, "furrow: run ended: interrupted by signal: safe stop sent"))
+      << result.err;
+  const Rows log = read_rows(directory + "/log.csv");
+  // 1.5 s at 5 Hz: about 8 ticks and the stop; scheduling noise allows a few either way.
+  ASSERT_GE(log.size(), 5u);
+  ASSERT_LE(log.size(), 14u);
+  const std::size_t last = log.size() - 1;
+  EXPECT_EQ(cell(log, last, "cmd_mode"), "1");
+  EXPECT_EQ(cell(log, last, "cmd_hp"), "0");
+  EXPECT_EQ(cell(log, last, "hw_result"), "0");
+  const std::string summary = read_file(directory + "/summary.json");
+  EXPECT_TRUE(contains(summary, "\"outcome\": \"interrupted\"")) << summary;
+  EXPECT_EQ(json_number(summary, {"ticks"}), static_cast<double>(last));
 }
 
 TEST(FurrowRealtimeRun, TheRealTimeSettingsAreCheckedLikeEveryOtherKey) {
