@@ -57,6 +57,8 @@ MheRtiSolver::MheRtiSolver(DiscreteDynamics& dynamics, int horizon, Eigen::Matri
   qp_ = OcpQp(dims);
   qp_.initial_state_fixed = false;
   qp_solution_ = OcpQpSolution(dims);
+  qp_tolerance_ = qp_options.tolerance;
+  if (options_.prepared_recursion) recursion_ = make_mhe_recursive_qp(dims);
   iterate_ = ShootingTrajectory(horizon_, nz_, nw_);
   state_lower = Eigen::VectorXd::Constant(nz_, -kInfinity);
   state_upper = Eigen::VectorXd::Constant(nz_, kInfinity);
@@ -74,6 +76,7 @@ MheRtiSolver::MheRtiSolver(DiscreteDynamics& dynamics, int horizon, Eigen::Matri
   arrival_gradient_ = Eigen::VectorXd::Zero(nz_);
   shift_A_ = Eigen::MatrixXd::Zero(nz_, nz_);
   shift_B_ = Eigen::MatrixXd::Zero(nz_, nw_);
+  last_interval_next_ = Eigen::VectorXd::Zero(nz_);
 }
 
 void MheRtiSolver::initialize(const Eigen::Ref<const Eigen::VectorXd>& state_guess,
@@ -95,6 +98,8 @@ void MheRtiSolver::initialize(const Eigen::Ref<const Eigen::VectorXd>& state_gue
   arrival_.reset(arrival_state, arrival_weight);
   first_measured_ = horizon_;
   prepared_ = false;
+  recursion_prepared_ = false;
+  last_interval_linearized_ = false;
 }
 
 void MheRtiSolver::assemble_node_cost(int node) noexcept {
@@ -130,22 +135,33 @@ void MheRtiSolver::assemble_interval_cost(int interval) noexcept {
           .matrix();
 }
 
+void MheRtiSolver::linearize_interval(int k) noexcept {
+  if (padded_interval(k)) {
+    qp_.A[k].setIdentity();
+    qp_.B[k].setZero();
+    qp_.b[k] = iterate_.x[k] - iterate_.x[k + 1];
+    return;
+  }
+  if (k == horizon_ - 1 && last_interval_linearized_) {
+    // shift() linearised this interval at this very point to predict node N.
+    qp_.b[k] = last_interval_next_ - iterate_.x[k + 1];
+    return;
+  }
+  dynamics_.linearize(iterate_.x[k], iterate_.u[k], no_parameters_, next_state_, qp_.A[k], qp_.B[k],
+                      no_parameter_sensitivity_);
+  qp_.b[k] = next_state_ - iterate_.x[k + 1];
+}
+
 PrepareResult MheRtiSolver::prepare() noexcept {
   const auto start = std::chrono::steady_clock::now();
   PrepareResult result;
+  recursion_prepared_ = false;
   for (int k = 0; k < horizon_; ++k) {
-    if (padded_interval(k)) {
-      qp_.A[k].setIdentity();
-      qp_.B[k].setZero();
-      qp_.b[k] = iterate_.x[k] - iterate_.x[k + 1];
-    } else {
-      dynamics_.linearize(iterate_.x[k], iterate_.u[k], no_parameters_, next_state_, qp_.A[k],
-                          qp_.B[k], no_parameter_sensitivity_);
-      qp_.b[k] = next_state_ - iterate_.x[k + 1];
-    }
+    linearize_interval(k);
     assemble_node_cost(k);
     if (k < horizon_ - 1) assemble_interval_cost(k);
   }
+  last_interval_linearized_ = false;
   for (int k = 0; k <= horizon_; ++k) {
     qp_.x_lower[k] = state_lower - iterate_.x[k];
     qp_.x_upper[k] = state_upper - iterate_.x[k];
@@ -166,6 +182,10 @@ PrepareResult MheRtiSolver::prepare() noexcept {
     return result;
   }
   prepared_ = true;
+  // Stages the newest measurement does not touch; a recursion that does not apply leaves the
+  // QP to the backend.
+  if (recursion_) recursion_prepared_ = recursion_->prepare(qp_).solved();
+  result.time_s = seconds_since(start);
   result.termination = OcpTermination::converged;
   return result;
 }
@@ -194,7 +214,11 @@ OcpSolveResult MheRtiSolver::feedback() noexcept {
   assemble_node_cost(horizon_);
   assemble_interval_cost(horizon_ - 1);
 
-  last_report_ = qp_solver_->solve(qp_, qp_solution_);
+  last_used_backend_ = !solve_by_recursion();
+  if (last_used_backend_) {
+    ++backend_solves_;
+    last_report_ = qp_solver_->solve(qp_, qp_solution_);
+  }
   result.iterations = last_report_.iterations;
   result.kkt_residual = last_report_.kkt_residual;
   result.termination = termination_from(last_report_.status);
@@ -236,6 +260,22 @@ OcpSolveResult MheRtiSolver::feedback() noexcept {
   return result;
 }
 
+bool MheRtiSolver::solve_by_recursion() noexcept {
+  if (!recursion_prepared_) return false;
+  recursion_prepared_ = false;
+  if (!recursion_->solve(qp_, qp_solution_, qp_tolerance_).solved()) return false;
+  // The backend's acceptance test, so that both paths deliver the same accuracy.
+  const double residual = kkt_residual(qp_, qp_solution_);
+  if (!(residual <= qp_tolerance_)) return false;
+  last_report_ = QpSolveReport{.status = QpStatus::converged,
+                               .iterations = 0,
+                               .kkt_residual = residual,
+                               .objective = qp_objective(qp_, qp_solution_),
+                               .message = "solved by the prepared recursion",
+                               .solution_usable = true};
+  return true;
+}
+
 ArrivalUpdateStatus MheRtiSolver::shift() noexcept {
   ArrivalUpdateStatus status = ArrivalUpdateStatus::updated;
   if (first_measured_ == 0) {
@@ -256,15 +296,19 @@ ArrivalUpdateStatus MheRtiSolver::shift() noexcept {
   rotate_left(iterate_.x);
   rotate_left(iterate_.u);
   if (horizon_ >= 2) iterate_.u[horizon_ - 1] = iterate_.u[horizon_ - 2];
-  dynamics_.simulate(iterate_.x[horizon_ - 1], iterate_.u[horizon_ - 1], no_parameters_,
-                     next_state_);
-  if (next_state_.allFinite()) {
-    iterate_.x[horizon_] = next_state_;
+  // The prediction's linearisation is the next prepare()'s for this interval.
+  dynamics_.linearize(iterate_.x[horizon_ - 1], iterate_.u[horizon_ - 1], no_parameters_,
+                      last_interval_next_, qp_.A[horizon_ - 1], qp_.B[horizon_ - 1],
+                      no_parameter_sensitivity_);
+  last_interval_linearized_ = true;
+  if (last_interval_next_.allFinite()) {
+    iterate_.x[horizon_] = last_interval_next_;
   } else {
     iterate_.x[horizon_] = iterate_.x[horizon_ - 1];
   }
   clamp_into(iterate_.x[horizon_], state_lower, state_upper);
   prepared_ = false;
+  recursion_prepared_ = false;
   return status;
 }
 

@@ -5,7 +5,7 @@ list(REMOVE_ITEM FURROW_NMHE_CORE_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/src/nmhe_
 # The estimator and the plugin class, linked by the plugin module, its tests and its benchmark.
 add_library(furrow_nmhe_core STATIC ${FURROW_NMHE_CORE_SOURCES})
 target_include_directories(furrow_nmhe_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
-target_link_libraries(furrow_nmhe_core PUBLIC Furrow::runtime Furrow::model Furrow::ocp
+target_link_libraries(furrow_nmhe_core PUBLIC furrow_estimator_common Furrow::runtime Furrow::model Furrow::ocp
   Eigen3::Eigen Boost::headers)
 target_compile_features(furrow_nmhe_core PUBLIC cxx_std_20)
 

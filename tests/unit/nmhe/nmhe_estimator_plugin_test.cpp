@@ -112,9 +112,11 @@ TEST(NmheEstimatorPlugin, WaitsForTheFirstGnssFixThenPublishesALearntTractionEst
   estimator.diagnostics(diagnostics);
   EXPECT_EQ(estimator.diagnostic_names()[2], "kkt_residual");
   EXPECT_EQ(diagnostics[0], 0.0);   // status ok
-  EXPECT_GT(diagnostics[1], 0.0);   // QP iterations
+  EXPECT_GE(diagnostics[1], 0.0);   // QP iterations (0: solved by the prepared recursion)
   EXPECT_LT(diagnostics[2], 1e-6);  // KKT residual below the QP tolerance scale
   EXPECT_EQ(diagnostics[5], 16.0);  // full window
+  ASSERT_EQ(estimator.diagnostic_names()[8], "backend_qp_solves");
+  EXPECT_LE(diagnostics[8], 30.0);  // At most one per tick.
 }
 
 TEST(NmheEstimatorPlugin, WindowConstantDrawbarModelEstimatesBetaAsAnAugmentedState) {
@@ -168,6 +170,7 @@ class SwitchableQpSolver final : public ocp::OcpQpSolver {
 TEST(NmheEstimatorPlugin, AFailedQpReturnsFailedAndKeepsTheLastGoodEstimate) {
   bool fail = false;
   NmheOptions options;
+  options.qp_prepared_recursion = false;  // Every QP goes to the (failing) backend.
   Nmhe nmhe(options, model::VehicleConstants{}, std::make_unique<SwitchableQpSolver>(&fail));
   const auto samples = slalom_measurements(40);
   runtime::Estimate estimate;

@@ -3,20 +3,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "furrow/estimators/parameter_helpers.hpp"
+
 namespace furrow::ekf {
 
-namespace {
-runtime::ParameterSpec real_spec(const char* key, double default_value, double minimum,
-                                 std::optional<double> maximum, const char* unit, const char* doc) {
-  return runtime::ParameterSpec{.key = key,
-                                .type = runtime::ParameterType::real,
-                                .default_value = default_value,
-                                .minimum = minimum,
-                                .maximum = maximum,
-                                .unit = unit,
-                                .doc = doc};
-}
-}  // namespace
+using estimators::real_spec;
+using estimators::sigma_spec;
 
 runtime::ParameterSchema ekf_parameter_schema() {
   const EkfOptions defaults;
@@ -40,10 +32,10 @@ runtime::ParameterSchema ekf_parameter_schema() {
                        "rad/sqrt(s)", "process noise intensity of the two yaw angles"));
   schema.add(real_spec(keys::kProcessSpeed, defaults.process_speed_mps_per_sqrt_s, 0.0,
                        std::nullopt, "m/s/sqrt(s)", "process noise intensity of the wheel speed"));
-  schema.add(real_spec(keys::kGnssPosition, defaults.gnss_position_std_m, kMinStd, std::nullopt,
-                       "m", "standard deviation of each GNSS coordinate (paper: 0.03 m)"));
-  schema.add(real_spec(keys::kSpeed, defaults.speed_std_mps, kMinStd, std::nullopt, "m/s",
-                       "standard deviation of the wheel-speed measurement (paper: 0.1 m/s)"));
+  schema.add(sigma_spec(keys::kGnssPosition, defaults.gnss_position_std_m, kMinStd, "m",
+                        "standard deviation of each GNSS coordinate (paper: 0.03 m)"));
+  schema.add(sigma_spec(keys::kSpeed, defaults.speed_std_mps, kMinStd, "m/s",
+                        "standard deviation of the wheel-speed measurement (paper: 0.1 m/s)"));
   schema.add(real_spec(keys::kInitialPosition, defaults.initial_position_std_m, kMinStd,
                        std::nullopt, "m", "initial standard deviation of each position"));
   schema.add(real_spec(keys::kInitialYaw, defaults.initial_yaw_std_rad, kMinStd, std::nullopt,

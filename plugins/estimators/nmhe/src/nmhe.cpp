@@ -100,10 +100,12 @@ Nmhe::Nmhe(const NmheOptions& options, const model::VehicleConstants& constants,
   ocp::QpSolverOptions qp;
   qp.max_iterations = options_.qp_max_iterations;
   qp.tolerance = options_.qp_tolerance;
+  ocp::MheRtiOptions mhe;
+  mhe.prepared_recursion = options_.qp_prepared_recursion;
   if (!qp_backend) throw std::invalid_argument("nmhe: no QP backend for " + options_.qp_solver);
   solver_ =
       std::make_unique<ocp::MheRtiSolver>(dynamics_, options_.intervals(), std::move(output_map),
-                                          std::move(qp_backend), qp, std::move(arrival));
+                                          std::move(qp_backend), qp, std::move(arrival), mhe);
   for (int i = 0; i < 3; ++i) {  // mu, kappa, eta in [0, 1].
     solver_->state_lower(nx + i) = 0.0;
     solver_->state_upper(nx + i) = 1.0;
@@ -252,6 +254,7 @@ runtime::TickStatus Nmhe::feedback(const runtime::Measurement& measurement,
   counters_.qp_iterations = result.iterations;
   counters_.kkt_residual = result.kkt_residual;
   counters_.feedback_time_s = result.time_s;
+  counters_.backend_qp_solves += solver_->last_solve_used_backend() ? 1 : 0;
   counters_.measured_nodes = solver_->horizon() + 1 - solver_->first_measured_node();
   if (!result.usable) {
     ++counters_.failed_qps;

@@ -10,8 +10,8 @@ namespace furrow::nmhe {
 
 namespace {
 constexpr const char* kDiagnosticNames[] = {
-    "status", "qp_iterations",  "kkt_residual", "arrival_cost",
-    "cost",   "measured_nodes", "failed_qps",   "arrival_updates_kept"};
+    "status",         "qp_iterations", "kkt_residual",         "arrival_cost",     "cost",
+    "measured_nodes", "failed_qps",    "arrival_updates_kept", "backend_qp_solves"};
 constexpr std::size_t kDiagnosticCount = std::size(kDiagnosticNames);
 }  // namespace
 
@@ -69,7 +69,8 @@ void NmheEstimator::diagnostics(std::span<double> values) const noexcept {
                                         c.cost,
                                         static_cast<double>(c.measured_nodes),
                                         static_cast<double>(c.failed_qps),
-                                        static_cast<double>(c.arrival_updates_kept)};
+                                        static_cast<double>(c.arrival_updates_kept),
+                                        static_cast<double>(c.backend_qp_solves)};
   for (std::size_t i = 0; i < values.size() && i < kDiagnosticCount; ++i) values[i] = all[i];
 }
 

@@ -4,31 +4,17 @@
 #include <string>
 #include <vector>
 
+#include "furrow/estimators/parameter_helpers.hpp"
+
 namespace furrow::nmhe {
 
-namespace {
-runtime::ParameterSpec real_spec(const char* key, double default_value, double minimum,
-                                 std::optional<double> maximum, const char* unit, const char* doc) {
-  return runtime::ParameterSpec{.key = key,
-                                .type = runtime::ParameterType::real,
-                                .default_value = default_value,
-                                .minimum = minimum,
-                                .maximum = maximum,
-                                .unit = unit,
-                                .doc = doc};
-}
-
-double real_or(const runtime::ParameterSet& set, const char* key, double fallback) {
-  return set.contains(key) ? set.real(key) : fallback;
-}
-std::int64_t integer_or(const runtime::ParameterSet& set, const char* key, std::int64_t fallback) {
-  return set.contains(key) ? set.integer(key) : fallback;
-}
-std::string string_or(const runtime::ParameterSet& set, const char* key,
-                      const std::string& fallback) {
-  return set.contains(key) ? set.string(key) : fallback;
-}
-}  // namespace
+using estimators::boolean_or;
+using estimators::integer_or;
+using estimators::kMinSigma;
+using estimators::real_or;
+using estimators::real_spec;
+using estimators::sigma_spec;
+using estimators::string_or;
 
 runtime::ParameterSchema nmhe_parameter_schema() {
   const NmheOptions d;
@@ -54,18 +40,23 @@ runtime::ParameterSchema nmhe_parameter_schema() {
               .doc = "interior-point iteration limit of the one QP per sample"});
   schema.add(real_spec(keys::kQpTolerance, d.qp_tolerance, 1e-14, 1.0, "",
                        "KKT residual at which the QP counts as converged"));
-  schema.add(real_spec(keys::kSigmaPosition, d.sigma_position_m, 1e-6, std::nullopt, "m",
-                       "standard deviation of each GNSS coordinate (paper: 0.03 m)"));
-  schema.add(real_spec(keys::kSigmaSpeed, d.sigma_speed_mps, 1e-6, std::nullopt, "m/s",
-                       "standard deviation of the wheel speed (paper: 0.1 m/s)"));
-  schema.add(real_spec(keys::kSigmaTractorSteering, d.sigma_tractor_steering_rad, 1e-6,
-                       std::nullopt, "rad", "standard deviation of delta^t (paper: 0.0175 rad)"));
-  schema.add(real_spec(keys::kSigmaTrailerSteering, d.sigma_trailer_steering_rad, 1e-6,
-                       std::nullopt, "rad", "standard deviation of delta^i (paper: 0.0175 rad)"));
-  schema.add(real_spec(keys::kSigmaHydrostat, d.sigma_hydrostat_pct, 1e-6, std::nullopt, "%",
-                       "standard deviation of HP (paper: 3 %)"));
-  schema.add(real_spec(keys::kSigmaDrawbar, d.sigma_drawbar_rad, 1e-6, std::nullopt, "rad",
-                       "standard deviation of beta (paper: 0.0175 rad)"));
+  schema.add({.key = keys::kQpPreparedRecursion,
+              .type = runtime::ParameterType::boolean,
+              .default_value = d.qp_prepared_recursion,
+              .doc = "solve each QP by the filter recursion prepared before the measurement "
+                     "(the backend only when a bound before the newest node is active)"});
+  schema.add(sigma_spec(keys::kSigmaPosition, d.sigma_position_m, kMinSigma, "m",
+                        "standard deviation of each GNSS coordinate (paper: 0.03 m)"));
+  schema.add(sigma_spec(keys::kSigmaSpeed, d.sigma_speed_mps, kMinSigma, "m/s",
+                        "standard deviation of the wheel speed (paper: 0.1 m/s)"));
+  schema.add(sigma_spec(keys::kSigmaTractorSteering, d.sigma_tractor_steering_rad, kMinSigma, "rad",
+                        "standard deviation of delta^t (paper: 0.0175 rad)"));
+  schema.add(sigma_spec(keys::kSigmaTrailerSteering, d.sigma_trailer_steering_rad, kMinSigma, "rad",
+                        "standard deviation of delta^i (paper: 0.0175 rad)"));
+  schema.add(sigma_spec(keys::kSigmaHydrostat, d.sigma_hydrostat_pct, kMinSigma, "%",
+                        "standard deviation of HP (paper: 3 %)"));
+  schema.add(sigma_spec(keys::kSigmaDrawbar, d.sigma_drawbar_rad, kMinSigma, "rad",
+                        "standard deviation of beta (paper: 0.0175 rad)"));
   schema.add({.key = keys::kDUpdate,
               .type = runtime::ParameterType::real_array,
               .default_value = std::vector<double>(d.d_update.begin(), d.d_update.end()),
@@ -98,6 +89,8 @@ runtime::Status read_options(const runtime::ParameterSet& parameters, double per
     read.qp_max_iterations =
         static_cast<int>(integer_or(parameters, keys::kQpMaxIterations, read.qp_max_iterations));
     read.qp_tolerance = real_or(parameters, keys::kQpTolerance, read.qp_tolerance);
+    read.qp_prepared_recursion =
+        boolean_or(parameters, keys::kQpPreparedRecursion, read.qp_prepared_recursion);
     read.sigma_position_m = real_or(parameters, keys::kSigmaPosition, read.sigma_position_m);
     read.sigma_speed_mps = real_or(parameters, keys::kSigmaSpeed, read.sigma_speed_mps);
     read.sigma_tractor_steering_rad =

@@ -11,11 +11,16 @@
 // drops out). The arrival cost is an MheArrivalCost, updated whenever a measured node leaves.
 //
 //   prepare()   integrate every interval with sensitivities, assemble the QP in deltas with
-//               every cost term except the newest node's and the newest interval's;
+//               every cost term except the newest node's and the newest interval's, and (with
+//               MheRtiOptions::prepared_recursion) eliminate every stage those terms do not
+//               touch by an information-filter recursion (MheRecursiveQp);
 //   set_newest_node() / set_newest_interval(), then feedback(): add those terms, solve one QP,
-//               add the full step (clamped into the bounds); z_N is the estimate at t_k;
+//               add the full step (clamped into the bounds); z_N is the estimate at t_k. The QP
+//               is solved by completing the prepared recursion (exact unless a bound other than
+//               node N's is active) and by the QP backend only where that cannot;
 //   shift()     drop node 0 (updating the arrival cost once the window is full), move every
-//               node one interval back and predict the new last node.
+//               node one interval back and predict the new last node (linearising its interval
+//               once, for the prediction and for the next prepare()).
 //
 // Start: initialize() fills every node with one guess and marks all but the newest node as
 // padding. A padded interval is the identity z_{k+1} = z_k with its input out of the problem,
@@ -29,6 +34,7 @@
 
 #include "furrow/ocp/discrete_dynamics.hpp"
 #include "furrow/ocp/mhe_arrival_cost.hpp"
+#include "furrow/ocp/mhe_recursive_qp.hpp"
 #include "furrow/ocp/ocp_qp.hpp"
 #include "furrow/ocp/ocp_solve_result.hpp"
 #include "furrow/ocp/qp_solver.hpp"
@@ -40,6 +46,9 @@ struct MheRtiOptions {
   /// Added to every measured interval's Hessian diagonal (R must be positive definite even
   /// where an input measurement is missing).
   double input_regularization = 1e-8;
+  /// Solve the QP by the recursion prepared in prepare(), falling back to the QP backend when a
+  /// bound other than the newest node's is active; false: always the backend.
+  bool prepared_recursion = true;
 };
 
 class MheRtiSolver {
@@ -94,10 +103,17 @@ class MheRtiSolver {
   double arrival_cost_value() const noexcept { return arrival_.value(iterate_.x[0]); }
   const OcpQp& qp() const noexcept { return qp_; }
   const QpSolveReport& last_qp_report() const noexcept { return last_report_; }
+  /// Whether the last feedback() solved its QP with the backend (not the prepared recursion).
+  bool last_solve_used_backend() const noexcept { return last_used_backend_; }
+  /// feedback() calls that needed the backend since construction.
+  long backend_solves() const noexcept { return backend_solves_; }
 
  private:
   void assemble_node_cost(int node) noexcept;
   void assemble_interval_cost(int interval) noexcept;
+  void linearize_interval(int interval) noexcept;
+  /// The prepared recursion's solution into last_report_ and qp_solution_; false: use the backend.
+  bool solve_by_recursion() noexcept;
   bool padded_interval(int interval) const noexcept { return interval < first_measured_; }
 
   DiscreteDynamics& dynamics_;
@@ -113,8 +129,15 @@ class MheRtiSolver {
   OcpQpSolution qp_solution_;
   ShootingTrajectory iterate_;
   QpSolveReport last_report_{};
+  std::unique_ptr<MheRecursiveQp> recursion_;
+  double qp_tolerance_;
   int first_measured_;
   bool prepared_ = false;
+  bool recursion_prepared_ = false;
+  bool last_used_backend_ = false;
+  long backend_solves_ = 0;
+  /// shift() linearised the new last interval (at the iterate prepare() sees).
+  bool last_interval_linearized_ = false;
 
   std::vector<Eigen::VectorXd> node_measurement_;   ///< N+1 of ny.
   std::vector<Eigen::VectorXd> node_weight_;        ///< N+1 of ny.
@@ -129,6 +152,7 @@ class MheRtiSolver {
   Eigen::VectorXd arrival_gradient_;
   Eigen::MatrixXd shift_A_;
   Eigen::MatrixXd shift_B_;
+  Eigen::VectorXd last_interval_next_;  ///< F of the new last interval, from shift().
 };
 
 }  // namespace furrow::ocp

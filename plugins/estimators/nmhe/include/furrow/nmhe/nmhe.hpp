@@ -30,13 +30,14 @@ namespace furrow::nmhe {
 /// What the last ticks did, for the plugin's diagnostics.
 struct NmheCounters {
   int last_status = -1;           ///< TickCode of the last feedback (-1 before the first).
-  int qp_iterations = 0;          ///< Of the last QP.
+  int qp_iterations = 0;          ///< Interior-point iterations of the last QP (0: recursion).
   double kkt_residual = 0.0;      ///< Of the last QP.
   double arrival_cost = 0.0;      ///< ||z_0 - z_bar||^2_P at the last solution.
   double cost = 0.0;              ///< Objective at the last solution.
   int measured_nodes = 0;         ///< Nodes of the window that hold a measurement.
   long failed_qps = 0;            ///< Cumulative.
   long arrival_updates_kept = 0;  ///< Cumulative: arrival updates refused (non-finite).
+  long backend_qp_solves = 0;     ///< Cumulative: QPs with an active bound before node N.
   double feedback_time_s = 0.0;   ///< Wall time of the last QP solve.
 };
 

@@ -21,6 +21,7 @@ inline constexpr const char* kRk4Steps = "integration.rk4_steps";
 inline constexpr const char* kQpSolver = "qp.solver";
 inline constexpr const char* kQpMaxIterations = "qp.max_iterations";
 inline constexpr const char* kQpTolerance = "qp.tolerance";
+inline constexpr const char* kQpPreparedRecursion = "qp.prepared_recursion";
 inline constexpr const char* kSigmaPosition = "sigma.position_m";
 inline constexpr const char* kSigmaSpeed = "sigma.speed_mps";
 inline constexpr const char* kSigmaTractorSteering = "sigma.tractor_steering_rad";
@@ -44,6 +45,9 @@ struct NmheOptions {
   std::string qp_solver = "riccati_ipm";
   int qp_max_iterations = 40;
   double qp_tolerance = 1e-7;
+  /// Solve the QP by the filter recursion prepared before the measurement arrives (the
+  /// backend only when a bound before the newest node is active); false: always the backend.
+  bool qp_prepared_recursion = true;
 
   /// Measurement standard deviations, H = diag(sigma^-2) (paper Sec. III-A).
   double sigma_position_m = 0.03;

@@ -1,0 +1,438 @@
+#include "furrow/ocp/mhe_recursive_qp.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace furrow::ocp {
+namespace {
+
+constexpr int kMaxBoxed = MheRecursiveQp::kMaxBoxedStates;
+using BoxMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxBoxed, kMaxBoxed>;
+using BoxVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxBoxed, 1>;
+
+enum class BoxState : int { free = 0, lower = 1, upper = 2 };
+
+/// min 0.5 (x - c)'S (x - c) over lower <= x <= upper (S positive definite, m <= kMaxBoxed) by
+/// enumerating the active sets: the KKT point of a strictly convex QP is unique, so the first
+/// set whose point is feasible with multipliers of the right sign is the solution. `gradient` is
+/// S (x - c). Returns false when no set qualifies (only through rounding at the tolerances).
+class BoxQp {
+ public:
+  bool solve(const BoxMatrix& S, const BoxVector& c, const BoxVector& lower, const BoxVector& upper,
+             double tolerance, BoxVector& x, BoxVector& gradient, BoxState* states) noexcept {
+    const int m = static_cast<int>(c.size());
+    int combinations = 1;
+    for (int i = 0; i < m; ++i) combinations *= 3;
+    const double scale = std::max(1.0, S.cwiseAbs().maxCoeff());
+    for (int code = 1; code < combinations; ++code) {
+      int rest = code;
+      bool possible = true;
+      int free_count = 0;
+      for (int i = 0; i < m; ++i) {
+        states[i] = static_cast<BoxState>(rest % 3);
+        rest /= 3;
+        if (states[i] == BoxState::lower && !std::isfinite(lower(i))) possible = false;
+        if (states[i] == BoxState::upper && !std::isfinite(upper(i))) possible = false;
+        if (states[i] == BoxState::free) free_map_[free_count++] = i;
+      }
+      if (!possible) continue;
+      x = c;
+      for (int i = 0; i < m; ++i) {
+        if (states[i] == BoxState::lower) x(i) = lower(i);
+        if (states[i] == BoxState::upper) x(i) = upper(i);
+      }
+      if (free_count > 0) {
+        // S_FF y_F = -S_FA (x_A - c_A).
+        free_matrix_.resize(free_count, free_count);
+        free_rhs_.resize(free_count);
+        for (int a = 0; a < free_count; ++a) {
+          double rhs = 0.0;
+          for (int j = 0; j < m; ++j) {
+            if (states[j] != BoxState::free) rhs -= S(free_map_[a], j) * (x(j) - c(j));
+          }
+          free_rhs_(a) = rhs;
+          for (int b = 0; b < free_count; ++b) free_matrix_(a, b) = S(free_map_[a], free_map_[b]);
+        }
+        llt_.compute(free_matrix_);
+        if (llt_.info() != Eigen::Success) continue;
+        free_rhs_ = llt_.solve(free_rhs_);
+        for (int a = 0; a < free_count; ++a) x(free_map_[a]) = c(free_map_[a]) + free_rhs_(a);
+      }
+      gradient.noalias() = S * (x - c);
+      const double gradient_tolerance =
+          tolerance * scale * std::max(1.0, (x - c).cwiseAbs().maxCoeff());
+      bool kkt = true;
+      for (int i = 0; i < m && kkt; ++i) {
+        switch (states[i]) {
+          case BoxState::free:
+            kkt = x(i) >= lower(i) - tolerance && x(i) <= upper(i) + tolerance;
+            break;
+          case BoxState::lower:
+            kkt = gradient(i) >= -gradient_tolerance;
+            break;
+          case BoxState::upper:
+            kkt = gradient(i) <= gradient_tolerance;
+            break;
+        }
+      }
+      if (kkt) return true;
+    }
+    return false;
+  }
+
+ private:
+  int free_map_[kMaxBoxed] = {};
+  BoxMatrix free_matrix_;
+  BoxVector free_rhs_;
+  Eigen::LLT<BoxMatrix> llt_;
+};
+
+/// L with L L' = P from P's lower triangle (P symmetric); false unless positive definite.
+/// Plain loops: for these sizes they beat the blocked library routines.
+template <class Input, class Matrix>
+bool lower_cholesky(const Input& P, Matrix& L) noexcept {
+  const Eigen::Index n = P.rows();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double diagonal = P(j, j);
+    for (Eigen::Index k = 0; k < j; ++k) diagonal -= L(j, k) * L(j, k);
+    if (!(diagonal > 0.0) || !std::isfinite(diagonal)) return false;
+    const double root = std::sqrt(diagonal);
+    L(j, j) = root;
+    for (Eigen::Index i = 0; i < j; ++i) L(i, j) = 0.0;
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      double sum = P(i, j);
+      for (Eigen::Index k = 0; k < j; ++k) sum -= L(i, k) * L(j, k);
+      L(i, j) = sum / root;
+    }
+  }
+  return true;
+}
+
+/// L^-1 of a lower-triangular L with a positive diagonal (lower-triangular too).
+template <class Matrix>
+void lower_inverse(const Matrix& L, Matrix& inverse) noexcept {
+  const Eigen::Index n = L.rows();
+  inverse.setZero();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    inverse(j, j) = 1.0 / L(j, j);
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      double sum = 0.0;
+      for (Eigen::Index k = j; k < i; ++k) sum -= L(i, k) * inverse(k, j);
+      inverse(i, j) = sum / L(i, i);
+    }
+  }
+}
+
+template <int NZ, int NW>
+class Kernel final : public MheRecursiveQp {
+  using MatZ = Eigen::Matrix<double, NZ, NZ>;
+  using MatZW = Eigen::Matrix<double, NZ, NW>;
+  using MatWZ = Eigen::Matrix<double, NW, NZ>;
+  using MatW = Eigen::Matrix<double, NW, NW>;
+  using VecZ = Eigen::Matrix<double, NZ, 1>;
+  using VecW = Eigen::Matrix<double, NW, 1>;
+  template <class T>
+  using Stages = std::vector<T, Eigen::aligned_allocator<T>>;
+
+ public:
+  explicit Kernel(const OcpQpDimensions& dims)
+      : dims_(dims),
+        nz_(dims.nx),
+        nw_(dims.nu),
+        dhat_(dims.horizon, VecZ::Zero(dims.nx)),
+        ehat_(dims.horizon, VecW::Zero(dims.nu)),
+        mean_(dims.horizon, VecZ::Zero(dims.nx)),
+        covariance_at_(dims.horizon, MatZ::Zero(dims.nx, dims.nx)),
+        prediction_factor_inverse_(dims.horizon, MatZ::Zero(dims.nx, dims.nx)),
+        input_map_(dims.horizon, MatWZ::Zero(dims.nu, dims.nx)),
+        info_(MatZ::Zero(nz_, nz_)),
+        info_vector_(VecZ::Zero(nz_)),
+        factor_(MatZ::Zero(nz_, nz_)),
+        factor_inverse_(MatZ::Zero(nz_, nz_)),
+        whitened_(MatZ::Zero(nz_, nz_)),
+        covariance_(MatZ::Zero(nz_, nz_)),
+        prediction_(MatZ::Zero(nz_, nz_)),
+        prediction_inverse_(MatZ::Zero(nz_, nz_)),
+        last_prediction_partial_(MatZ::Zero(nz_, nz_)),
+        last_mean_partial_(VecZ::Zero(nz_)),
+        input_factor_(MatW::Zero(nw_, nw_)),
+        input_factor_inverse_(MatW::Zero(nw_, nw_)),
+        input_covariance_(MatW::Zero(nw_, nw_)),
+        b_input_covariance_(MatZW::Zero(nz_, nw_)),
+        unconstrained_(VecZ::Zero(nz_)),
+        step_(VecZ::Zero(nz_)),
+        innovation_(VecZ::Zero(nz_)),
+        whitened_innovation_(VecZ::Zero(nz_)),
+        multiplier_(VecZ::Zero(nz_)) {}
+
+  const OcpQpDimensions& dimensions() const noexcept override { return dims_; }
+  bool fixed_size() const noexcept override { return NZ != Eigen::Dynamic; }
+
+  MheRecursiveResult prepare(const OcpQp& qp) noexcept override {
+    prepared_ = false;
+    const int N = dims_.horizon;
+    for (int k = 0; k < N; ++k) {
+      if (!qp.S[k].isZero(0.0)) return {MheRecursiveStatus::not_applicable, "S_k is not zero"};
+    }
+    info_ = map_z(qp.Q[0]);
+    info_vector_ = qp.q[0];
+    for (int k = 0; k < N; ++k) {
+      // V_k = 0.5 d'P d + p'd with P = L L': minimiser -P^-1 p, and with W = L^-1 A' the
+      // prediction A P^-1 A' = W'W and the smoother's P^-1 A' = L^-T W.
+      if (!lower_cholesky(info_, factor_)) {
+        return {MheRecursiveStatus::not_applicable, "cost-to-arrive not positive definite"};
+      }
+      lower_inverse(factor_, factor_inverse_);
+      innovation_.noalias() = factor_inverse_ * info_vector_;
+      dhat_[k].noalias() = -factor_inverse_.transpose() * innovation_;
+      const auto A = map_z(qp.A[k]);
+      whitened_.noalias() = factor_inverse_.lazyProduct(A.transpose());
+      covariance_at_[k].noalias() = factor_inverse_.transpose().lazyProduct(whitened_);
+      prediction_.noalias() = whitened_.transpose().lazyProduct(whitened_);
+      mean_[k].noalias() = A * dhat_[k];
+      mean_[k] += qp.b[k];
+      if (k == N - 1) {
+        last_prediction_partial_ = prediction_;
+        last_mean_partial_ = mean_[k];
+        break;
+      }
+      if (!finish_interval(k, qp)) {
+        return {MheRecursiveStatus::not_applicable, "prediction covariance not positive definite"};
+      }
+      info_ = prediction_inverse_;
+      info_ += map_z(qp.Q[k + 1]);
+      info_vector_.noalias() = -prediction_inverse_ * mean_[k];
+      info_vector_ += qp.q[k + 1];
+    }
+    prepared_ = true;
+    return {MheRecursiveStatus::solved, {}};
+  }
+
+  MheRecursiveResult solve(const OcpQp& qp, OcpQpSolution& solution,
+                           double feasibility_tolerance) noexcept override {
+    if (!prepared_) return {MheRecursiveStatus::not_applicable, "solve without prepare"};
+    const int N = dims_.horizon;
+    // Interval N-1 with its newest terms, then node N.
+    prediction_ = last_prediction_partial_;
+    mean_[N - 1] = last_mean_partial_;
+    if (!finish_interval(N - 1, qp)) {
+      return {MheRecursiveStatus::not_applicable, "prediction covariance not positive definite"};
+    }
+    info_ = prediction_inverse_;
+    info_ += map_z(qp.Q[N]);
+    info_vector_.noalias() = -prediction_inverse_ * mean_[N - 1];
+    info_vector_ += qp.q[N];
+    if (!lower_cholesky(info_, factor_)) {
+      return {MheRecursiveStatus::not_applicable, "node N cost not positive definite"};
+    }
+    lower_inverse(factor_, factor_inverse_);
+    innovation_.noalias() = factor_inverse_ * info_vector_;
+    unconstrained_.noalias() = -factor_inverse_.transpose() * innovation_;
+    step_ = unconstrained_;
+    multiplier_.setZero();  // Gradient of V_N at the step: nonzero only where a bound is active.
+    const MheRecursiveResult boxed = apply_node_bounds(qp, feasibility_tolerance);
+    if (!boxed.solved()) return boxed;
+
+    // Smoother back to node 0: y = M^-1 (d_{k+1} - m_k), d_k = dhat + P^-1 A' y,
+    // e_k = ehat + R^-1 B' y.
+    solution.x[N] = step_;
+    for (int k = N - 1; k >= 0; --k) {
+      innovation_ = solution.x[k + 1];
+      innovation_ -= mean_[k];
+      whitened_innovation_.noalias() = prediction_factor_inverse_[k] * innovation_;
+      innovation_.noalias() = prediction_factor_inverse_[k].transpose() * whitened_innovation_;
+      solution.x[k] = dhat_[k];
+      solution.x[k].noalias() += covariance_at_[k] * innovation_;
+      solution.u[k] = ehat_[k];
+      solution.u[k].noalias() += input_map_[k] * innovation_;
+    }
+    for (int k = 0; k <= N; ++k) {
+      if (!within(solution.x[k], qp.x_lower[k], qp.x_upper[k], feasibility_tolerance)) {
+        return {MheRecursiveStatus::bound_elsewhere, "a state bound before node N is active"};
+      }
+    }
+    for (int k = 0; k < N; ++k) {
+      if (!within(solution.u[k], qp.u_lower[k], qp.u_upper[k], feasibility_tolerance)) {
+        return {MheRecursiveStatus::bound_elsewhere, "an input bound is active"};
+      }
+    }
+
+    // Multipliers: node N's box, then pi from stationarity in x_N .. x_1.
+    for (auto& v : solution.lam_x_lower) v.setZero();
+    for (auto& v : solution.lam_x_upper) v.setZero();
+    for (auto& v : solution.lam_u_lower) v.setZero();
+    for (auto& v : solution.lam_u_upper) v.setZero();
+    solution.lam_initial.setZero();
+    for (int i = 0; i < nz_; ++i) {
+      if (multiplier_(i) > 0.0) solution.lam_x_lower[N](i) = multiplier_(i);
+      if (multiplier_(i) < 0.0) solution.lam_x_upper[N](i) = -multiplier_(i);
+    }
+    solution.pi[N - 1] = qp.q[N];
+    solution.pi[N - 1].noalias() += map_z(qp.Q[N]) * solution.x[N];
+    solution.pi[N - 1] -= multiplier_;
+    for (int k = N - 1; k >= 1; --k) {
+      solution.pi[k - 1] = qp.q[k];
+      solution.pi[k - 1].noalias() += map_z(qp.Q[k]) * solution.x[k];
+      solution.pi[k - 1].noalias() += map_z(qp.A[k]).transpose() * solution.pi[k];
+    }
+    return {MheRecursiveStatus::solved, {}};
+  }
+
+ private:
+  Eigen::Map<const MatZ> map_z(const Eigen::MatrixXd& m) const noexcept {
+    return Eigen::Map<const MatZ>(m.data(), nz_, nz_);
+  }
+
+  static bool within(const Eigen::VectorXd& v, const Eigen::VectorXd& lower,
+                     const Eigen::VectorXd& upper, double tolerance) noexcept {
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      if (!(v(i) >= lower(i) - tolerance && v(i) <= upper(i) + tolerance)) return false;
+    }
+    return true;
+  }
+
+  /// With prediction_ = A P^-1 A' and mean_[k] = A dhat + b: adds the input's part of interval
+  /// k, factorises M_k and inverts it into prediction_inverse_.
+  bool finish_interval(int k, const OcpQp& qp) noexcept {
+    if (nw_ > 0) {
+      if (!lower_cholesky(Eigen::Map<const MatW>(qp.R[k].data(), nw_, nw_), input_factor_)) {
+        return false;
+      }
+      lower_inverse(input_factor_, input_factor_inverse_);
+      input_covariance_.noalias() =
+          input_factor_inverse_.transpose().lazyProduct(input_factor_inverse_);
+      ehat_[k].noalias() = -input_covariance_ * qp.r[k];
+      const auto B = Eigen::Map<const MatZW>(qp.B[k].data(), nz_, nw_);
+      b_input_covariance_.noalias() = B.lazyProduct(input_covariance_);
+      prediction_.noalias() += b_input_covariance_.lazyProduct(B.transpose());
+      mean_[k].noalias() += B * ehat_[k];
+      input_map_[k] = b_input_covariance_.transpose();
+    }
+    if (!lower_cholesky(prediction_, factor_)) return false;
+    lower_inverse(factor_, prediction_factor_inverse_[k]);
+    prediction_inverse_.noalias() =
+        prediction_factor_inverse_[k].transpose().lazyProduct(prediction_factor_inverse_[k]);
+    return prediction_inverse_.allFinite();
+  }
+
+  /// step_ = argmin V_N over node N's box (unconstrained_ when it lies inside); multiplier_ is
+  /// V_N's gradient there. factor_inverse_ is L^-1 of V_N's Hessian.
+  MheRecursiveResult apply_node_bounds(const OcpQp& qp, double tolerance) noexcept {
+    const int N = dims_.horizon;
+    const Eigen::VectorXd& lower = qp.x_lower[N];
+    const Eigen::VectorXd& upper = qp.x_upper[N];
+    int boxed = 0;
+    bool inside = true;
+    for (int i = 0; i < nz_; ++i) {
+      if (!std::isfinite(lower(i)) && !std::isfinite(upper(i))) continue;
+      inside = inside && unconstrained_(i) >= lower(i) && unconstrained_(i) <= upper(i);
+      if (boxed < kMaxBoxed) boxed_index_[boxed] = i;
+      ++boxed;
+    }
+    if (inside) return {MheRecursiveStatus::solved, {}};
+    if (boxed > kMaxBoxed) {
+      return {MheRecursiveStatus::not_applicable, "too many bounded components at node N"};
+    }
+    // In the bounded components b, V_N reduces to 0.5 (x - c)'S (x - c) with S = (Sigma_bb)^-1.
+    covariance_.noalias() = factor_inverse_.transpose().lazyProduct(factor_inverse_);
+    box_covariance_.resize(boxed, boxed);
+    box_center_.resize(boxed);
+    box_lower_.resize(boxed);
+    box_upper_.resize(boxed);
+    for (int a = 0; a < boxed; ++a) {
+      const int i = boxed_index_[a];
+      box_center_(a) = unconstrained_(i);
+      box_lower_(a) = lower(i);
+      box_upper_(a) = upper(i);
+      for (int b = 0; b < boxed; ++b) box_covariance_(a, b) = covariance_(i, boxed_index_[b]);
+    }
+    box_llt_.compute(box_covariance_);
+    if (box_llt_.info() != Eigen::Success) {
+      return {MheRecursiveStatus::not_applicable, "node N covariance not positive definite"};
+    }
+    box_information_ = box_llt_.solve(BoxMatrix::Identity(boxed, boxed));
+    box_x_.resize(boxed);
+    box_gradient_.resize(boxed);
+    if (!box_qp_.solve(box_information_, box_center_, box_lower_, box_upper_, tolerance, box_x_,
+                       box_gradient_, box_states_)) {
+      return {MheRecursiveStatus::not_applicable, "node N box QP without a KKT point"};
+    }
+    // The free components follow the bounded ones: step = x* + Sigma_:b S (x_b - c).
+    for (int a = 0; a < boxed; ++a) {
+      const int i = boxed_index_[a];
+      step_.noalias() += covariance_.col(i) * box_gradient_(a);
+      multiplier_(i) = box_gradient_(a);
+    }
+    for (int a = 0; a < boxed; ++a) {
+      const int i = boxed_index_[a];
+      if (box_states_[a] == BoxState::lower) step_(i) = lower(i);
+      if (box_states_[a] == BoxState::upper) step_(i) = upper(i);
+      if (box_states_[a] == BoxState::free) multiplier_(i) = 0.0;
+    }
+    return {MheRecursiveStatus::solved, {}};
+  }
+
+  OcpQpDimensions dims_;
+  int nz_;
+  int nw_;
+  bool prepared_ = false;
+
+  // Per interval k: minimisers of V_k and of the input cost, the predicted mean m_k, and what
+  // the smoother needs: P_k^-1 A_k', the inverse Cholesky factor of M_k, R_k^-1 B_k'.
+  Stages<VecZ> dhat_;
+  Stages<VecW> ehat_;
+  Stages<VecZ> mean_;
+  Stages<MatZ> covariance_at_;
+  Stages<MatZ> prediction_factor_inverse_;
+  Stages<MatWZ> input_map_;
+
+  MatZ info_;
+  VecZ info_vector_;
+  MatZ factor_;
+  MatZ factor_inverse_;
+  MatZ whitened_;
+  MatZ covariance_;
+  MatZ prediction_;
+  MatZ prediction_inverse_;
+  MatZ last_prediction_partial_;
+  VecZ last_mean_partial_;
+  MatW input_factor_;
+  MatW input_factor_inverse_;
+  MatW input_covariance_;
+  MatZW b_input_covariance_;
+  VecZ unconstrained_;
+  VecZ step_;
+  VecZ innovation_;
+  VecZ whitened_innovation_;
+  VecZ multiplier_;
+
+  int boxed_index_[kMaxBoxed] = {};
+  BoxState box_states_[kMaxBoxed] = {};
+  BoxMatrix box_covariance_;
+  BoxMatrix box_information_;
+  BoxVector box_center_;
+  BoxVector box_lower_;
+  BoxVector box_upper_;
+  BoxVector box_x_;
+  BoxVector box_gradient_;
+  Eigen::LLT<BoxMatrix> box_llt_;
+  BoxQp box_qp_;
+};
+
+}  // namespace
+
+std::unique_ptr<MheRecursiveQp> make_mhe_recursive_qp(const OcpQpDimensions& dimensions) {
+  if (dimensions.horizon < 1 || dimensions.nx < 1 || dimensions.nu < 0) {
+    throw std::invalid_argument("make_mhe_recursive_qp: needs horizon >= 1, nx >= 1, nu >= 0");
+  }
+  // The NMHE's shapes: drawbar angle per interval (10 states, 4 inputs) or window-constant.
+  if (dimensions.nx == 10 && dimensions.nu == 4) return std::make_unique<Kernel<10, 4>>(dimensions);
+  if (dimensions.nx == 11 && dimensions.nu == 3) return std::make_unique<Kernel<11, 3>>(dimensions);
+  return std::make_unique<Kernel<Eigen::Dynamic, Eigen::Dynamic>>(dimensions);
+}
+
+}  // namespace furrow::ocp
