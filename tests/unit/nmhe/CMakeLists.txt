@@ -5,6 +5,12 @@ furrow_add_test(nmhe_mhe_matches_kalman_filter_test
   LABELS nmhe
   TIMEOUT 120)
 
+furrow_add_test(nmhe_mhe_recursive_qp_test
+  SOURCES mhe_recursive_qp_test.cpp
+  LIBRARIES Furrow::ocp
+  LABELS nmhe
+  TIMEOUT 120)
+
 # Closed on the simulated vehicle.
 foreach(contract
     learns_traction

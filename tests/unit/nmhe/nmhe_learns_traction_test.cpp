@@ -109,5 +109,38 @@ TEST(NmheLearnsTraction, ConvergesToWetGroundWithinTenSecondsOfTheStep) {
   EXPECT_LT(wet.mean_eta, 0.55);
 }
 
+TEST(NmheLearnsTraction, PreparedRecursionGivesTheInteriorPointsEstimates) {
+  // Both paths solve the same QPs to a KKT residual below qp.tolerance (1e-7), the recursion
+  // exactly where it applies; the bounds of kappa and eta are active on many ticks.
+  NmheOptions options;
+  Nmhe by_recursion(options, model::VehicleConstants{});
+  options.qp_prepared_recursion = false;
+  Nmhe by_backend(options, model::VehicleConstants{});
+  const auto a = testing::drive(by_recursion, testing::wet_ground_parameters(kWetFromS), kTicks);
+  const auto b = testing::drive(by_backend, testing::wet_ground_parameters(kWetFromS), kTicks);
+  ASSERT_EQ(a.size(), b.size());
+  double state_gap = 0.0;
+  double parameter_gap = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    state_gap =
+        std::max(state_gap, (a[k].estimate.state - b[k].estimate.state).cwiseAbs().maxCoeff());
+    parameter_gap = std::max(
+        parameter_gap, (a[k].estimate.parameters - b[k].estimate.parameters).cwiseAbs().maxCoeff());
+  }
+  std::printf(
+      "recursion vs interior point: state gap %.2e, parameter gap %.2e, %ld of %d QPs "
+      "on the backend\n",
+      state_gap, parameter_gap, by_recursion.counters().backend_qp_solves, kTicks);
+  print("recursion, wet 30-60 s", errors_between(a, kWetFromS + 10.0, 60.0));
+  print("interior point, wet 30-60 s", errors_between(b, kWetFromS + 10.0, 60.0));
+  // The interior point stops at a KKT residual of 1e-7; in the weakly observable directions
+  // (kappa, eta) that leaves primal errors far above 1e-7, which the next windows carry on.
+  // Measured gaps 2.9e-4 (state) and 1.5e-3 (traction); the bounds allow 10x that and are still
+  // two orders below the accuracy bounds of the test above.
+  EXPECT_LT(state_gap, 3e-3);
+  EXPECT_LT(parameter_gap, 1.5e-2);
+  EXPECT_EQ(by_backend.counters().backend_qp_solves, kTicks);
+}
+
 }  // namespace
 }  // namespace furrow::nmhe
