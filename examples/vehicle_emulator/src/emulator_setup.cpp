@@ -149,9 +149,9 @@ SetupResult load_setup(const CommandLine& command_line) {
   settings.duration_s = command_line.duration_s.value_or(0.0);
   settings.truth_log = command_line.truth_log;
   if (settings.physics_rate_hz < settings.sensor_rate_hz) {
-    result.errors.push_back("the physics rate (" + std::to_string(settings.physics_rate_hz) +
+    result.errors.push_back("the physics rate (" + runtime::to_toml_text(settings.physics_rate_hz) +
                             " Hz) must be at least the sensor rate (" +
-                            std::to_string(settings.sensor_rate_hz) + " Hz)");
+                            runtime::to_toml_text(settings.sensor_rate_hz) + " Hz)");
   }
   if (!result.errors.empty()) return result;
 

@@ -45,3 +45,9 @@ furrow_add_test(udp_sensor_packet_filter_test SOURCES sensor_packet_filter_test.
 furrow_add_test(udp_vehicle_test SOURCES udp_vehicle_test.cpp LIBRARIES furrow_udp_core)
 furrow_add_test(udp_tick_allocation_test SOURCES udp_tick_allocation_test.cpp
   LIBRARIES furrow_udp_core)
+
+# The emulator's command line, setup and command watchdog.
+furrow_add_test(udp_emulator_command_line_test SOURCES emulator_command_line_test.cpp
+  LIBRARIES furrow_vehicle_emulator_core)
+furrow_add_test(udp_command_watchdog_test SOURCES command_watchdog_test.cpp
+  LIBRARIES furrow_vehicle_emulator_core)
