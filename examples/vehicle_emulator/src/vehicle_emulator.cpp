@@ -9,19 +9,7 @@
 
 namespace furrow::emulator {
 
-namespace {
-
-void sleep_until_ns(std::int64_t deadline_ns, const std::atomic<bool>& stop) noexcept {
-  timespec target{};
-  target.tv_sec = static_cast<time_t>(deadline_ns / 1'000'000'000);
-  target.tv_nsec = static_cast<long>(deadline_ns % 1'000'000'000);
-  // A signal interrupts the sleep; the caller then sees `stop`.
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &target, nullptr) == EINTR) {
-    if (stop.load()) return;
-  }
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::unique_ptr<VehicleEmulator> VehicleEmulator::create(std::unique_ptr<EmulatorSetup> setup,
                                                          std::string& error) {
@@ -166,6 +154,25 @@ void VehicleEmulator::write_truth_row(double now_s) noexcept {
   std::fflush(truth_log_);  // Whole rows on disk even if the emulator is killed.
 }
 
+void VehicleEmulator::wait_for_step(std::int64_t start_ns, double step_s,
+                                    runtime::Measurement& scratch,
+                                    const std::atomic<bool>& stop) noexcept {
+  const std::int64_t deadline_ns = start_ns + static_cast<std::int64_t>(std::llround(step_s * 1e9));
+  while (!stop.load()) {
+    const std::int64_t left_ns = deadline_ns - udp::monotonic_ns();
+    if (left_ns <= 0) return;
+    if (!socket_.wait_readable(static_cast<double>(left_ns) * 1e-9)) continue;
+    // A command takes effect when it arrives, as on the gateway: the plant first reaches
+    // that instant under the previous command.
+    const double arrival_s = static_cast<double>(udp::monotonic_ns() - start_ns) * 1e-9;
+    if (arrival_s < step_s && vehicle_.read(arrival_s, scratch).usable()) {
+      poll_commands(arrival_s);
+    } else {
+      return;  // Due now: the step itself polls.
+    }
+  }
+}
+
 void VehicleEmulator::run(const std::atomic<bool>& stop) {
   const EmulatorSettings& settings = setup_->settings;
   const double physics_period_s = 1.0 / settings.physics_rate_hz;
@@ -183,7 +190,7 @@ void VehicleEmulator::run(const std::atomic<bool>& stop) {
   for (std::uint64_t k = 0;; ++k) {
     const double now_s = static_cast<double>(k) * physics_period_s;
     if (settings.duration_s > 0.0 && now_s > settings.duration_s + 1e-9) break;
-    sleep_until_ns(start_ns + static_cast<std::int64_t>(std::llround(now_s * 1e9)), stop);
+    wait_for_step(start_ns, now_s, measurement, stop);
     if (stop.load()) break;
 
     // The plant reaches now_s under the commands applied so far, then sees the new ones.

@@ -42,6 +42,9 @@ class VehicleEmulator {
  private:
   VehicleEmulator(std::unique_ptr<EmulatorSetup> setup, udp::UdpSocket socket);
 
+  /// Sleeps until physics step `step_s`, applying commands the moment they arrive.
+  void wait_for_step(std::int64_t start_ns, double step_s, runtime::Measurement& scratch,
+                     const std::atomic<bool>& stop) noexcept;
   void poll_commands(double now_s) noexcept;
   void apply(const udp::CommandPacket& packet, double now_s) noexcept;
   void stop_vehicle() noexcept;

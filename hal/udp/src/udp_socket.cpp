@@ -125,8 +125,10 @@ bool UdpSocket::send_to(std::span<const std::uint8_t> bytes, const Ipv4Endpoint&
 
 bool UdpSocket::wait_readable(double timeout_s) noexcept {
   pollfd entry{descriptor_, POLLIN, 0};
-  const int timeout_ms = static_cast<int>(std::ceil(std::max(0.0, timeout_s) * 1e3));
-  const int ready = ::poll(&entry, 1, timeout_ms);
+  const auto timeout_ns = static_cast<std::int64_t>(std::max(0.0, timeout_s) * 1e9);
+  const timespec timeout{static_cast<time_t>(timeout_ns / 1'000'000'000),
+                         static_cast<long>(timeout_ns % 1'000'000'000)};
+  const int ready = ::ppoll(&entry, 1, &timeout, nullptr);
   return ready > 0 && (entry.revents & POLLIN) != 0;
 }
 
