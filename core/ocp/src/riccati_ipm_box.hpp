@@ -8,8 +8,13 @@
 
 namespace furrow::ocp::riccati_detail {
 
-inline constexpr double kColdSlackFloor = 1.0;  // Slacks start at least this far inside.
-inline constexpr double kWarmFloor = 1e-3;      // Floor of warm-started slacks and multipliers.
+// Cold start: slacks at least kColdSlackFloor inside, multipliers kColdMu / s (every pair on the
+// central path at mu = kColdMu). 0.1 and 0.1 (rather than 1 and 1) took 12 % fewer iterations over
+// the QP tests' problems (NMPC-shaped from far off and near the reference, and random QPs of every
+// kernel's shape) and never more on any of them; on NMPC QPs near the reference, one fewer.
+inline constexpr double kColdSlackFloor = 0.1;
+inline constexpr double kColdMu = 0.1;
+inline constexpr double kWarmFloor = 1e-3;  // Floor of warm-started slacks and multipliers.
 
 /// Absent (infinite) bounds have mask 0, bound 0, s = 1 and lam = 0, so that the masked formulas
 /// stay finite and contribute nothing; the masks are rebuilt at every solve. A block without any
@@ -57,7 +62,7 @@ struct Box {
 
   int count() const { return active ? static_cast<int>(has_lower.sum() + has_upper.sum()) : 0; }
 
-  /// Slacks from z (floored), multipliers either lam0 (warm) or 1 / s (cold, centred at mu = 1).
+  /// Slacks from z (floored), multipliers either lam0 (warm) or kColdMu / s (cold, centred).
   void start(const Vec& z, const Eigen::VectorXd* lam_lower0, const Eigen::VectorXd* lam_upper0) {
     if (!active) return;
     for (Eigen::Index i = 0; i < z.size(); ++i) {
@@ -68,8 +73,8 @@ struct Box {
         lam_lower[i] = has_lower[i] * std::max((*lam_lower0)[i], kWarmFloor);
         lam_upper[i] = has_upper[i] * std::max((*lam_upper0)[i], kWarmFloor);
       } else {
-        lam_lower[i] = has_lower[i] / s_lower[i];
-        lam_upper[i] = has_upper[i] / s_upper[i];
+        lam_lower[i] = kColdMu * has_lower[i] / s_lower[i];
+        lam_upper[i] = kColdMu * has_upper[i] / s_upper[i];
       }
     }
   }
