@@ -109,6 +109,17 @@ class FieldRun : public ::testing::Test {
   std::optional<ChildProcess> emulator, core;
 };
 
+TEST(FieldConfigs, BothShippedFieldConfigsCheckCleanly) {
+  const std::string directory = private_directory("field-check");
+  ChildProcess check(
+      "furrow", {"check", "configs/field_ekf_pure_pursuit.toml", "configs/field_nmhe_nmpc.toml"},
+      directory + "/check");
+  EXPECT_EQ(check.wait(30.0), 0) << check.err();
+  EXPECT_EQ(check.out(),
+            "configs/field_ekf_pure_pursuit.toml: ok (ekf + pure_pursuit on udp)\n"
+            "configs/field_nmhe_nmpc.toml: ok (nmhe + nmpc on udp)\n");
+}
+
 TEST_F(FieldRun, TracksTheFigure8OverTheEmulatorAndExitsZero) {
   start_emulator();
   start_core(24.0);
