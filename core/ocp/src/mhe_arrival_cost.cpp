@@ -113,10 +113,11 @@ ArrivalUpdateStatus MheArrivalCost::update(
   next_mean_ = next_state;
   next_mean_.noalias() += A * difference_;
   next_mean_.noalias() += B * input_step_;
-  product_.noalias() = A * filtered_covariance_;
-  next_covariance_.noalias() = product_ * A.transpose();
+  // Coefficient-wise (lazy) products: for these sizes the blocked product costs more.
+  product_.noalias() = A.lazyProduct(filtered_covariance_);
+  next_covariance_.noalias() = product_.lazyProduct(A.transpose());
   input_product_.noalias() = B * input_variance_.asDiagonal();
-  next_covariance_.noalias() += input_product_ * B.transpose();
+  next_covariance_.noalias() += input_product_.lazyProduct(B.transpose());
   next_covariance_ += options_.process_noise_covariance;
   for (int i = 0; i < nz_; ++i) {
     for (int j = i + 1; j < nz_; ++j) {
@@ -138,10 +139,10 @@ ArrivalUpdateStatus MheArrivalCost::update(
     clamped_inverse_(i) = 1.0 / lambda;
   }
   product_.noalias() = eigen_.eigenvectors() * clamped_inverse_.asDiagonal();
-  next_weight_.noalias() = product_ * eigen_.eigenvectors().transpose();
+  next_weight_.noalias() = product_.lazyProduct(eigen_.eigenvectors().transpose());
   for (int i = 0; i < nz_; ++i) clamped_inverse_(i) = 1.0 / clamped_inverse_(i);
   product_.noalias() = eigen_.eigenvectors() * clamped_inverse_.asDiagonal();
-  covariance_.noalias() = product_ * eigen_.eigenvectors().transpose();
+  covariance_.noalias() = product_.lazyProduct(eigen_.eigenvectors().transpose());
   weight_ = next_weight_;
   for (int i = 0; i < nz_; ++i) {
     state_(i) = std::clamp(next_mean_(i), state_lower(i), state_upper(i));

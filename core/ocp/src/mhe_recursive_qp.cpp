@@ -92,37 +92,49 @@ class BoxQp {
 };
 
 /// L with L L' = P from P's lower triangle (P symmetric); false unless positive definite.
-/// Plain loops: for these sizes they beat the blocked library routines.
+/// Left-looking, the innermost loops running down contiguous columns: for these sizes plain
+/// loops beat the blocked library routines.
 template <class Input, class Matrix>
 bool lower_cholesky(const Input& P, Matrix& L) noexcept {
   const Eigen::Index n = P.rows();
+  double* l = L.data();
   for (Eigen::Index j = 0; j < n; ++j) {
-    double diagonal = P(j, j);
-    for (Eigen::Index k = 0; k < j; ++k) diagonal -= L(j, k) * L(j, k);
+    double* column = l + j * n;
+    for (Eigen::Index i = 0; i < j; ++i) column[i] = 0.0;
+    for (Eigen::Index i = j; i < n; ++i) column[i] = P(i, j);
+    for (Eigen::Index k = 0; k < j; ++k) {
+      const double* left = l + k * n;
+      const double factor = left[j];
+      for (Eigen::Index i = j; i < n; ++i) column[i] -= factor * left[i];
+    }
+    const double diagonal = column[j];
     if (!(diagonal > 0.0) || !std::isfinite(diagonal)) return false;
     const double root = std::sqrt(diagonal);
-    L(j, j) = root;
-    for (Eigen::Index i = 0; i < j; ++i) L(i, j) = 0.0;
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      double sum = P(i, j);
-      for (Eigen::Index k = 0; k < j; ++k) sum -= L(i, k) * L(j, k);
-      L(i, j) = sum / root;
-    }
+    const double reciprocal = 1.0 / root;
+    column[j] = root;
+    for (Eigen::Index i = j + 1; i < n; ++i) column[i] *= reciprocal;
   }
   return true;
 }
 
-/// L^-1 of a lower-triangular L with a positive diagonal (lower-triangular too).
+/// L^-1 of a lower-triangular L with a positive diagonal (lower-triangular too), by forward
+/// substitution on the identity's columns, the innermost loops running down columns.
 template <class Matrix>
 void lower_inverse(const Matrix& L, Matrix& inverse) noexcept {
   const Eigen::Index n = L.rows();
-  inverse.setZero();
+  const double* l = L.data();
+  double* out = inverse.data();
+  double reciprocal[MheRecursiveQp::kMaxStates];
+  for (Eigen::Index k = 0; k < n; ++k) reciprocal[k] = 1.0 / l[k + k * n];
   for (Eigen::Index j = 0; j < n; ++j) {
-    inverse(j, j) = 1.0 / L(j, j);
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      double sum = 0.0;
-      for (Eigen::Index k = j; k < i; ++k) sum -= L(i, k) * inverse(k, j);
-      inverse(i, j) = sum / L(i, i);
+    double* column = out + j * n;
+    for (Eigen::Index i = 0; i < n; ++i) column[i] = 0.0;
+    column[j] = 1.0;
+    for (Eigen::Index k = j; k < n; ++k) {
+      const double x = column[k] * reciprocal[k];
+      column[k] = x;
+      const double* left = l + k * n;
+      for (Eigen::Index i = k + 1; i < n; ++i) column[i] -= x * left[i];
     }
   }
 }
@@ -146,14 +158,14 @@ class Kernel final : public MheRecursiveQp {
         dhat_(dims.horizon, VecZ::Zero(dims.nx)),
         ehat_(dims.horizon, VecW::Zero(dims.nu)),
         mean_(dims.horizon, VecZ::Zero(dims.nx)),
-        covariance_at_(dims.horizon, MatZ::Zero(dims.nx, dims.nx)),
+        cost_factor_inverse_(dims.horizon, MatZ::Zero(dims.nx, dims.nx)),
+        whitened_(dims.horizon, MatZ::Zero(dims.nx, dims.nx)),
         prediction_factor_inverse_(dims.horizon, MatZ::Zero(dims.nx, dims.nx)),
         input_map_(dims.horizon, MatWZ::Zero(dims.nu, dims.nx)),
         info_(MatZ::Zero(nz_, nz_)),
         info_vector_(VecZ::Zero(nz_)),
         factor_(MatZ::Zero(nz_, nz_)),
         factor_inverse_(MatZ::Zero(nz_, nz_)),
-        whitened_(MatZ::Zero(nz_, nz_)),
         covariance_(MatZ::Zero(nz_, nz_)),
         prediction_(MatZ::Zero(nz_, nz_)),
         prediction_inverse_(MatZ::Zero(nz_, nz_)),
@@ -182,17 +194,17 @@ class Kernel final : public MheRecursiveQp {
     info_vector_ = qp.q[0];
     for (int k = 0; k < N; ++k) {
       // V_k = 0.5 d'P d + p'd with P = L L': minimiser -P^-1 p, and with W = L^-1 A' the
-      // prediction A P^-1 A' = W'W and the smoother's P^-1 A' = L^-T W.
+      // prediction A P^-1 A' = W'W and the smoother's P^-1 A' = L^-T W (kept as L^-1, W).
       if (!lower_cholesky(info_, factor_)) {
         return {MheRecursiveStatus::not_applicable, "cost-to-arrive not positive definite"};
       }
-      lower_inverse(factor_, factor_inverse_);
-      innovation_.noalias() = factor_inverse_ * info_vector_;
-      dhat_[k].noalias() = -factor_inverse_.transpose() * innovation_;
+      MatZ& factor_inverse = cost_factor_inverse_[k];
+      lower_inverse(factor_, factor_inverse);
+      innovation_.noalias() = factor_inverse * info_vector_;
+      dhat_[k].noalias() = -factor_inverse.transpose() * innovation_;
       const auto A = map_z(qp.A[k]);
-      whitened_.noalias() = factor_inverse_.lazyProduct(A.transpose());
-      covariance_at_[k].noalias() = factor_inverse_.transpose().lazyProduct(whitened_);
-      prediction_.noalias() = whitened_.transpose().lazyProduct(whitened_);
+      whitened_[k].noalias() = factor_inverse.lazyProduct(A.transpose());
+      prediction_.noalias() = whitened_[k].transpose().lazyProduct(whitened_[k]);
       mean_[k].noalias() = A * dhat_[k];
       mean_[k] += qp.b[k];
       if (k == N - 1) {
@@ -245,8 +257,9 @@ class Kernel final : public MheRecursiveQp {
       innovation_ -= mean_[k];
       whitened_innovation_.noalias() = prediction_factor_inverse_[k] * innovation_;
       innovation_.noalias() = prediction_factor_inverse_[k].transpose() * whitened_innovation_;
+      whitened_innovation_.noalias() = whitened_[k] * innovation_;
       solution.x[k] = dhat_[k];
-      solution.x[k].noalias() += covariance_at_[k] * innovation_;
+      solution.x[k].noalias() += cost_factor_inverse_[k].transpose() * whitened_innovation_;
       solution.u[k] = ehat_[k];
       solution.u[k].noalias() += input_map_[k] * innovation_;
     }
@@ -382,11 +395,13 @@ class Kernel final : public MheRecursiveQp {
   bool prepared_ = false;
 
   // Per interval k: minimisers of V_k and of the input cost, the predicted mean m_k, and what
-  // the smoother needs: P_k^-1 A_k', the inverse Cholesky factor of M_k, R_k^-1 B_k'.
+  // the smoother needs: P_k^-1 A_k' = L_k^-T W_k, the inverse Cholesky factor of M_k,
+  // R_k^-1 B_k'.
   Stages<VecZ> dhat_;
   Stages<VecW> ehat_;
   Stages<VecZ> mean_;
-  Stages<MatZ> covariance_at_;
+  Stages<MatZ> cost_factor_inverse_;
+  Stages<MatZ> whitened_;
   Stages<MatZ> prediction_factor_inverse_;
   Stages<MatWZ> input_map_;
 
@@ -394,7 +409,6 @@ class Kernel final : public MheRecursiveQp {
   VecZ info_vector_;
   MatZ factor_;
   MatZ factor_inverse_;
-  MatZ whitened_;
   MatZ covariance_;
   MatZ prediction_;
   MatZ prediction_inverse_;
@@ -426,8 +440,10 @@ class Kernel final : public MheRecursiveQp {
 }  // namespace
 
 std::unique_ptr<MheRecursiveQp> make_mhe_recursive_qp(const OcpQpDimensions& dimensions) {
-  if (dimensions.horizon < 1 || dimensions.nx < 1 || dimensions.nu < 0) {
-    throw std::invalid_argument("make_mhe_recursive_qp: needs horizon >= 1, nx >= 1, nu >= 0");
+  if (dimensions.horizon < 1 || dimensions.nx < 1 || dimensions.nu < 0 ||
+      dimensions.nx > MheRecursiveQp::kMaxStates || dimensions.nu > MheRecursiveQp::kMaxStates) {
+    throw std::invalid_argument(
+        "make_mhe_recursive_qp: needs horizon >= 1, 1 <= nx <= 64 and 0 <= nu <= 64");
   }
   // The NMHE's shapes: drawbar angle per interval (10 states, 4 inputs) or window-constant.
   if (dimensions.nx == 10 && dimensions.nu == 4) return std::make_unique<Kernel<10, 4>>(dimensions);

@@ -58,7 +58,10 @@ MheRtiSolver::MheRtiSolver(DiscreteDynamics& dynamics, int horizon, Eigen::Matri
   qp_.initial_state_fixed = false;
   qp_solution_ = OcpQpSolution(dims);
   qp_tolerance_ = qp_options.tolerance;
-  if (options_.prepared_recursion) recursion_ = make_mhe_recursive_qp(dims);
+  if (options_.prepared_recursion && nz_ <= MheRecursiveQp::kMaxStates &&
+      nw_ <= MheRecursiveQp::kMaxStates) {
+    recursion_ = make_mhe_recursive_qp(dims);
+  }
   iterate_ = ShootingTrajectory(horizon_, nz_, nw_);
   state_lower = Eigen::VectorXd::Constant(nz_, -kInfinity);
   state_upper = Eigen::VectorXd::Constant(nz_, kInfinity);
@@ -109,7 +112,7 @@ void MheRtiSolver::assemble_node_cost(int node) noexcept {
   output_residual_.noalias() = output_map_ * z;
   output_residual_ -= node_measurement_[node];
   weighted_map_.noalias() = (2.0 * weight).asDiagonal() * output_map_;
-  qp_.Q[node].noalias() = output_map_.transpose() * weighted_map_;
+  qp_.Q[node].noalias() = output_map_.transpose().lazyProduct(weighted_map_);
   qp_.q[node].noalias() = weighted_map_.transpose() * output_residual_;
   if (node == 0) {
     arrival_gradient_ = z - arrival_.state();

@@ -44,6 +44,8 @@ class MheRecursiveQp {
  public:
   /// Most bounded components of node N that solve() treats exactly (3^4 active sets at most).
   static constexpr int kMaxBoxedStates = 4;
+  /// Largest state and input sizes (dense small-matrix kernels).
+  static constexpr int kMaxStates = 64;
 
   virtual ~MheRecursiveQp() = default;
   virtual const OcpQpDimensions& dimensions() const noexcept = 0;
@@ -57,7 +59,7 @@ class MheRecursiveQp {
                                    double feasibility_tolerance) noexcept = 0;
 };
 
-/// Throws std::invalid_argument for horizon < 1, nx < 1 or nu < 0.
+/// Throws std::invalid_argument for horizon < 1, nx < 1, nu < 0, or sizes above kMaxStates.
 std::unique_ptr<MheRecursiveQp> make_mhe_recursive_qp(const OcpQpDimensions& dimensions);
 
 }  // namespace furrow::ocp
