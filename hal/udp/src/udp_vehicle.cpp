@@ -1,9 +1,11 @@
 #include "furrow/udp/udp_vehicle.hpp"
 
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <thread>
 
 namespace furrow::udp {
 
@@ -27,6 +29,7 @@ Status UdpVehicle::configure(const runtime::ParameterSet& parameters,
   settings_.reset();
   socket_.reset();
   instance_name_ = context.instance_name.empty() ? "hardware" : context.instance_name;
+  period_s_ = context.period_s;
   UdpSettings settings;
   if (Status status = read_udp_settings(parameters, instance_name_, settings); !status) {
     return status;
@@ -55,7 +58,17 @@ Status UdpVehicle::activate() {
       monotonic_ns() + static_cast<std::int64_t>(std::llround(settings_->startup_timeout_s * 1e9));
   while (true) {
     // Only a packet that arrived within stale_after_s counts: an old queue is not a live link.
-    if (drain() && latest_age_s() <= settings_->stale_after_s) return Status::ok();
+    if (drain() && latest_age_s() <= settings_->stale_after_s) {
+      // The loop's first tick follows soon after activate(). Returning half a period after
+      // the packet puts the ticks midway between the packets of a gateway that sends at the
+      // control rate, instead of just behind them, where any jitter moves a packet into the
+      // next tick.
+      const double wait_s = 0.5 * period_s_ - latest_age_s();
+      if (wait_s > 0.0) {
+        std::this_thread::sleep_for(std::chrono::duration<double>(wait_s));
+      }
+      return Status::ok();
+    }
     const std::int64_t left_ns = deadline_ns - monotonic_ns();
     if (left_ns <= 0) break;
     socket_->wait_readable(static_cast<double>(left_ns) * 1e-9);

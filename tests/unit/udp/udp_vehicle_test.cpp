@@ -53,6 +53,24 @@ TEST_F(UdpDriver, DeliversTheFirstPacketAsTheMeasurementAfterActivation) {
   EXPECT_EQ(vehicle.counters().rx_ok, 1u);
 }
 
+TEST_F(UdpDriver, ReturnsFromActivationHalfAPeriodAfterTheFirstPacket) {
+  runtime::PluginContext context = hardware_context();
+  context.period_s = 0.4;
+  ASSERT_TRUE(vehicle.configure(parameters, context).is_ok());
+  gateway.send(sample_sensor_packet(1, seconds_ns(1.0)));
+  const auto begin = std::chrono::steady_clock::now();
+  ASSERT_TRUE(vehicle.activate().is_ok());
+  const double waited_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  // Ticks then fall midway between packets sent at the control rate. The upper bound only
+  // catches a wait of the wrong size (a whole period or more).
+  EXPECT_GE(waited_s, 0.19);
+  EXPECT_LT(waited_s, 0.39);
+  std::vector<double> values(vehicle.diagnostic_names().size());
+  vehicle.diagnostics(values);
+  EXPECT_GE(values.back(), 0.19);  // packet_age_s
+}
+
 TEST_F(UdpDriver, KeepsOnlyTheNewestOfSeveralQueuedPackets) {
   start();
   SensorPacket newer = sample_sensor_packet(2, seconds_ns(1.2));

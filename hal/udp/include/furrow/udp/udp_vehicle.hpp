@@ -38,7 +38,8 @@ class UdpVehicle final : public runtime::Hardware {
   /// Validates the parameters and binds the socket.
   runtime::Status configure(const runtime::ParameterSet& parameters,
                             const runtime::PluginContext& context) override;
-  /// Resets the counters and waits up to startup_timeout_s for a valid sensor packet.
+  /// Resets the counters and waits up to startup_timeout_s for a valid sensor packet; returns
+  /// half a control period after its arrival.
   runtime::Status activate() override;
   /// Sends a safe stop (hydrostat 0, steering held at the last command).
   void deactivate() noexcept override;
@@ -64,6 +65,7 @@ class UdpVehicle final : public runtime::Hardware {
 
   std::optional<UdpSettings> settings_;
   std::string instance_name_;
+  double period_s_ = 0.2;
   std::optional<UdpSocket> socket_;
   SensorPacketFilter filter_;
   LinkCounters counters_;
