@@ -66,9 +66,10 @@ void run(benchmark::State& state, Phase phase) {
   }
   long qp_iterations = 0;
   long ticks = 0;
+  const long backend_before = nmhe.counters().backend_qp_solves;
   for (auto _ : state) {
     if (next == kSamples) {
-      nmhe.reset();
+      nmhe.reset();  // Counters restart too: the share below covers the last pass.
       for (next = 0; next < 20; ++next) {
         (void)nmhe.feedback(samples[next], estimate);
         (void)nmhe.prepare();
@@ -89,6 +90,10 @@ void run(benchmark::State& state, Phase phase) {
   }
   if (ticks > 0) {
     state.counters["qp_iterations"] = static_cast<double>(qp_iterations) / ticks;
+    // Share of QPs the prepared recursion left to the interior point (an active bound before
+    // the newest node); the rest cost one recursion completion each.
+    state.counters["backend_share"] =
+        static_cast<double>(nmhe.counters().backend_qp_solves - backend_before) / ticks;
   }
 }
 

@@ -7,44 +7,35 @@
 
 #include <Eigen/Core>
 
-#include "furrow/ocp/discrete_dynamics.hpp"
+#include "furrow/ocp/augmented_dynamics.hpp"
 
 namespace furrow::ocp {
 
-class InputRateDynamics final : public DiscreteDynamics {
+class InputRateDynamics final : public AugmentedDynamics {
  public:
   /// `inner` must outlive this object. Allocates its scratch memory here.
-  explicit InputRateDynamics(DiscreteDynamics& inner);
+  explicit InputRateDynamics(DiscreteDynamics& inner) : AugmentedDynamics(inner) {}
 
-  int state_size() const noexcept override { return nx_ + nu_; }
-  int input_size() const noexcept override { return nu_; }
-  int parameter_size() const noexcept override { return inner_.parameter_size(); }
+  int state_size() const noexcept override { return model_state_size() + model_input_size(); }
+  int input_size() const noexcept override { return model_input_size(); }
+  int parameter_size() const noexcept override { return inner().parameter_size(); }
   bool computes_parameter_sensitivity() const noexcept override {
-    return inner_.computes_parameter_sensitivity();
+    return inner().computes_parameter_sensitivity();
   }
-  /// Size of the inner model's state (the leading block of z).
-  int model_state_size() const noexcept { return nx_; }
-
-  void simulate(const Eigen::Ref<const Eigen::VectorXd>& z,
-                const Eigen::Ref<const Eigen::VectorXd>& du,
-                const Eigen::Ref<const Eigen::VectorXd>& p,
-                Eigen::Ref<Eigen::VectorXd> z_next) noexcept override;
-
-  void linearize(const Eigen::Ref<const Eigen::VectorXd>& z,
-                 const Eigen::Ref<const Eigen::VectorXd>& du,
-                 const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> z_next,
-                 Eigen::Ref<Eigen::MatrixXd> A, Eigen::Ref<Eigen::MatrixXd> B,
-                 Eigen::Ref<Eigen::MatrixXd> P) noexcept override;
 
  private:
-  DiscreteDynamics& inner_;
-  int nx_;
-  int nu_;
-  Eigen::VectorXd applied_input_;
-  Eigen::VectorXd x_next_;
-  Eigen::MatrixXd inner_A_;
-  Eigen::MatrixXd inner_B_;
-  Eigen::MatrixXd inner_P_;
+  void inner_arguments(const Eigen::Ref<const Eigen::VectorXd>& z,
+                       const Eigen::Ref<const Eigen::VectorXd>& du,
+                       const Eigen::Ref<const Eigen::VectorXd>& p,
+                       Eigen::Ref<Eigen::VectorXd> inner_input,
+                       Eigen::Ref<Eigen::VectorXd> inner_parameters) const noexcept override;
+  void next_extra_states(const Eigen::Ref<const Eigen::VectorXd>& z,
+                         const Eigen::Ref<const Eigen::VectorXd>& inner_input,
+                         Eigen::Ref<Eigen::VectorXd> z_next) const noexcept override;
+  void assemble(const Eigen::MatrixXd& inner_A, const Eigen::MatrixXd& inner_B,
+                const Eigen::MatrixXd& inner_P, Eigen::Ref<Eigen::MatrixXd> A,
+                Eigen::Ref<Eigen::MatrixXd> B,
+                Eigen::Ref<Eigen::MatrixXd> P) const noexcept override;
 };
 
 }  // namespace furrow::ocp

@@ -10,30 +10,33 @@
 //   z_next = (F(x, u, p), p_constant).
 //
 // The sensitivities are assembled from the inner model's A, B and parameter sensitivity P (its
-// AutoDiff derivatives): nothing is differentiated here.
+// AutoDiff derivatives) by the shared AugmentedDynamics: nothing is differentiated here.
 
 #include <Eigen/Core>
 #include <vector>
 
-#include "furrow/ocp/discrete_dynamics.hpp"
+#include "furrow/ocp/augmented_dynamics.hpp"
 
 namespace furrow::ocp {
 
 enum class ParameterRole { constant, per_interval };
 
-class MheAugmentedDynamics final : public DiscreteDynamics {
+class MheAugmentedDynamics final : public AugmentedDynamics {
  public:
   /// `inner` must outlive this object and compute its parameter sensitivity; `roles` has one
   /// entry per inner parameter. Throws std::invalid_argument otherwise. Allocates scratch here.
   MheAugmentedDynamics(DiscreteDynamics& inner, std::vector<ParameterRole> roles);
 
-  int state_size() const noexcept override { return nx_ + static_cast<int>(constant_.size()); }
-  int input_size() const noexcept override { return nu_ + static_cast<int>(per_interval_.size()); }
+  int state_size() const noexcept override {
+    return model_state_size() + static_cast<int>(constant_.size());
+  }
+  int input_size() const noexcept override {
+    return model_input_size() + static_cast<int>(per_interval_.size());
+  }
+  /// (z, w) carry everything: linearize()/simulate() ignore `p` (it may be empty).
   int parameter_size() const noexcept override { return 0; }
   bool computes_parameter_sensitivity() const noexcept override { return false; }
 
-  int model_state_size() const noexcept { return nx_; }
-  int model_input_size() const noexcept { return nu_; }
   /// Inner parameter index of each augmented state z(nx + i).
   const std::vector<int>& constant_parameters() const noexcept { return constant_; }
   /// Inner parameter index of each augmented input w(nu + i).
@@ -44,30 +47,22 @@ class MheAugmentedDynamics final : public DiscreteDynamics {
                          const Eigen::Ref<const Eigen::VectorXd>& w,
                          Eigen::Ref<Eigen::VectorXd> p) const noexcept;
 
-  /// `p` is ignored (the augmented model has no parameters; it may be empty).
-  void simulate(const Eigen::Ref<const Eigen::VectorXd>& z,
-                const Eigen::Ref<const Eigen::VectorXd>& w,
-                const Eigen::Ref<const Eigen::VectorXd>& p,
-                Eigen::Ref<Eigen::VectorXd> z_next) noexcept override;
-
-  void linearize(const Eigen::Ref<const Eigen::VectorXd>& z,
-                 const Eigen::Ref<const Eigen::VectorXd>& w,
-                 const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> z_next,
-                 Eigen::Ref<Eigen::MatrixXd> A, Eigen::Ref<Eigen::MatrixXd> B,
-                 Eigen::Ref<Eigen::MatrixXd> P) noexcept override;
-
  private:
-  DiscreteDynamics& inner_;
-  int nx_;
-  int nu_;
-  int np_;
+  void inner_arguments(const Eigen::Ref<const Eigen::VectorXd>& z,
+                       const Eigen::Ref<const Eigen::VectorXd>& w,
+                       const Eigen::Ref<const Eigen::VectorXd>& p,
+                       Eigen::Ref<Eigen::VectorXd> inner_input,
+                       Eigen::Ref<Eigen::VectorXd> inner_parameters) const noexcept override;
+  void next_extra_states(const Eigen::Ref<const Eigen::VectorXd>& z,
+                         const Eigen::Ref<const Eigen::VectorXd>& inner_input,
+                         Eigen::Ref<Eigen::VectorXd> z_next) const noexcept override;
+  void assemble(const Eigen::MatrixXd& inner_A, const Eigen::MatrixXd& inner_B,
+                const Eigen::MatrixXd& inner_P, Eigen::Ref<Eigen::MatrixXd> A,
+                Eigen::Ref<Eigen::MatrixXd> B,
+                Eigen::Ref<Eigen::MatrixXd> P) const noexcept override;
+
   std::vector<int> constant_;
   std::vector<int> per_interval_;
-  Eigen::VectorXd parameters_;
-  Eigen::VectorXd x_next_;
-  Eigen::MatrixXd inner_A_;
-  Eigen::MatrixXd inner_B_;
-  Eigen::MatrixXd inner_P_;
 };
 
 }  // namespace furrow::ocp
