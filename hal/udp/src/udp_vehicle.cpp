@@ -102,9 +102,9 @@ Ipv4Endpoint UdpVehicle::local_endpoint() const noexcept {
 }
 
 std::vector<std::string> UdpVehicle::diagnostic_names() const {
-  return {"rx_ok",        "rx_malformed",    "rx_bad_crc",  "rx_foreign",
-          "rx_duplicate", "rx_out_of_order", "rx_stale",    "tx_ok",
-          "tx_failed",    "sensor_sequence", "packet_age_s"};
+  return {"rx_ok",        "rx_malformed",    "rx_bad_crc",      "rx_foreign",
+          "rx_duplicate", "rx_out_of_order", "rx_stale",        "tx_ok",
+          "tx_failed",    "rx_last_reject",  "sensor_sequence", "packet_age_s"};
 }
 
 void UdpVehicle::diagnostics(std::span<double> values) const noexcept {
@@ -118,6 +118,7 @@ void UdpVehicle::diagnostics(std::span<double> values) const noexcept {
                         static_cast<double>(counters_.rx_stale),
                         static_cast<double>(counters_.tx_ok),
                         static_cast<double>(counters_.tx_failed),
+                        static_cast<double>(counters_.last_reject),
                         latest_ ? static_cast<double>(latest_->sequence) : nan,
                         latest_ ? latest_age_s() : nan};
   for (std::size_t j = 0; j < values.size() && j < std::size(all); ++j) values[j] = all[j];
@@ -130,11 +131,13 @@ void UdpVehicle::handle(std::span<const std::uint8_t> bytes, const Datagram& dat
   }
   if (datagram.truncated) {
     ++counters_.rx_malformed;
+    counters_.last_reject = CodecStatus::bad_length;
     return;
   }
   const Decoded<SensorPacket> decoded = decode_sensor(bytes);
   if (!decoded.ok()) {
     ++(decoded.status == CodecStatus::bad_crc ? counters_.rx_bad_crc : counters_.rx_malformed);
+    counters_.last_reject = decoded.status;
     return;
   }
   switch (filter_.classify(decoded.packet.sequence, decoded.packet.timestamp_ns)) {

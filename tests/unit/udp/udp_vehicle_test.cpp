@@ -117,13 +117,22 @@ TEST_F(UdpDriver, DropsAndCountsForeignDuplicateLateStaleAndMalformedPackets) {
   EXPECT_EQ(counters.rx_stale, 2u);
   EXPECT_EQ(counters.rx_malformed, 2u);
   EXPECT_EQ(counters.rx_bad_crc, 1u);
+  EXPECT_EQ(counters.last_reject, CodecStatus::wrong_type);
 
   const std::vector<std::string> names = vehicle.diagnostic_names();
   std::vector<double> values(names.size());
   vehicle.diagnostics(values);
   const std::map<std::string, double> expected = {
-      {"rx_ok", 2},        {"rx_malformed", 2}, {"rx_bad_crc", 1},      {"rx_foreign", 1},
-      {"rx_duplicate", 3}, {"rx_stale", 2},     {"rx_out_of_order", 1}, {"sensor_sequence", 5}};
+      {"rx_ok", 2},
+      {"rx_malformed", 2},
+      {"rx_bad_crc", 1},
+      {"rx_foreign", 1},
+      {"rx_duplicate", 3},
+      {"rx_stale", 2},
+      {"rx_out_of_order", 1},
+      {"sensor_sequence", 5},
+      // The command packet came last: an intact packet of the other type.
+      {"rx_last_reject", static_cast<double>(CodecStatus::wrong_type)}};
   for (std::size_t j = 0; j < names.size(); ++j) {
     if (const auto found = expected.find(names[j]); found != expected.end()) {
       EXPECT_EQ(values[j], found->second) << names[j];

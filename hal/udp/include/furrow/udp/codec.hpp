@@ -11,18 +11,19 @@
 
 namespace furrow::udp {
 
+/// The numbers are fixed: logs show them (the udp driver's rx_last_reject column).
 enum class CodecStatus : std::uint8_t {
   ok = 0,
-  too_short,            ///< Fewer bytes than a header and a CRC.
-  bad_magic,            ///< Not a Furrow packet.
-  unsupported_version,  ///< Another protocol version.
-  unknown_type,         ///< Packet type neither sensor nor command.
-  wrong_type,           ///< A valid packet of the other type.
-  bad_length,           ///< Payload length field or datagram size does not fit the type.
-  bad_crc,              ///< Trailer does not match header + payload.
-  non_finite_value,     ///< NaN or infinity where a number is required.
-  bad_field,            ///< Out-of-range enum, reserved bits or bytes set.
-  buffer_too_small,     ///< Encoding only: the output buffer cannot hold the packet.
+  too_short = 1,            ///< Fewer bytes than a header and a CRC.
+  bad_magic = 2,            ///< Not a Furrow packet.
+  unsupported_version = 3,  ///< Another protocol version.
+  unknown_type = 4,         ///< Packet type neither sensor nor command.
+  wrong_type = 5,           ///< A valid packet of the other type.
+  bad_length = 6,           ///< Payload length field or datagram size does not fit the type.
+  bad_crc = 7,              ///< Trailer does not match header + payload.
+  non_finite_value = 8,     ///< NaN or infinity where a number is required.
+  bad_field = 9,            ///< Out-of-range enum, reserved bits or bytes set.
+  buffer_too_small = 10,    ///< Encoding only: the output buffer cannot hold the packet.
 };
 
 inline constexpr std::size_t kCodecStatusCount = 11;

@@ -29,6 +29,8 @@ struct LinkCounters {
   std::uint64_t rx_stale = 0;         ///< Timestamp too far behind the newest.
   std::uint64_t tx_ok = 0;            ///< Command packets sent.
   std::uint64_t tx_failed = 0;        ///< Command packets the kernel refused.
+  /// Why the last datagram from the peer was rejected by the decoder (ok: none yet).
+  CodecStatus last_reject = CodecStatus::ok;
 };
 
 class UdpVehicle final : public runtime::Hardware {
