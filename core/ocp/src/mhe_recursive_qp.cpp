@@ -92,49 +92,36 @@ class BoxQp {
 };
 
 /// L with L L' = P from P's lower triangle (P symmetric); false unless positive definite.
-/// Left-looking, the innermost loops running down contiguous columns: for these sizes plain
-/// loops beat the blocked library routines.
+/// Left-looking; every update runs over whole columns (the entries above the diagonal are
+/// overwritten afterwards), which for compile-time sizes are fixed-length vector operations:
+/// faster here than the blocked library routines and than triangular-length loops.
 template <class Input, class Matrix>
 bool lower_cholesky(const Input& P, Matrix& L) noexcept {
   const Eigen::Index n = P.rows();
-  double* l = L.data();
   for (Eigen::Index j = 0; j < n; ++j) {
-    double* column = l + j * n;
-    for (Eigen::Index i = 0; i < j; ++i) column[i] = 0.0;
-    for (Eigen::Index i = j; i < n; ++i) column[i] = P(i, j);
-    for (Eigen::Index k = 0; k < j; ++k) {
-      const double* left = l + k * n;
-      const double factor = left[j];
-      for (Eigen::Index i = j; i < n; ++i) column[i] -= factor * left[i];
-    }
-    const double diagonal = column[j];
+    L.col(j) = P.col(j);
+    for (Eigen::Index k = 0; k < j; ++k) L.col(j) -= L(j, k) * L.col(k);
+    const double diagonal = L(j, j);
     if (!(diagonal > 0.0) || !std::isfinite(diagonal)) return false;
-    const double root = std::sqrt(diagonal);
-    const double reciprocal = 1.0 / root;
-    column[j] = root;
-    for (Eigen::Index i = j + 1; i < n; ++i) column[i] *= reciprocal;
+    L.col(j) *= 1.0 / std::sqrt(diagonal);
+    L.col(j).head(j).setZero();
   }
   return true;
 }
 
-/// L^-1 of a lower-triangular L with a positive diagonal (lower-triangular too), by forward
-/// substitution on the identity's columns, the innermost loops running down columns.
+/// L^-1 of a lower-triangular L (zeros above the diagonal) with a positive diagonal, by forward
+/// substitution on the identity's columns in whole-column updates.
 template <class Matrix>
 void lower_inverse(const Matrix& L, Matrix& inverse) noexcept {
   const Eigen::Index n = L.rows();
-  const double* l = L.data();
-  double* out = inverse.data();
   double reciprocal[MheRecursiveQp::kMaxStates];
-  for (Eigen::Index k = 0; k < n; ++k) reciprocal[k] = 1.0 / l[k + k * n];
+  for (Eigen::Index k = 0; k < n; ++k) reciprocal[k] = 1.0 / L(k, k);
+  inverse.setIdentity();
   for (Eigen::Index j = 0; j < n; ++j) {
-    double* column = out + j * n;
-    for (Eigen::Index i = 0; i < n; ++i) column[i] = 0.0;
-    column[j] = 1.0;
     for (Eigen::Index k = j; k < n; ++k) {
-      const double x = column[k] * reciprocal[k];
-      column[k] = x;
-      const double* left = l + k * n;
-      for (Eigen::Index i = k + 1; i < n; ++i) column[i] -= x * left[i];
+      const double x = inverse(k, j) * reciprocal[k];
+      inverse.col(j) -= x * L.col(k);  // Rows < k: L is 0 there; row k is set next.
+      inverse(k, j) = x;
     }
   }
 }
