@@ -9,11 +9,11 @@
 namespace furrow::ocp::riccati_detail {
 
 // Cold start: slacks at least kColdSlackFloor inside, multipliers kColdMu / s (every pair on the
-// central path at mu = kColdMu). 0.1 and 0.1 (rather than 1 and 1) took 12 % fewer iterations over
-// the QP tests' problems (NMPC-shaped from far off and near the reference, and random QPs of every
-// kernel's shape) and never more on any of them; on NMPC QPs near the reference, one fewer.
-inline constexpr double kColdSlackFloor = 0.1;
-inline constexpr double kColdMu = 0.1;
+// central path at mu = kColdMu). 0.1 and 0.1 took 12 % fewer iterations on the QP tests' problems
+// but a third more (21 against 16 on average) in a closed NMPC loop far from its reference, where
+// the active set changes most: the robust 1 and 1 stay.
+inline constexpr double kColdSlackFloor = 1.0;
+inline constexpr double kColdMu = 1.0;
 inline constexpr double kWarmFloor = 1e-3;  // Floor of warm-started slacks and multipliers.
 
 /// Absent (infinite) bounds have mask 0, bound 0, s = 1 and lam = 0, so that the masked formulas
