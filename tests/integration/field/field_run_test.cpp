@@ -120,6 +120,39 @@ TEST(FieldConfigs, BothShippedFieldConfigsCheckCleanly) {
             "configs/field_nmhe_nmpc.toml: ok (nmhe + nmpc on udp)\n");
 }
 
+TEST_F(FieldRun, EmulatorObeysOnlyValidNewCommandsFromItsPeer) {
+  start_emulator();
+  const udp::Ipv4Endpoint emulator_endpoint{kLoopback, emulator_port};
+  udp::SocketOpenResult stranger = udp::UdpSocket::open({kLoopback, 0});
+  udp::SocketOpenResult peer = udp::UdpSocket::open({kLoopback, core_port});
+  ASSERT_TRUE(stranger.socket && peer.socket);
+  auto command = [](std::uint32_t sequence, double hp_pct) {
+    udp::CommandPacket packet;
+    packet.sequence = sequence;
+    packet.hp_pct = hp_pct;
+    std::array<std::uint8_t, udp::kCommandPacketSize> bytes{};
+    (void)udp::encode(packet, bytes);
+    return bytes;
+  };
+  for (std::uint32_t k = 1; k <= 5; ++k) {
+    ASSERT_TRUE(stranger.socket->send_to(command(k, 80.0), emulator_endpoint));
+  }
+  std::array<std::uint8_t, udp::kCommandPacketSize> corrupt = command(1, 50.0);
+  corrupt[30] ^= 0x01;
+  ASSERT_TRUE(peer.socket->send_to(corrupt, emulator_endpoint));
+  ASSERT_TRUE(peer.socket->send_to(command(1, 50.0), emulator_endpoint));
+  ASSERT_TRUE(peer.socket->send_to(command(1, 90.0), emulator_endpoint));  // not newer: dropped
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  emulator->signal(SIGTERM);
+  EXPECT_EQ(emulator->wait(5.0), 0);
+  EXPECT_NE(emulator->err().find("commands applied 1, malformed 1, foreign 5, old 1"),
+            std::string::npos)
+      << emulator->err();
+  const Csv truth = read_csv(directory + "/truth.csv");
+  ASSERT_FALSE(truth.rows.empty());
+  EXPECT_EQ(truth.number(truth.rows.size() - 1, "cmd_hp"), 50.0);
+}
+
 TEST_F(FieldRun, TracksTheFigure8OverTheEmulatorAndExitsZero) {
   start_emulator();
   start_core(24.0);
