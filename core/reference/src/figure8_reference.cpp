@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "furrow/model/hitch_geometry.hpp"
+
 namespace furrow::reference {
 namespace {
 
@@ -51,9 +53,10 @@ std::string validation_error(const Figure8Options& o, const model::VehicleConsta
            "sum > 0, got " +
            number(c.hitch_offset_m) + " and " + number(c.trailer_length_m);
   }
-  const double trailer_distance_m = c.hitch_offset_m + c.trailer_length_m;
+  const double trailer_distance_m = model::towed_bar(c).bar_length_m;
   if (!(o.curve_radius_m > trailer_distance_m)) {
-    return "Figure8Options.curve_radius_m must exceed the trailer distance L^d + L^i = " +
+    return std::string("Figure8Options.curve_radius_m must exceed the trailer distance ") +
+           (c.hitch_layout == model::HitchLayout::forward ? "L^i" : "L^d + L^i") + " = " +
            number(trailer_distance_m) +
            " m (a towed trailer cannot follow a tighter circle), got " + number(o.curve_radius_m);
   }
@@ -72,7 +75,9 @@ Figure8Geometry derive_geometry(const Figure8Options& o, const model::VehicleCon
   g.arc_length_m = o.curve_radius_m * g.arc_sweep_rad;
   g.lap_length_m = 2.0 * o.straight_length_m + 2.0 * g.arc_length_m;
   g.lap_duration_s = g.lap_length_m / o.speed_mps;
-  g.trailer_distance_m = c.hitch_offset_m + c.trailer_length_m;
+  const model::TowedBar bar = model::towed_bar(c);
+  g.trailer_hinge_ahead_m = bar.hinge_ahead_m;
+  g.trailer_distance_m = bar.bar_length_m;
   return g;
 }
 
@@ -166,10 +171,14 @@ Figure8Reference::TractorPose Figure8Reference::tractor_pose(double s_m) const n
 
 double Figure8Reference::trailer_yaw_rate(const Piece& piece, double along_m,
                                           double trailer_heading_rad) const noexcept {
-  // Towed rigid body hitched at the tractor's reference point: the wheel L^d + L^i behind it
-  // moves only along its own heading (tractrix).
-  const double tractor_heading_rad = pose_in_piece(piece, along_m).heading_rad;
-  return options_.speed_mps * std::sin(tractor_heading_rad - trailer_heading_rad) /
+  // Towed rigid bar hinged on the tractor's axis, its wheel moving only along its own heading:
+  // the hinge's velocity across the bar, v sin(a) + s v k cos(a), turns the bar (a tractrix
+  // for a hinge at the rear wheel, s = 0).
+  const TractorPose tractor = pose_in_piece(piece, along_m);
+  const double articulation_rad = tractor.heading_rad - trailer_heading_rad;
+  return options_.speed_mps *
+         (std::sin(articulation_rad) +
+          geometry_.trailer_hinge_ahead_m * tractor.curvature_per_m * std::cos(articulation_rad)) /
          geometry_.trailer_distance_m;
 }
 
@@ -198,7 +207,7 @@ void Figure8Reference::integrate_trailer() {
 
   // Aligned behind the tractor on the first straight.
   double psi_rad = options_.start_heading_rad;
-  for (const TrailerSpan& span : spans_) {
+  for (TrailerSpan& span : spans_) {
     const Piece& piece = pieces_[span.piece];
     const double h = span.step_s;
     const double step_m = options_.speed_mps * h;
@@ -213,6 +222,7 @@ void Figure8Reference::integrate_trailer() {
       const double k4 = trailer_yaw_rate(piece, along(n + 1.0), psi_rad + h * k3);
       psi_rad += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     }
+    span.end_rate = trailer_yaw_rate(piece, piece.length_m, psi_rad);
   }
   trailer_yaw_[total_steps] = psi_rad;
   trailer_rate_[total_steps] = trailer_yaw_rate(pieces_[3], pieces_[3].length_m, psi_rad);
@@ -229,11 +239,12 @@ ReferencePoint Figure8Reference::point_at_clamped(double time_s) const noexcept 
   const std::size_t j = std::min(static_cast<std::size_t>(tau_s / h), span.steps - 1);
   const double f = tau_s / h - static_cast<double>(j);
   const std::size_t a = span.first_sample + j;
+  const double end_rate = j + 1 == span.steps ? span.end_rate : trailer_rate_[a + 1];
   const double f2 = f * f;
   const double f3 = f2 * f;
-  const double psi_i =
-      (2 * f3 - 3 * f2 + 1) * trailer_yaw_[a] + (f3 - 2 * f2 + f) * h * trailer_rate_[a] +
-      (-2 * f3 + 3 * f2) * trailer_yaw_[a + 1] + (f3 - f2) * h * trailer_rate_[a + 1];
+  const double psi_i = (2 * f3 - 3 * f2 + 1) * trailer_yaw_[a] +
+                       (f3 - 2 * f2 + f) * h * trailer_rate_[a] +
+                       (-2 * f3 + 3 * f2) * trailer_yaw_[a + 1] + (f3 - f2) * h * end_rate;
 
   ReferencePoint point;
   point.time_s = time_s;
@@ -241,8 +252,11 @@ ReferencePoint Figure8Reference::point_at_clamped(double time_s) const noexcept 
   point.state(model::state::xt) = tractor.x_m;
   point.state(model::state::yt) = tractor.y_m;
   point.state(model::state::psit) = tractor.heading_rad;
-  point.state(model::state::xi) = tractor.x_m - geometry_.trailer_distance_m * std::cos(psi_i);
-  point.state(model::state::yi) = tractor.y_m - geometry_.trailer_distance_m * std::sin(psi_i);
+  const double hinge_m = geometry_.trailer_hinge_ahead_m;
+  point.state(model::state::xi) = tractor.x_m + hinge_m * std::cos(tractor.heading_rad) -
+                                  geometry_.trailer_distance_m * std::cos(psi_i);
+  point.state(model::state::yi) = tractor.y_m + hinge_m * std::sin(tractor.heading_rad) -
+                                  geometry_.trailer_distance_m * std::sin(psi_i);
   point.state(model::state::psii) = psi_i;
   point.state(model::state::v) = options_.speed_mps;
   return point;

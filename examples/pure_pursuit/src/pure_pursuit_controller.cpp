@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "furrow/model/hitch_geometry.hpp"
+
 namespace pure_pursuit {
 
 namespace fr = furrow::runtime;
@@ -24,19 +26,6 @@ fr::ParameterSpec real_parameter(std::string key, double default_value, double m
 /// Traction coefficients below this make the model's inversions ill-conditioned; an
 /// estimate that low means the vehicle is stuck and no steering law helps.
 constexpr double kMinTraction = 0.2;
-
-/// The trailer wheel from the hitch geometry: RJ1 is the tractor's reference point, the
-/// drawbar points back along psi^d = psi^t - beta, the trailer along psi^i = psi^d - delta_i.
-Eigen::Vector2d trailer_wheel_from_hitch_m(const fm::StateVector& x, double beta_rad,
-                                           double delta_i_rad,
-                                           const fm::VehicleConstants& c) noexcept {
-  const double drawbar_yaw_rad = x(fm::state::psit) - beta_rad;
-  const double trailer_yaw_rad = drawbar_yaw_rad - delta_i_rad;
-  return {x(fm::state::xt) - c.hitch_offset_m * std::cos(drawbar_yaw_rad) -
-              c.trailer_length_m * std::cos(trailer_yaw_rad),
-          x(fm::state::yt) - c.hitch_offset_m * std::sin(drawbar_yaw_rad) -
-              c.trailer_length_m * std::sin(trailer_yaw_rad)};
-}
 
 }  // namespace
 
@@ -171,7 +160,8 @@ fr::TickStatus PurePursuitController::feedback(const fr::ControlRequest& request
   const Eigen::Vector2d trailer =
       settings_.trailer_position == TrailerPosition::estimate
           ? Eigen::Vector2d(x(fm::state::xi), x(fm::state::yi))
-          : trailer_wheel_from_hitch_m(x, p(fm::param::beta), previous_delta_i_rad, vehicle_);
+          : fm::trailer_wheel_m(x(fm::state::xt), x(fm::state::yt), x(fm::state::psit),
+                                p(fm::param::beta), previous_delta_i_rad, vehicle_);
   const double tractor_yaw_rad = x(fm::state::psit);
 
   // --- Tractor: pure pursuit on a geometric look-ahead point. ---

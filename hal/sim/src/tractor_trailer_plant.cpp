@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "furrow/model/hitch_geometry.hpp"
+
 namespace furrow::sim {
 
 TractorTrailerPlant::TractorTrailerPlant(const model::VehicleConstants& vehicle,
@@ -24,20 +26,32 @@ PlantState TractorTrailerPlant::derivative(const PlantState& z, const ActuatorTa
   const double delta_i_rate = trailer_steering_.rate(delta_i, targets.delta_i_rad);
   const double beta = z(plant::psit) - z(plant::psid);
   const double effective_joint = traction.eta * delta_i;
-  const double slip_angle = (1.0 - traction.eta) * delta_i;
+  const double tractor_yaw_rate = ground_speed * std::tan(traction.kappa * delta_t) / l_t;
 
-  // No lateral slip of the trailer wheel relative to the direction psi^d - eta delta^i
-  // (docs/sim.md, "Drawbar and trailer").
-  const double lever_m = l_i * std::cos(slip_angle) + l_d * std::cos(effective_joint);
-  const double drawbar_yaw_rate = (ground_speed * std::sin(beta + effective_joint) +
-                                   delta_i_rate * l_i * std::cos(slip_angle)) /
-                                  lever_m;
+  double hinged_yaw_rate = 0.0;
+  if (vehicle_.hitch_layout == model::HitchLayout::forward) {
+    // The hinge moves with the tractor (rear-wheel speed plus L^d times its yaw rate); the
+    // trailer wheel, steered by eta delta^i against the body, does not slide sideways
+    // (docs/sim.md, "Forward hitch").
+    const double articulation = beta + effective_joint;
+    hinged_yaw_rate =
+        (ground_speed * std::sin(articulation) + l_d * tractor_yaw_rate * std::cos(articulation)) /
+        (l_i * std::cos(effective_joint));
+  } else {
+    // No lateral slip of the trailer wheel relative to the direction psi^d - eta delta^i
+    // (docs/sim.md, "Drawbar").
+    const double slip_angle = (1.0 - traction.eta) * delta_i;
+    const double lever_m = l_i * std::cos(slip_angle) + l_d * std::cos(effective_joint);
+    hinged_yaw_rate = (ground_speed * std::sin(beta + effective_joint) +
+                       delta_i_rate * l_i * std::cos(slip_angle)) /
+                      lever_m;
+  }
 
   PlantState dz;
   dz(plant::xt) = ground_speed * std::cos(z(plant::psit));
   dz(plant::yt) = ground_speed * std::sin(z(plant::psit));
-  dz(plant::psit) = ground_speed * std::tan(traction.kappa * delta_t) / l_t;
-  dz(plant::psid) = drawbar_yaw_rate;
+  dz(plant::psit) = tractor_yaw_rate;
+  dz(plant::psid) = hinged_yaw_rate;
   dz(plant::v) = (-z(plant::v) + vehicle_.hydrostat_gain_mps_per_pct * z(plant::hp)) /
                  vehicle_.speed_time_constant_s;
   dz(plant::delta_t) = tractor_steering_.rate(delta_t, targets.delta_t_rad);
@@ -91,12 +105,8 @@ double TractorTrailerPlant::trailer_yaw_rad(const PlantState& z) noexcept {
 }
 
 Eigen::Vector2d TractorTrailerPlant::trailer_wheel_m(const PlantState& z) const noexcept {
-  const double psid = z(plant::psid);
-  const double psii = trailer_yaw_rad(z);
-  return {z(plant::xt) - vehicle_.hitch_offset_m * std::cos(psid) -
-              vehicle_.trailer_length_m * std::cos(psii),
-          z(plant::yt) - vehicle_.hitch_offset_m * std::sin(psid) -
-              vehicle_.trailer_length_m * std::sin(psii)};
+  return model::trailer_wheel_m(z(plant::xt), z(plant::yt), z(plant::psit), beta_rad(z),
+                                z(plant::delta_i), vehicle_);
 }
 
 model::StateVector TractorTrailerPlant::model_state(const PlantState& z) const noexcept {

@@ -1,7 +1,8 @@
 #pragma once
 // Closed-loop harness for the nmpc tests: the plant is RK4 (10 steps per period) of
-// furrow::model::derivative with its own traction, the estimate is the plant state itself,
-// and the references are analytic (straight line, circle) and defined for every time.
+// furrow::model::derivative with its own traction and the hitch angle that follows from its
+// state (a towed trailer), the estimate is the plant state itself, and the references are
+// analytic (straight line, circle) for the forward hitch and defined for every time.
 
 #include <cmath>
 #include <vector>
@@ -15,7 +16,8 @@
 namespace furrow::nmpc::testing {
 
 inline constexpr double kPeriodS = 0.2;
-inline constexpr double kTrailerOffsetM = 1.1 + 1.3;  // L^d + L^i
+inline constexpr double kHingeAheadM = 1.1;     // L^d
+inline constexpr double kTrailerLengthM = 1.3;  // L^i
 
 inline runtime::ParameterSet defaults_of(const runtime::ParameterSchema& schema) {
   runtime::ParameterSet parameters;
@@ -31,7 +33,7 @@ class StraightReference final : public reference::Reference {
     const double s = speed_mps_ * std::max(time_s, 0.0);
     reference::ReferencePoint point;
     point.time_s = time_s;
-    point.state << s, 0.0, 0.0, s - kTrailerOffsetM, 0.0, 0.0, speed_mps_;
+    point.state << s, 0.0, 0.0, s + kHingeAheadM - kTrailerLengthM, 0.0, 0.0, speed_mps_;
     return point;
   }
   double duration_s() const noexcept override { return 1e6; }
@@ -41,18 +43,25 @@ class StraightReference final : public reference::Reference {
 };
 
 /// Counter-clockwise circle through the origin, centre (0, radius), starting along +x; the
-/// trailer follows on the same circle, an arc L^d + L^i behind.
+/// trailer in the steady state of the forward hitch (docs/sim.md): yaw gap
+/// atan(L^i / R_i) - atan(L^d / R) with R_i^2 = R^2 + L^d^2 - L^i^2.
 class CircleReference final : public reference::Reference {
  public:
   CircleReference(double radius_m, double speed_mps) : radius_m_(radius_m), speed_mps_(speed_mps) {}
   reference::ReferencePoint at(double time_s) const noexcept override {
     const double tractor = speed_mps_ * std::max(time_s, 0.0) / radius_m_;
-    const double trailer = tractor - kTrailerOffsetM / radius_m_;
+    const double trailer_radius = std::sqrt(radius_m_ * radius_m_ + kHingeAheadM * kHingeAheadM -
+                                            kTrailerLengthM * kTrailerLengthM);
+    const double trailer = tractor - (std::atan(kTrailerLengthM / trailer_radius) -
+                                      std::atan(kHingeAheadM / radius_m_));
+    const double xt = radius_m_ * std::sin(tractor), yt = radius_m_ * (1.0 - std::cos(tractor));
     reference::ReferencePoint point;
     point.time_s = time_s;
     point.segment = reference::Segment::curve;
-    point.state << radius_m_ * std::sin(tractor), radius_m_ * (1.0 - std::cos(tractor)), tractor,
-        radius_m_ * std::sin(trailer), radius_m_ * (1.0 - std::cos(trailer)), trailer, speed_mps_;
+    point.state << xt, yt, tractor,
+        xt + kHingeAheadM * std::cos(tractor) - kTrailerLengthM * std::cos(trailer),
+        yt + kHingeAheadM * std::sin(tractor) - kTrailerLengthM * std::sin(trailer), trailer,
+        speed_mps_;
     return point;
   }
   double duration_s() const noexcept override { return 1e6; }
@@ -77,7 +86,7 @@ class ClosedLoop {
   ClosedLoop(const reference::Reference& reference, const runtime::ParameterSet& parameters,
              model::ParameterVector plant_parameters, model::ParameterVector controller_parameters)
       : reference_(reference),
-        plant_(ocp::VehicleKinematics{}, kPeriodS, 10),
+        plant_(ocp::VehicleKinematics{{}, ocp::ArticulationSource::state}, kPeriodS, 10),
         plant_parameters_(plant_parameters),
         controller_parameters_(controller_parameters) {
     runtime::PluginContext context;

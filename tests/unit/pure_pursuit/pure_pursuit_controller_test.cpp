@@ -24,6 +24,9 @@ namespace {
 
 namespace fr = furrow::runtime;
 namespace fm = furrow::model;
+
+// The test's vehicle below integrates the drawbar layout's equations (docs/sim.md).
+const fm::VehicleConstants kDrawbar{.hitch_layout = fm::HitchLayout::drawbar};
 using testing::CircleReference;
 using testing::StraightReference;
 
@@ -38,7 +41,7 @@ fr::ParameterSet defaults_of(const fr::ParameterSchema& schema) {
 
 /// Tractor pose and speed from eq. (1); drawbar yaw and trailer joint from the constraint.
 struct Plant {
-  fm::VehicleConstants c{};
+  fm::VehicleConstants c = kDrawbar;
   double xt = 0, yt = 0, psit = 0, v = 0;
   double psid = 0, delta_i = 0;
 
@@ -93,6 +96,7 @@ LoopErrors run_closed_loop(
     const fr::ParameterSet& parameters = defaults_of(PurePursuitController::schema())) {
   PurePursuitController controller;
   fr::PluginContext context;
+  context.vehicle = kDrawbar;
   context.period_s = kPeriodS;
   context.reference = &reference;
   EXPECT_TRUE(controller.configure(parameters, context));
@@ -138,7 +142,7 @@ LoopErrors run_closed_loop(
 }
 
 TEST(PurePursuitController, ConvergesOntoAStraightFromAnOffsetStandingStart) {
-  const StraightReference line(1.0, 200.0, fm::VehicleConstants{});
+  const StraightReference line(1.0, 200.0, kDrawbar);
   Plant plant;  // At rest, 1 m left of the line, 0.2 rad off its heading, trailer aligned.
   plant.yt = 1.0;
   plant.psit = 0.2;
@@ -159,7 +163,7 @@ TEST(PurePursuitController, ConvergesOntoAStraightFromAnOffsetStandingStart) {
 
 TEST(PurePursuitController, HoldsACircleOfSixMetres) {
   const double radius_m = 6.0;
-  const CircleReference circle(radius_m, 1.0, 200.0, fm::VehicleConstants{});
+  const CircleReference circle(radius_m, 1.0, 200.0, kDrawbar);
   Plant plant;  // 0.5 m outside the circle, at reference speed, drawbar trailing straight.
   plant.yt = -0.5;
   plant.v = 1.0;
@@ -177,7 +181,7 @@ TEST(PurePursuitController, HoldsACircleOfSixMetres) {
 
 TEST(PurePursuitController, KeepsEveryCommandWithinTheActuatorBoundsFarFromThePath) {
   // Facing backwards 4 m off the line: full steering lock and zero or full hydrostat at times.
-  const StraightReference line(1.0, 200.0, fm::VehicleConstants{});
+  const StraightReference line(1.0, 200.0, kDrawbar);
   Plant plant;
   plant.yt = -4.0;
   plant.psit = std::numbers::pi - 0.3;
@@ -192,7 +196,7 @@ TEST(PurePursuitController, PullsAnOffsetTrailerBackFasterThanTowingAlone) {
   // 2.4 sin(0.3) = 0.71 m right of its path. Towing alone (gain 0) halves the drawbar angle
   // about every 1.7 m (tan(beta/2) ~ exp(-s / 2.4)); the trailer law adds up to
   // L^d sin(25 deg) = 0.46 m of push, so after 4 m it must have removed clearly more.
-  const StraightReference line(1.0, 200.0, fm::VehicleConstants{});
+  const StraightReference line(1.0, 200.0, kDrawbar);
   Plant plant;
   plant.xt = 0.0;
   plant.v = 1.0;
@@ -206,9 +210,10 @@ TEST(PurePursuitController, PullsAnOffsetTrailerBackFasterThanTowingAlone) {
 }
 
 TEST(PurePursuitController, SteersTheTrailerRightWhenTheHitchGeometryPutsItLeftOfItsPath) {
-  const StraightReference line(1.0, 200.0, fm::VehicleConstants{});
+  const StraightReference line(1.0, 200.0, kDrawbar);
   PurePursuitController controller;
   fr::PluginContext context;
+  context.vehicle = kDrawbar;
   context.reference = &line;
   ASSERT_TRUE(controller.configure(defaults_of(PurePursuitController::schema()), context));
   fr::Estimate estimate;
@@ -225,9 +230,10 @@ TEST(PurePursuitController, SteersTheTrailerRightWhenTheHitchGeometryPutsItLeftO
 }
 
 TEST(PurePursuitController, SteersTheTrailerFromTheEstimatedTrailerPositionWhenAsked) {
-  const StraightReference line(1.0, 200.0, fm::VehicleConstants{});
+  const StraightReference line(1.0, 200.0, kDrawbar);
   PurePursuitController controller;
   fr::PluginContext context;
+  context.vehicle = kDrawbar;
   context.reference = &line;
   fr::ParameterSet parameters = defaults_of(PurePursuitController::schema());
   parameters.set("trailer_position", std::string("estimate"));
@@ -247,9 +253,10 @@ TEST(PurePursuitController, SteersTheTrailerFromTheEstimatedTrailerPositionWhenA
 }
 
 TEST(PurePursuitController, FailsWithoutANaNWhenTheEstimateIsNotFinite) {
-  const StraightReference line(1.0, 200.0, fm::VehicleConstants{});
+  const StraightReference line(1.0, 200.0, kDrawbar);
   PurePursuitController controller;
   fr::PluginContext context;
+  context.vehicle = kDrawbar;
   context.reference = &line;
   ASSERT_TRUE(controller.configure(defaults_of(PurePursuitController::schema()), context));
   fr::Estimate estimate;

@@ -80,30 +80,35 @@ TEST_F(CsvReferenceTest, RoundTripOfTheFigure8MatchesItWithinInterpolationTolera
   EXPECT_EQ(csv.at(0.0).state, figure8.at(0.0).state);
   EXPECT_EQ(csv.at(csv.duration_s()).state, figure8.at(figure8.duration_s()).state);
 
-  // Between samples, linear interpolation of positions errs by at most p^2 / 8 max|p''|: the
-  // tractor's |p''| = v^2 / R = 0.167 m/s^2 and the trailer's stays below 0.3 m/s^2 (it runs on
-  // the inner circle, 5.5 m, and is swung by the tractor at the junctions), so
-  // 1e-4 / 8 * 0.3 = 3.75e-6 m: tolerance 5e-6 m. Headings: the tractor's is piecewise linear in
-  // time (exact but for the sample straddling a junction, which rounds the corner by
-  // p^2 / 8 |psi''| < v p / (4 R) = 4.2e-4 rad); the trailer's |psi''| < 0.1 rad/s^2 gives 1.25e-6.
-  double max_position_m = 0.0;
+  // Between samples (p = 0.01 s), linear interpolation of a position errs by at most
+  // p^2 / 8 max|p''|; across a kink of its velocity by at most p |jump| / 4. The tractor's
+  // |p''| = v^2 / R = 0.167 m/s^2: 2.1e-6 m, tolerance 5e-6 m. The trailer (forward hitch, its
+  // wheel 1.3 m behind a hinge 1.1 m ahead of the tractor's rear wheel) has a velocity that
+  // jumps with the curvature by L^d v / R = 0.183 m/s at a junction: 4.6e-4 m, tolerance
+  // 4.7e-4 m. Headings: the tractor's is piecewise linear in time (exact but for the sample
+  // straddling a junction, which rounds the corner by p v / (4 R) = 4.2e-4 rad); the
+  // trailer's rate jumps by v L^d / (L^i R) = 0.141 rad/s there: p 0.141 / 4 = 3.5e-4 rad.
+  double max_tractor_position_m = 0.0;
+  double max_trailer_position_m = 0.0;
   double max_trailer_yaw_rad = 0.0;
   double max_tractor_yaw_rad = 0.0;
   int mislabelled = 0;
   for (double t = 0.0; t <= figure8.duration_s(); t += 0.0037) {
     const ReferencePoint a = figure8.at(t);
     const ReferencePoint b = csv.at(t);
-    max_position_m =
-        std::max({max_position_m, std::hypot(a.state(xt) - b.state(xt), a.state(yt) - b.state(yt)),
-                  std::hypot(a.state(xi) - b.state(xi), a.state(yi) - b.state(yi))});
+    max_tractor_position_m = std::max(
+        max_tractor_position_m, std::hypot(a.state(xt) - b.state(xt), a.state(yt) - b.state(yt)));
+    max_trailer_position_m = std::max(
+        max_trailer_position_m, std::hypot(a.state(xi) - b.state(xi), a.state(yi) - b.state(yi)));
     max_tractor_yaw_rad = std::max(max_tractor_yaw_rad, std::abs(a.state(psit) - b.state(psit)));
     max_trailer_yaw_rad = std::max(max_trailer_yaw_rad, std::abs(a.state(psii) - b.state(psii)));
     EXPECT_EQ(b.state(v), 1.0);
     mislabelled += a.segment != b.segment;
   }
-  EXPECT_LT(max_position_m, 5e-6);
+  EXPECT_LT(max_tractor_position_m, 5e-6);
+  EXPECT_LT(max_trailer_position_m, 4.7e-4);
   EXPECT_LT(max_tractor_yaw_rad, 4.2e-4);
-  EXPECT_LT(max_trailer_yaw_rad, 2e-6);
+  EXPECT_LT(max_trailer_yaw_rad, 3.6e-4);
   // A label changes at the row at or after a junction: only queries inside the one period
   // before each of the 7 junctions can differ, 0.01 / 0.0037 = 2.7 -> at most 3 each.
   EXPECT_LE(mislabelled, 7 * 3);
@@ -239,8 +244,9 @@ TEST_F(CsvReferenceTest, WriterRejectsABadPeriodAndAnUnwritablePath) {
   EXPECT_EQ(header, kHeader);
   std::string first;
   std::getline(in, first);
-  // L^d + L^i = 1.1 + 1.3 is 2.4000000000000004 in binary; the writer keeps every bit.
-  EXPECT_EQ(first, "0,0,0,0,-2.4000000000000004,0,0,1,straight");
+  // The trailer wheel at L^d - L^i = 1.1 - 1.3 = -0.19999999999999996 in binary; the writer
+  // keeps every bit.
+  EXPECT_EQ(first, "0,0,0,0,-0.19999999999999996,0,0,1,straight");
 }
 
 }  // namespace

@@ -94,7 +94,13 @@ TEST(Figure8Reference, GeometryFollowsFromStraightLengthAndCurveRadius) {
   EXPECT_NEAR(g.arc_length_m, 25.33458992478577, 1e-13);
   EXPECT_NEAR(g.lap_length_m, 90.66917984957153, 1e-12);
   EXPECT_NEAR(ref.duration_s(), 90.66917984957153, 1e-12);
-  EXPECT_DOUBLE_EQ(g.trailer_distance_m, 2.4);  // L^d 1.1 + L^i 1.3
+  // Forward hitch (default): hinge L^d = 1.1 ahead of the rear wheel, wheel L^i = 1.3 behind it.
+  EXPECT_DOUBLE_EQ(g.trailer_hinge_ahead_m, 1.1);
+  EXPECT_DOUBLE_EQ(g.trailer_distance_m, 1.3);
+  const Figure8Reference drawbar(
+      Figure8Options{}, model::VehicleConstants{.hitch_layout = model::HitchLayout::drawbar});
+  EXPECT_DOUBLE_EQ(drawbar.geometry().trailer_hinge_ahead_m, 0.0);
+  EXPECT_DOUBLE_EQ(drawbar.geometry().trailer_distance_m, 2.4);  // L^d 1.1 + L^i 1.3
 
   // The straights cross at their midpoints, at 2 theta, and both arcs lie on circles of radius
   // R whose centres are 2 d apart: checked from the positions themselves.
@@ -244,7 +250,9 @@ TEST(Figure8Reference, SegmentsAlternateStraightCurveWithDurationsFromTheGeometr
 
 TEST(Figure8Reference, EachLapEndsWhereItStartedWithTheSameHeading) {
   for (const Figure8Options& options : option_sets()) {
-    const Figure8Reference ref(options, model::VehicleConstants{});
+    // Drawbar: its 2.4 m bar relaxes slowly enough to leave lap 2 visibly bent (below).
+    const Figure8Reference ref(
+        options, model::VehicleConstants{.hitch_layout = model::HitchLayout::drawbar});
     const double lap_s = ref.geometry().lap_duration_s;
     const ReferencePoint start = ref.at(0.0);
     EXPECT_EQ(start.state(xt), options.start_x_m);
@@ -308,9 +316,9 @@ TEST(Figure8Reference, StartPoseRotatesAndTranslatesTheWholeFigureRigidly) {
   }
 }
 
-TEST(Figure8Reference, TrailerIsTowedAtTheHitchDistanceAndRollsAlongItsOwnHeading) {
+TEST(Figure8Reference, DrawbarTrailerIsTowedAtTheHitchDistanceAndRollsAlongItsOwnHeading) {
   for (const Figure8Options& options : option_sets()) {
-    const model::VehicleConstants constants;
+    const model::VehicleConstants constants{.hitch_layout = model::HitchLayout::drawbar};
     const Figure8Reference ref(options, constants);
     const double d = constants.hitch_offset_m + constants.trailer_length_m;
     const double v_mps = options.speed_mps;
@@ -344,8 +352,8 @@ TEST(Figure8Reference, TrailerIsTowedAtTheHitchDistanceAndRollsAlongItsOwnHeadin
   }
 }
 
-TEST(Figure8Reference, TrailerStartsAlignedAndSettlesOnTheInnerCircleOfEachArc) {
-  const model::VehicleConstants constants;
+TEST(Figure8Reference, DrawbarTrailerStartsAlignedAndSettlesOnTheInnerCircleOfEachArc) {
+  const model::VehicleConstants constants{.hitch_layout = model::HitchLayout::drawbar};
   const Figure8Reference ref(Figure8Options{}, constants);
   const double d = 2.4;
   // On the first straight the trailer is exactly in line behind the tractor.
@@ -374,6 +382,63 @@ TEST(Figure8Reference, TrailerStartsAlignedAndSettlesOnTheInnerCircleOfEachArc) 
   EXPECT_LT(std::abs(angle_difference(end_of_second_straight.state(psit),
                                       end_of_second_straight.state(psii))),
             2.0 * std::tan(0.4115168460674880 / 2.0) * std::exp(-20.0 / d) * 1.01);
+}
+
+TEST(Figure8Reference, ForwardHitchTrailerKeepsLiFromTheHingeAndRollsAlongItsOwnHeading) {
+  for (const Figure8Options& options : option_sets()) {
+    const model::VehicleConstants constants;  // forward: hinge 1.1 m ahead, wheel 1.3 m behind it
+    const Figure8Reference ref(options, constants);
+    const double v_mps = options.speed_mps;
+    constexpr double kH = 1e-3;
+    double max_lateral_mps = 0.0;
+    double max_rate_residual = 0.0;
+    for (double t = kH; t < ref.duration_s() - kH; t += 0.013) {
+      if (near_boundary(ref, t, 2 * kH)) continue;  // as in the drawbar case
+      const ReferencePoint a = ref.at(t - kH);
+      const ReferencePoint b = ref.at(t);
+      const ReferencePoint c = ref.at(t + kH);
+      const Xy hinge{b.state(xt) + 1.1 * std::cos(b.state(psit)),
+                     b.state(yt) + 1.1 * std::sin(b.state(psit))};
+      EXPECT_NEAR(distance(hinge, trailer_xy(b)), 1.3, 1e-12);
+      const double vx = (c.state(xi) - a.state(xi)) / (2 * kH);
+      const double vy = (c.state(yi) - a.state(yi)) / (2 * kH);
+      const double heading = b.state(psii);
+      max_lateral_mps =
+          std::max(max_lateral_mps, std::abs(-std::sin(heading) * vx + std::cos(heading) * vy));
+      // Eq. (1) with delta^i = 0, beta = psi^t - psi^i and tan(delta^t) / L^t the curvature k:
+      // psi^i' = v / L^i (sin g + L^d k cos g).
+      const double g = b.state(psit) - b.state(psii);
+      const double k = ref.curvature_at(t);
+      const double rate = (c.state(psii) - a.state(psii)) / (2 * kH);
+      max_rate_residual = std::max(
+          max_rate_residual, std::abs(rate - v_mps / 1.3 * (std::sin(g) + 1.1 * k * std::cos(g))));
+    }
+    EXPECT_LT(max_lateral_mps, 1e-6);
+    EXPECT_LT(max_rate_residual, 1e-6);
+  }
+}
+
+TEST(Figure8Reference, ForwardHitchTrailerRunsJustBehindTheTractorAndSettlesOnEachArc) {
+  const Figure8Reference ref(Figure8Options{}, model::VehicleConstants{});
+  for (double t = 0.0; t <= 20.0; t += 0.5) {
+    const ReferencePoint p = ref.at(t);
+    EXPECT_EQ(p.state(psii), 0.0);
+    EXPECT_NEAR(p.state(xi), t - 0.2, 1e-12);  // 1.1 ahead, 1.3 back
+  }
+  // Steady circle of R = 6: right angle at the wheel, R_i = sqrt(36 + 1.21 - 1.69) =
+  // 5.959865770300452, yaw gap atan(1.3 / R_i) - atan(1.1 / 6) = 0.03340758...; relaxation
+  // length L^i = 1.3 m against a 25.3 m arc: converged far below 1e-6.
+  const double trailer_radius = std::sqrt(36.0 + 1.21 - 1.69);
+  const double gap = std::atan(1.3 / trailer_radius) - std::atan(1.1 / 6.0);
+  const Figure8Geometry& g = ref.geometry();
+  for (const auto& [end_s, side] :
+       {std::pair{20.0 + g.arc_length_m, 1.0}, {ref.duration_s(), -1.0}}) {
+    const ReferencePoint p = ref.at(end_s - 1e-6);
+    EXPECT_NEAR(p.state(psit) - p.state(psii), side * gap, 1e-6);
+    const Xy centre{p.state(xt) - side * 6.0 * std::sin(p.state(psit)),
+                    p.state(yt) + side * 6.0 * std::cos(p.state(psit))};
+    EXPECT_NEAR(distance(trailer_xy(p), centre), trailer_radius, 1e-6);
+  }
 }
 
 TEST(Figure8Reference, HoldsTheStartBeforeTimeZeroAndStopsAtTheEnd) {
@@ -439,7 +504,14 @@ TEST(Figure8Reference, RejectsInvalidOptionsNamingTheFieldAndTheBound) {
             "Figure8Options.start_y_m must be finite, got nan");
   EXPECT_EQ(error_of([](Figure8Options& o) { o.trailer_step_s = 0.5; }),
             "Figure8Options.trailer_step_s must be <= 0.1, got 0.5");
-  EXPECT_EQ(error_of([](Figure8Options& o) { o.curve_radius_m = 2.0; }),
+  EXPECT_EQ(error_of([](Figure8Options& o) { o.curve_radius_m = 1.0; }),
+            "Figure8Options.curve_radius_m must exceed the trailer distance L^i = 1.3 m "
+            "(a towed trailer cannot follow a tighter circle), got 1");
+  Figure8Options tight;
+  tight.curve_radius_m = 2.0;
+  EXPECT_EQ(Figure8Reference::create(
+                tight, model::VehicleConstants{.hitch_layout = model::HitchLayout::drawbar})
+                .error(),
             "Figure8Options.curve_radius_m must exceed the trailer distance L^d + L^i = 2.4 m "
             "(a towed trailer cannot follow a tighter circle), got 2");
   EXPECT_EQ(error_of([](Figure8Options& o) { o.laps = 1000; }),

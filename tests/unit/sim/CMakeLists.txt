@@ -17,3 +17,5 @@ endif()
 furrow_add_test(sim_tick_allocation_test SOURCES sim_tick_allocation_test.cpp
   LIBRARIES furrow_sim_core)
 furrow_add_test(sim_config_file_test SOURCES sim_config_file_test.cpp LIBRARIES furrow_sim_core)
+furrow_add_test(sim_forward_hitch_plant_test SOURCES forward_hitch_plant_test.cpp
+  LIBRARIES furrow_sim_plant)

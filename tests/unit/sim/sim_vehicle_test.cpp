@@ -181,13 +181,14 @@ TEST(SimulatedVehicle, StartsAtTheReferenceStartWithTheConfiguredOffsets) {
   Measurement measurement;
   ASSERT_EQ(vehicle.read(0.0, measurement).code, TickCode::ok);
   ASSERT_TRUE(vehicle.truth(truth));
-  // 1 m to the left of the reference heading 0.5 rad; yaw 0.6 rad; trailer 2.4 m behind.
+  // 1 m to the left of the reference heading 0.5 rad; yaw 0.6 rad; trailer aligned, its
+  // wheel 1.3 m behind the hinge 1.1 m ahead: 0.2 m behind the rear wheel.
   EXPECT_DOUBLE_EQ(truth.state(model::state::xt), 10.0 - std::sin(0.5));
   EXPECT_DOUBLE_EQ(truth.state(model::state::yt), 20.0 + std::cos(0.5));
   EXPECT_DOUBLE_EQ(truth.state(model::state::psit), 0.6);
   EXPECT_DOUBLE_EQ(truth.state(model::state::psii), 0.6);
-  EXPECT_NEAR(truth.state(model::state::xi), 10.0 - std::sin(0.5) - 2.4 * std::cos(0.6), 1e-12);
-  EXPECT_NEAR(truth.state(model::state::yi), 20.0 + std::cos(0.5) - 2.4 * std::sin(0.6), 1e-12);
+  EXPECT_NEAR(truth.state(model::state::xi), 10.0 - std::sin(0.5) - 0.2 * std::cos(0.6), 1e-12);
+  EXPECT_NEAR(truth.state(model::state::yi), 20.0 + std::cos(0.5) - 0.2 * std::sin(0.6), 1e-12);
   EXPECT_EQ(truth.state(model::state::v), 1.2);
   EXPECT_EQ(truth.parameters, model::full_traction(0.0));
   // Without any command the hydrostat holds the initial speed.

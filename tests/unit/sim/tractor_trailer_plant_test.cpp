@@ -1,5 +1,6 @@
-// TractorTrailerPlant: tractor kinematics, hitch geometry, towed-trailer dynamics and the
-// no-lateral-slip constraint of the trailer wheel that docs/sim.md derives.
+// TractorTrailerPlant with the drawbar layout: tractor kinematics, hitch geometry, towed-trailer
+// dynamics and the no-lateral-slip constraint of the trailer wheel that docs/sim.md derives.
+// The forward layout has its own file (forward_hitch_plant_test.cpp).
 #include "furrow/sim/tractor_trailer_plant.hpp"
 
 #include <gtest/gtest.h>
@@ -10,7 +11,8 @@ namespace furrow::sim {
 namespace {
 
 constexpr double kStep = 0.01;
-const model::VehicleConstants kVehicle{};  // L^t 1.4, L^i 1.3, L^d 1.1, tau 2.05, K 0.016.
+// L^t 1.4, L^i 1.3, L^d 1.1, tau 2.05, K 0.016.
+const model::VehicleConstants kVehicle{.hitch_layout = model::HitchLayout::drawbar};
 
 /// Runs the plant for duration_s under fixed targets and traction.
 void run(const TractorTrailerPlant& plant, PlantState& z, const ActuatorTargets& targets,

@@ -8,15 +8,19 @@ namespace furrow::nmpc {
 namespace {
 
 ocp::LeastSquaresCost make_stage_cost(const NmpcSettings& s) {
+  // Residual (x - x_ref, delta u, u - u_ref); the augmented state carries u.
   constexpr int nx = model::kStateSize;
   constexpr int nu = model::kInputSize;
-  Eigen::MatrixXd state_map = Eigen::MatrixXd::Zero(nx + nu, kAugmentedStateSize);
+  constexpr int nr = nx + 2 * nu;
+  Eigen::MatrixXd state_map = Eigen::MatrixXd::Zero(nr, kAugmentedStateSize);
   state_map.topLeftCorner(nx, nx).setIdentity();
-  Eigen::MatrixXd input_map = Eigen::MatrixXd::Zero(nx + nu, nu);
-  input_map.bottomRows(nu).setIdentity();
-  Eigen::VectorXd weights(nx + nu);
+  state_map.bottomRightCorner(nu, nu).setIdentity();
+  Eigen::MatrixXd input_map = Eigen::MatrixXd::Zero(nr, nu);
+  input_map.middleRows(nx, nu).setIdentity();
+  Eigen::VectorXd weights(nr);
   for (int i = 0; i < nx; ++i) weights(i) = s.state_weight[i];
   for (int i = 0; i < nu; ++i) weights(nx + i) = s.input_rate_weight[i];
+  for (int i = 0; i < nu; ++i) weights(nx + nu + i) = s.input_weight[i];
   return ocp::LeastSquaresCost(std::move(state_map), std::move(input_map),
                                weights.asDiagonal().toDenseMatrix());
 }
@@ -41,7 +45,7 @@ NmpcProblem::NmpcProblem(const NmpcSettings& settings, const model::VehicleConst
     : vehicle_(vehicle),
       settings_(settings),
       interval_s_(settings.interval_s()),
-      integrator_(ocp::VehicleKinematics{vehicle}, settings.interval_s(),
+      integrator_(ocp::VehicleKinematics{vehicle, settings.articulation}, settings.interval_s(),
                   settings.integrator_steps),
       dynamics_(integrator_),
       ocp_(dynamics_, settings.intervals, make_stage_cost(settings), make_terminal_cost(settings),
@@ -68,9 +72,12 @@ AugmentedState NmpcProblem::augment(const model::StateVector& x, const model::In
 void NmpcProblem::set_reference(const reference::Reference& reference, double time_s) noexcept {
   const int n = ocp_.horizon();
   for (int k = 0; k < n; ++k) {
-    ocp_.stage_reference[k].head<model::kStateSize>() =
-        reference.at(time_s + k * interval_s_).state;
-    ocp_.stage_reference[k].tail<model::kInputSize>().setZero();
+    const reference::ReferencePoint point = reference.at(time_s + k * interval_s_);
+    Eigen::VectorXd& r = ocp_.stage_reference[k];
+    r.head<model::kStateSize>() = point.state;
+    r.segment<model::kInputSize>(model::kStateSize).setZero();
+    r.tail<model::kInputSize>() << 0.0, 0.0,
+        point.state(model::state::v) / vehicle_.hydrostat_gain_mps_per_pct;
   }
   ocp_.terminal_reference = reference.at(time_s + n * interval_s_).state;
 }

@@ -65,6 +65,17 @@ runtime::ParameterSchema nmpc_parameter_schema() {
   schema.add(weights_spec(keys::kInputRateWeight, as_vector(d.input_rate_weight),
                           "R: diagonal weight of the input change (d delta_t rad, d delta_i rad, "
                           "d HP %) per interval"));
+  schema.add(weights_spec(keys::kInputWeight, as_vector(d.input_weight),
+                          "diagonal weight of (delta_t rad, delta_i rad, HP - v_ref / K %) at "
+                          "every node; not part of eq. (9), for the trailer steering that eq. (1) "
+                          "cannot see drift (docs/nmpc.md)"));
+  schema.add(ParameterSpec{.key = keys::kArticulation,
+                           .type = ParameterType::string,
+                           .default_value = std::string("state"),
+                           .choices = {"state", "parameter"},
+                           .doc = "beta in the prediction: psi_t - psi_i - delta_i at every node "
+                                  "(state), or the estimate held over the horizon as in eq. (1) "
+                                  "(parameter; makes delta_i chase beta, docs/nmpc.md)"});
   schema.add(real_spec(keys::kTractorSteerMax, d.tractor_steer_max_rad, 0.0, 1.5, "rad",
                        "|delta_t| bound (paper: 35 deg)"));
   schema.add(real_spec(keys::kTrailerSteerMax, d.trailer_steer_max_rad, 0.0, 1.5, "rad",
@@ -113,6 +124,10 @@ runtime::Status read_settings(const runtime::ParameterSet& parameters, double pe
     copy_array(parameters.reals(keys::kStateWeight), s.state_weight);
     copy_array(parameters.reals(keys::kTerminalWeight), s.terminal_weight);
     copy_array(parameters.reals(keys::kInputRateWeight), s.input_rate_weight);
+    copy_array(parameters.reals(keys::kInputWeight), s.input_weight);
+    s.articulation = parameters.string(keys::kArticulation) == "parameter"
+                         ? ocp::ArticulationSource::parameter
+                         : ocp::ArticulationSource::state;
     for (double w : s.input_rate_weight) {
       if (!(w > 0.0)) {
         return runtime::Status::error(std::string("nmpc: ") + keys::kInputRateWeight +

@@ -36,7 +36,9 @@ struct Figure8Geometry {
   double arc_length_m = 0.0;        ///< R (pi + 2 theta).
   double lap_length_m = 0.0;        ///< 2 L + 2 R (pi + 2 theta).
   double lap_duration_s = 0.0;      ///< lap_length_m / speed_mps.
-  double trailer_distance_m = 0.0;  ///< L^d + L^i: tractor reference point to trailer wheel.
+  double trailer_hinge_ahead_m =
+      0.0;                          ///< Hinge ahead of the tractor's rear wheel (model::TowedBar).
+  double trailer_distance_m = 0.0;  ///< Hinge to trailer wheel (model::TowedBar).
 };
 
 class Figure8Reference final : public Reference {
@@ -79,6 +81,9 @@ class Figure8Reference final : public Reference {
     std::size_t steps = 0;
     double start_s = 0.0;
     double step_s = 0.0;
+    /// Yaw rate at the span's end by its own piece: with a forward hinge the rate jumps with
+    /// the curvature, so the next span's first sample is not this span's end.
+    double end_rate = 0.0;
   };
   struct TractorPose {
     double x_m, y_m, heading_rad, curvature_per_m;

@@ -18,17 +18,19 @@
 
 #define FURROW_ABI_STRINGIFY_IMPL(x) #x
 #define FURROW_ABI_STRINGIFY(x) FURROW_ABI_STRINGIFY_IMPL(x)
+/// Bumped whenever a public interface header changes incompatibly (2: VehicleConstants gained
+/// the hitch layout).
+#define FURROW_ABI_VERSION 2
 
 namespace furrow::runtime {
 
-/// Bumped whenever a public interface header changes incompatibly.
-inline constexpr std::uint32_t kAbiVersion = 1;
+inline constexpr std::uint32_t kAbiVersion = FURROW_ABI_VERSION;
 
 #ifndef FURROW_ABI_FINGERPRINT
 /// What must match between core and plugin for C++ objects to cross the boundary:
 /// ABI version, compiler and its version, C++ standard, Eigen version and alignment.
 #define FURROW_ABI_FINGERPRINT \
-  "furrow-abi-" FURROW_ABI_STRINGIFY(1) ";gcc-" FURROW_ABI_STRINGIFY(__GNUC__) "." FURROW_ABI_STRINGIFY( \
+  "furrow-abi-" FURROW_ABI_STRINGIFY(FURROW_ABI_VERSION) ";gcc-" FURROW_ABI_STRINGIFY(__GNUC__) "." FURROW_ABI_STRINGIFY( \
       __GNUC_MINOR__) ";cxx-" FURROW_ABI_STRINGIFY(__cplusplus) ";eigen-" FURROW_ABI_STRINGIFY(    \
       EIGEN_WORLD_VERSION) "." FURROW_ABI_STRINGIFY(EIGEN_MAJOR_VERSION) "." FURROW_ABI_STRINGIFY(  \
       EIGEN_MINOR_VERSION) ";align-" FURROW_ABI_STRINGIFY(EIGEN_MAX_STATIC_ALIGN_BYTES)

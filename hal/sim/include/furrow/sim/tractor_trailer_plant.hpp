@@ -1,8 +1,8 @@
 #pragma once
-// The simulated vehicle's physics: a tractor with a passive hitch (RJ1) at its rear wheel,
-// a drawbar to the actuated trailer joint (RJ2), a trailer whose wheel slips sideways only
-// through eta, actuators with lag and rate limits and the wheel-speed (hydrostat) dynamics.
-// Deliberately not the controllers' model (paper eq. 1); docs/sim.md derives it.
+// The simulated vehicle's physics: a tractor, a trailer hinged to it in one of the two hitch
+// layouts (forward hinge or drawbar), a trailer wheel that slips sideways only through eta,
+// actuators with lag and rate limits and the wheel-speed (hydrostat) dynamics. A rigid
+// mechanism, not the controllers' model (paper eq. 1); docs/sim.md derives it.
 
 #include <Eigen/Core>
 
@@ -16,7 +16,9 @@ namespace furrow::sim {
 inline constexpr int kPlantStateSize = 8;
 
 /// z = (x^t m, y^t m, psi^t rad, psi^d rad, v m/s, delta^t rad, delta^i rad, HP %): tractor
-/// pose at its rear wheel, drawbar yaw, wheel speed and the actual actuator positions.
+/// pose at its rear wheel, yaw of the part hinged at the hitch (the trailer body for the
+/// forward layout, the drawbar for the drawbar layout), wheel speed and the actual actuator
+/// positions.
 namespace plant {
 enum Index : int { xt = 0, yt, psit, psid, v, delta_t, delta_i, hp };
 }
@@ -62,7 +64,7 @@ class TractorTrailerPlant {
   static double beta_rad(const PlantState& z) noexcept;
   /// psi^i = psi^d - delta^i.
   static double trailer_yaw_rad(const PlantState& z) noexcept;
-  /// (x^i, y^i) = RJ1 - L^d e(psi^d) - L^i e(psi^i): the trailer wheel (and its antenna).
+  /// The trailer wheel (and its antenna), model::trailer_wheel_m for the vehicle's layout.
   Eigen::Vector2d trailer_wheel_m(const PlantState& z) const noexcept;
   /// (x^t, y^t, psi^t, x^i, y^i, psi^i, v) as the controllers' model lays it out.
   model::StateVector model_state(const PlantState& z) const noexcept;

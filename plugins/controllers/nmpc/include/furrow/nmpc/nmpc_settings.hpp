@@ -5,6 +5,7 @@
 #include <array>
 #include <string>
 
+#include "furrow/ocp/vehicle_kinematics.hpp"
 #include "furrow/runtime/parameters.hpp"
 #include "furrow/runtime/status.hpp"
 
@@ -19,6 +20,10 @@ struct NmpcSettings {
   std::array<double, 7> terminal_weight{20, 20, 0, 40, 40, 0, 0};
   /// R on (d delta^t, d delta^i, d HP) per interval.
   std::array<double, 3> input_rate_weight{7, 7, 7};
+  /// On (delta^t, delta^i, HP - v_ref / K) per node; not in eq. (9), so 0 by default.
+  std::array<double, 3> input_weight{0, 0, 0};
+  /// beta over the horizon: the estimate held (paper) or psi^t - psi^i - delta^i per node.
+  ocp::ArticulationSource articulation = ocp::ArticulationSource::state;
   double tractor_steer_max_rad = 35.0 * 3.14159265358979323846 / 180.0;
   double trailer_steer_max_rad = 25.0 * 3.14159265358979323846 / 180.0;
   double hydrostat_min_pct = 0.0;
@@ -46,6 +51,8 @@ namespace keys {
 inline constexpr const char* kStateWeight = "weights.state";
 inline constexpr const char* kTerminalWeight = "weights.terminal";
 inline constexpr const char* kInputRateWeight = "weights.input_rate";
+inline constexpr const char* kInputWeight = "weights.input";
+inline constexpr const char* kArticulation = "model.articulation";
 inline constexpr const char* kTractorSteerMax = "bounds.tractor_steer_max_rad";
 inline constexpr const char* kTrailerSteerMax = "bounds.trailer_steer_max_rad";
 inline constexpr const char* kHydrostatMin = "bounds.hydrostat_min_pct";
