@@ -13,6 +13,7 @@ function(furrow_add_test name)
   endif()
   add_executable(${name} ${TEST_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${TEST_LIBRARIES})
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/tests/support")
   target_compile_definitions(${name} PRIVATE
     FURROW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FURROW_BINARY_DIR="${PROJECT_BINARY_DIR}"

@@ -8,29 +8,15 @@
 #include <limits>
 #include <new>
 
+#include "allocation_counter.hpp"
 #include "furrow/ekf/ekf_estimator.hpp"
 #include "furrow/ekf/ekf_parameters.hpp"
 #include "synthetic_vehicle.hpp"
 
 namespace {
-std::atomic<long> allocations{0};
-std::atomic<bool> counting{false};
+std::atomic<bool>& counting = furrow::testing::allocation_gate;
+std::atomic<long>& allocations = furrow::testing::gated_allocations;
 }  // namespace
-
-// The replacements pair malloc with free; GCC cannot see that they belong together.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t size) {
-  if (counting.load()) allocations.fetch_add(1);
-  if (void* memory = std::malloc(size == 0 ? 1 : size)) return memory;
-  throw std::bad_alloc();
-}
-void operator delete(void* memory) noexcept {
-  std::free(memory);
-}
-void operator delete(void* memory, std::size_t) noexcept {
-  std::free(memory);
-}
 
 namespace furrow::ekf {
 namespace {

@@ -7,7 +7,7 @@
 #include <limits>
 #include <type_traits>
 
-#include "../reference/allocation_counter.hpp"
+#include "allocation_counter.hpp"
 #include "furrow/lmpc/lmpc_controller.hpp"
 #include "furrow/model/adaptive_kinematic_model.hpp"
 #include "furrow/reference/figure8_reference.hpp"

@@ -7,7 +7,7 @@
 #include <limits>
 #include <type_traits>
 
-#include "../reference/allocation_counter.hpp"
+#include "allocation_counter.hpp"
 #include "furrow/nmhe/nmhe_estimator.hpp"
 #include "nmhe_sim_drive.hpp"
 

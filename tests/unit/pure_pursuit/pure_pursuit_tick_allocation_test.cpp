@@ -1,5 +1,5 @@
 // PurePursuitController::feedback allocates nothing, on the good path and the failure paths.
-// This executable replaces the global operator new to count heap allocations.
+// allocation_counter.hpp replaces the global operator new to count heap allocations.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -8,38 +8,14 @@
 #include <new>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "furrow/model/adaptive_kinematic_model.hpp"
 #include "pure_pursuit_controller.hpp"
 #include "test_references.hpp"
 
 namespace {
-std::atomic<long> heap_allocations{0};
+std::atomic<long>& heap_allocations = furrow::testing::allocation_count;
 }  // namespace
-
-// The replacements below pair malloc with free by construction; GCC sees operator delete
-// free memory that an inlined operator new returned and warns regardless.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t size) {
-  heap_allocations.fetch_add(1);
-  if (void* memory = std::malloc(size == 0 ? 1 : size)) return memory;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* memory) noexcept {
-  std::free(memory);
-}
-void operator delete[](void* memory) noexcept {
-  std::free(memory);
-}
-void operator delete(void* memory, std::size_t) noexcept {
-  std::free(memory);
-}
-void operator delete[](void* memory, std::size_t) noexcept {
-  std::free(memory);
-}
 
 namespace pure_pursuit {
 namespace {

@@ -7,24 +7,13 @@
 #include <cstdlib>
 #include <new>
 
+#include "allocation_counter.hpp"
 #include "loop_test_doubles.hpp"
 
 namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
+std::atomic<bool>& counting = furrow::testing::allocation_gate;
+std::atomic<long>& allocations = furrow::testing::gated_allocations;
 }  // namespace
-
-void* operator new(std::size_t size) {
-  if (counting.load()) allocations.fetch_add(1);
-  if (void* memory = std::malloc(size == 0 ? 1 : size)) return memory;
-  throw std::bad_alloc();
-}
-void operator delete(void* memory) noexcept {
-  std::free(memory);
-}
-void operator delete(void* memory, std::size_t) noexcept {
-  std::free(memory);
-}
 
 namespace furrow::testing {
 namespace {

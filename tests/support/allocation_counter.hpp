@@ -1,7 +1,8 @@
 #pragma once
 // Counts heap allocations of the whole test executable, so a test can assert that a call does
-// not allocate. Include from exactly one translation unit per executable: it replaces the
-// global operator new.
+// not allocate: always (allocation_count) and while a test switches it on (gated_allocations,
+// for code paths that are entered through callbacks). Include from exactly one translation unit
+// per executable: it replaces the global operator new.
 
 #include <atomic>
 #include <cstddef>
@@ -11,6 +12,8 @@
 namespace furrow::testing {
 
 inline std::atomic<long> allocation_count{0};
+inline std::atomic<bool> allocation_gate{false};
+inline std::atomic<long> gated_allocations{0};
 
 /// Allocations made while evaluating `f()`.
 template <class F>
@@ -22,8 +25,12 @@ long allocations_during(F&& f) {
 
 }  // namespace furrow::testing
 
+// The replacements pair malloc with free by construction; GCC cannot see that and warns.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 void* operator new(std::size_t size) {
   furrow::testing::allocation_count.fetch_add(1);
+  if (furrow::testing::allocation_gate.load()) furrow::testing::gated_allocations.fetch_add(1);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
