@@ -7,28 +7,20 @@
 
 #include "furrow/model/adaptive_kinematic_model.hpp"
 #include "furrow/sim/tractor_trailer_plant.hpp"
+#include "plant_test_support.hpp"
 
 namespace furrow::sim {
 namespace {
 
-constexpr double kStep = 0.01;
-const model::VehicleConstants kVehicle{};  // forward; L^t 1.4, L^i 1.3, L^d 1.1.
+using testing::circumradius;
+using testing::run;
 
-void run(const TractorTrailerPlant& plant, PlantState& z, const ActuatorTargets& targets,
-         const Traction& traction, double duration_s) {
-  const int steps = static_cast<int>(std::lround(duration_s / kStep));
-  for (int k = 0; k < steps; ++k) plant.step(z, targets, traction, kStep);
-}
+constexpr double kStep = testing::kPlantStepS;
+const model::VehicleConstants kVehicle{};  // forward; L^t 1.4, L^i 1.3, L^d 1.1.
 
 Eigen::Vector2d hinge_m(const PlantState& z) {
   return {z(plant::xt) + 1.1 * std::cos(z(plant::psit)),
           z(plant::yt) + 1.1 * std::sin(z(plant::psit))};
-}
-
-double circumradius(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
-  const double ab = (a - b).norm(), bc = (b - c).norm(), ca = (c - a).norm();
-  const Eigen::Vector2d u = b - a, w = c - a;
-  return ab * bc * ca / (2.0 * std::abs(u.x() * w.y() - u.y() * w.x()));
 }
 
 TEST(ForwardHitchPlant, IsTheDefaultLayout) {

@@ -7,30 +7,20 @@
 
 #include <cmath>
 
+#include "plant_test_support.hpp"
+
 namespace furrow::sim {
 namespace {
 
-constexpr double kStep = 0.01;
+using testing::circumradius;
+using testing::run;
+
+constexpr double kStep = testing::kPlantStepS;
 // L^t 1.4, L^i 1.3, L^d 1.1, tau 2.05, K 0.016.
 const model::VehicleConstants kVehicle{.hitch_layout = model::HitchLayout::drawbar};
 
-/// Runs the plant for duration_s under fixed targets and traction.
-void run(const TractorTrailerPlant& plant, PlantState& z, const ActuatorTargets& targets,
-         const Traction& traction, double duration_s) {
-  const int steps = static_cast<int>(std::lround(duration_s / kStep));
-  for (int k = 0; k < steps; ++k) plant.step(z, targets, traction, kStep);
-}
-
 Eigen::Vector2d tractor_position(const PlantState& z) {
   return {z(plant::xt), z(plant::yt)};
-}
-
-/// Radius of the circle through three points.
-double circumradius(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
-  const double ab = (a - b).norm(), bc = (b - c).norm(), ca = (c - a).norm();
-  const Eigen::Vector2d u = b - a, w = c - a;
-  const double twice_area = std::abs(u.x() * w.y() - u.y() * w.x());
-  return ab * bc * ca / (2.0 * twice_area);
 }
 
 TEST(TractorTrailerPlant, StraightDriveSettlesAtWheelSpeedKHpAndGroundSpeedMuTimesThat) {
