@@ -1,4 +1,4 @@
-#include "reference_factory.hpp"
+#include "furrow/runtime/reference_factory.hpp"
 
 #include "furrow/reference/csv_reference.hpp"
 #include "furrow/reference/figure8_reference.hpp"

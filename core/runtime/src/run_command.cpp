@@ -8,9 +8,9 @@
 #include "furrow/runtime/cli.hpp"
 #include "furrow/runtime/control_loop.hpp"
 #include "furrow/runtime/managed_plugin.hpp"
+#include "furrow/runtime/reference_factory.hpp"
 #include "furrow/runtime/run_assembly.hpp"
 #include "furrow/runtime/run_summary.hpp"
-#include "reference_factory.hpp"
 
 namespace furrow::runtime {
 

@@ -2,9 +2,8 @@
 
 #include <string_view>
 
-#include "furrow/reference/csv_reference.hpp"
-#include "furrow/reference/figure8_reference.hpp"
 #include "furrow/runtime/config.hpp"
+#include "furrow/runtime/reference_factory.hpp"
 #include "furrow/runtime/run_settings.hpp"
 #include "furrow/sim/sim_config.hpp"
 
@@ -56,34 +55,6 @@ ParameterSet defaults_of(const ParameterSchema& schema) {
     if (spec.default_value) values.set(spec.key, *spec.default_value);
   }
   return values;
-}
-
-std::unique_ptr<reference::Reference> make_reference(const runtime::ReferenceSettings& settings,
-                                                     const model::VehicleConstants& vehicle,
-                                                     std::string& error) {
-  if (settings.type == "csv") {
-    auto loaded = reference::CsvReference::load(settings.csv_path);
-    if (!loaded) {
-      error = loaded.error();
-      return nullptr;
-    }
-    return std::make_unique<reference::CsvReference>(std::move(loaded).value());
-  }
-  reference::Figure8Options options;
-  options.straight_length_m = settings.straight_length_m;
-  options.curve_radius_m = settings.curve_radius_m;
-  options.speed_mps = settings.speed_mps;
-  options.laps = settings.laps;
-  options.start_x_m = settings.start_x_m;
-  options.start_y_m = settings.start_y_m;
-  options.start_heading_rad = settings.start_heading_rad;
-  options.first_turn = settings.first_turn_left ? reference::Turn::left : reference::Turn::right;
-  auto created = reference::Figure8Reference::create(options, vehicle);
-  if (!created) {
-    error = created.error();
-    return nullptr;
-  }
-  return std::make_unique<reference::Figure8Reference>(std::move(created).value());
 }
 
 }  // namespace
@@ -160,7 +131,7 @@ SetupResult load_setup(const CommandLine& command_line) {
   if (command_line.seed) sim.set("seed", static_cast<std::int64_t>(*command_line.seed));
   setup->sim_parameters = std::move(sim);
   std::string error;
-  setup->reference = make_reference(
+  setup->reference = runtime::make_reference(
       runtime::reference_settings_from(reference, setup->config_directory), setup->vehicle, error);
   if (!setup->reference) {
     result.errors.push_back("reference: " + error);
