@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "closed_loop.hpp"
 #include "furrow/nmpc/nmpc_controller.hpp"
 #include "furrow/ocp/rk4_integrator.hpp"
 #include "furrow/ocp/vehicle_kinematics.hpp"
@@ -18,26 +19,16 @@ using furrow::model::ParameterVector;
 using furrow::model::StateVector;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kPeriodS = 0.2;
+using furrow::nmpc::testing::kPeriodS;
 constexpr double kRadiusM = 8.0;
-
-class Circle final : public furrow::reference::Reference {
- public:
-  furrow::reference::ReferencePoint at(double time_s) const noexcept override {
-    const double a = std::max(time_s, 0.0) / kRadiusM;
-    const double b = a - 2.4 / kRadiusM;
-    furrow::reference::ReferencePoint point;
-    point.time_s = time_s;
-    point.state << kRadiusM * std::sin(a), kRadiusM * (1 - std::cos(a)), a, kRadiusM * std::sin(b),
-        kRadiusM * (1 - std::cos(b)), b, 1.0;
-    return point;
-  }
-  double duration_s() const noexcept override { return 1e9; }
-};
+constexpr double kSpeedMps = 1.0;
 
 class Loop {
  public:
-  Loop() : plant_(furrow::ocp::VehicleKinematics{}, kPeriodS, 10) {
+  // The plant of the closed-loop tests: the hitch angle follows from the state (a towed trailer).
+  Loop()
+      : plant_(furrow::ocp::VehicleKinematics{{}, furrow::ocp::ArticulationSource::state}, kPeriodS,
+               10) {
     furrow::runtime::ParameterSet parameters;
     const furrow::runtime::ParameterSchema schema = furrow::nmpc::NmpcController::schema();
     for (const auto& spec : schema.specs()) {
@@ -48,7 +39,8 @@ class Loop {
     context.reference = &circle_;
     if (!controller_.configure(parameters, context)) std::abort();
     state_ = circle_.at(0.0).state;
-    command_.input << std::atan(1.4 / kRadiusM), 0.0, 62.5;
+    command_.input << std::atan(1.4 / kRadiusM), 0.0,
+        kSpeedMps / furrow::model::VehicleConstants{}.hydrostat_gain_mps_per_pct;
     estimate_.parameters = furrow::model::full_traction(0.0);
     for (int i = 0; i < 20; ++i) {
       feedback();
@@ -81,9 +73,14 @@ class Loop {
   }
 
   const furrow::nmpc::NmpcController& controller() const { return controller_; }
+  /// Distance of the simulated tractor from the reference at the current time.
+  double tractor_error_m() const {
+    const StateVector reference = circle_.at(time_s_).state;
+    return std::hypot(state_(0) - reference(0), state_(1) - reference(1));
+  }
 
  private:
-  Circle circle_;
+  furrow::nmpc::testing::CircleReference circle_{kRadiusM, kSpeedMps};
   furrow::nmpc::NmpcController controller_;
   furrow::ocp::Rk4Integrator<furrow::ocp::VehicleKinematics> plant_;
   ParameterVector slip_ = (ParameterVector() << 0.95, 0.9, 0.9, 0.0).finished();
@@ -116,6 +113,8 @@ void nmpc_feedback(benchmark::State& state) {
     iterations += loop.controller().last_result().iterations;
   }
   state.counters["qp_iterations"] = iterations / static_cast<double>(state.iterations());
+  state.counters["reinitialisations"] = static_cast<double>(loop.controller().reinitialisations());
+  state.counters["tractor_error_m"] = loop.tractor_error_m();
 }
 BENCHMARK(nmpc_feedback)
     ->UseManualTime()
