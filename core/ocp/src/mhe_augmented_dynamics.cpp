@@ -19,7 +19,8 @@ MheAugmentedDynamics::MheAugmentedDynamics(DiscreteDynamics& inner,
                                 " parameters");
   }
   for (int i = 0; i < np; ++i) {
-    (roles[i] == ParameterRole::constant ? constant_ : per_interval_).push_back(i);
+    if (roles[i] == ParameterRole::constant) constant_.push_back(i);
+    if (roles[i] == ParameterRole::per_interval) per_interval_.push_back(i);
   }
 }
 
@@ -28,6 +29,7 @@ void MheAugmentedDynamics::gather_parameters(const Eigen::Ref<const Eigen::Vecto
                                              Eigen::Ref<Eigen::VectorXd> p) const noexcept {
   const int nx = model_state_size();
   const int nu = model_input_size();
+  p.setZero();  // Unused parameters.
   for (std::size_t i = 0; i < constant_.size(); ++i) p(constant_[i]) = z(nx + i);
   for (std::size_t i = 0; i < per_interval_.size(); ++i) p(per_interval_[i]) = w(nu + i);
 }

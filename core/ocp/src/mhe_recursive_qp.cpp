@@ -432,9 +432,11 @@ std::unique_ptr<MheRecursiveQp> make_mhe_recursive_qp(const OcpQpDimensions& dim
     throw std::invalid_argument(
         "make_mhe_recursive_qp: needs horizon >= 1, 1 <= nx <= 64 and 0 <= nu <= 64");
   }
-  // The NMHE's shapes: drawbar angle per interval (10 states, 4 inputs) or window-constant.
+  // The NMHE's shapes: drawbar angle per interval (10 states, 4 inputs), window-constant (11, 3)
+  // or taken from the hitch link's yaw (10, 3).
   if (dimensions.nx == 10 && dimensions.nu == 4) return std::make_unique<Kernel<10, 4>>(dimensions);
   if (dimensions.nx == 11 && dimensions.nu == 3) return std::make_unique<Kernel<11, 3>>(dimensions);
+  if (dimensions.nx == 10 && dimensions.nu == 3) return std::make_unique<Kernel<10, 3>>(dimensions);
   return std::make_unique<Kernel<Eigen::Dynamic, Eigen::Dynamic>>(dimensions);
 }
 

@@ -63,8 +63,10 @@ TEST(NmheEstimatorPlugin, DefaultWindowIsFifteenIntervalsAtTheFivehertzPeriod) {
   ASSERT_TRUE(estimator.configure(runtime::ParameterSet{}, context_with_period(0.2)).is_ok());
   ASSERT_NE(estimator.estimator(), nullptr);
   EXPECT_EQ(estimator.estimator()->intervals(), 15);
-  EXPECT_EQ(estimator.estimator()->solver().state_size(), 10);  // x, mu, kappa, eta.
-  EXPECT_EQ(estimator.estimator()->solver().input_size(), 4);   // u, beta.
+  // x (with the hitch link's yaw in the trailer-yaw slot), mu, kappa, eta; beta is psi^t minus
+  // the link's yaw, so the inputs are the three actuators alone.
+  EXPECT_EQ(estimator.estimator()->solver().state_size(), 10);
+  EXPECT_EQ(estimator.estimator()->solver().input_size(), 3);
 }
 
 TEST(NmheEstimatorPlugin, RejectsAWindowThatIsNotAWholeNumberOfPeriods) {

@@ -87,26 +87,26 @@ TEST(NmheLearnsTraction, ConvergesToWetGroundWithinTenSecondsOfTheStep) {
   // mu is observable whenever the vehicle moves (GNSS track against wheel speed): within
   // 0.08 (10 % of the wet value; EKF-style mu = 1 would be off by 0.2) from 10 s after the
   // step to the end, and on dry ground once the window is full and the speed is up.
-  // Measured: worst 0.046 wet, 0.045 dry.
+  // Measured: worst 0.042 wet, 0.025 dry; mean 0.014 wet.
   EXPECT_LT(wet.worst_mu, 0.08);
   EXPECT_LT(dry.worst_mu, 0.08);
-  EXPECT_LT(wet.mean_mu, 0.03);  // Measured 0.015.
-  // Positions (0.03 m GNSS noise): measured worst 0.069 m wet, 0.125 m in the 10 s after the
-  // step, 0.116 m dry; speed 0.035 m/s (sigma 0.1 m/s).
+  EXPECT_LT(wet.mean_mu, 0.03);
+  // Positions (0.03 m GNSS noise): measured worst 0.062 m wet, 0.076 m in the 10 s after the
+  // step, 0.046 m dry; speed 0.033 m/s (sigma 0.1 m/s).
   EXPECT_LT(wet.worst_position_m, 0.12);
-  EXPECT_LT(settling.worst_position_m, 0.18);
-  EXPECT_LT(dry.worst_position_m, 0.18);
+  EXPECT_LT(settling.worst_position_m, 0.15);
+  EXPECT_LT(dry.worst_position_m, 0.12);
   EXPECT_LT(wet.worst_speed_mps, 0.06);
-  // The yaw angles are not measured; they follow from the GNSS tracks and the model, and the
-  // sim's trailer (exact hitch geometry, joint-rate term) is not eq. (1)'s: measured worst
-  // 0.28 rad.
-  EXPECT_LT(wet.worst_yaw_rad, 0.4);
-  // kappa and eta: the same model mismatch of the trailer's yaw rate is absorbed by the two
-  // steering tractions, which therefore swing between their bounds within the slalom instead of
-  // settling (measured mean errors 0.25 and 0.41 wet). These are regression bounds that catch a
-  // worse estimator, not an accuracy claim; see docs/nmhe.md.
-  EXPECT_LT(wet.mean_kappa, 0.35);
-  EXPECT_LT(wet.mean_eta, 0.55);
+  // The yaw angles are not measured; they follow from the GNSS tracks, the measured hitch
+  // angle (beta = psi^t - link yaw) and the model: measured worst 0.100 rad.
+  EXPECT_LT(wet.worst_yaw_rad, 0.15);
+  // eta: the trailer steers on every slalom half-period, measured mean error 0.079 and worst
+  // 0.236 after settling. kappa is seen only through the tractor's yaw rate, which the sim's
+  // lagged steering and eq. (1)'s tan(kappa delta^t) share with mu: mean 0.166, and it swings
+  // towards its bound at the slalom's turning points (worst 0.70), see docs/nmhe.md.
+  EXPECT_LT(wet.mean_eta, 0.12);
+  EXPECT_LT(wet.worst_eta, 0.35);
+  EXPECT_LT(wet.mean_kappa, 0.25);
 }
 
 TEST(NmheLearnsTraction, PreparedRecursionGivesTheInteriorPointsEstimates) {
@@ -135,10 +135,10 @@ TEST(NmheLearnsTraction, PreparedRecursionGivesTheInteriorPointsEstimates) {
   print("interior point, wet 30-60 s", errors_between(b, kWetFromS + 10.0, 60.0));
   // The interior point stops at a KKT residual of 1e-7; in the weakly observable directions
   // (kappa, eta) that leaves primal errors far above 1e-7, which the next windows carry on.
-  // Measured gaps 2.9e-4 (state) and 1.5e-3 (traction); the bounds allow 10x that and are still
-  // two orders below the accuracy bounds of the test above.
-  EXPECT_LT(state_gap, 3e-3);
-  EXPECT_LT(parameter_gap, 1.5e-2);
+  // Measured gaps 7.4e-6 (state) and 2.6e-4 (traction); the bounds allow about 10x that and
+  // stay two orders below the accuracy bounds of the test above.
+  EXPECT_LT(state_gap, 1e-4);
+  EXPECT_LT(parameter_gap, 3e-3);
   EXPECT_EQ(by_backend.counters().backend_qp_solves, kTicks);
 }
 

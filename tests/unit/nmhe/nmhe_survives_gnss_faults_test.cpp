@@ -59,7 +59,7 @@ TEST(NmheSurvivesGnssFaults, FiveSecondDropoutAndOutlierBurstStayBoundedAndRecov
       "worst position error: before %.3f, dropout %.3f, after %.3f, outliers %.3f, "
       "after %.3f m\n",
       before, dropout, after_dropout, outliers, after_outliers);
-  // Measured: 0.064 / 0.80 / 0.068 / 1.33 / 0.055 m. During the dropout the positions are
+  // Measured: 0.064 / 0.89 / 0.052 / 1.29 / 0.062 m. During the dropout the positions are
   // dead-reckoned on the model with unmeasured yaw (errors up to ~0.15 rad at 1 m/s for 5 s:
   // ~0.75 m); 3 s after the fix returns the error is back at the GNSS-noise level. The NMHE
   // has no outlier gate (the paper's has none): during the burst it follows the 1 m offset

@@ -17,9 +17,22 @@ namespace par = model::param;
 
 std::vector<ocp::ParameterRole> parameter_roles(DrawbarModel drawbar) {
   std::vector<ocp::ParameterRole> roles(model::kParameterSize, ocp::ParameterRole::constant);
-  roles[par::beta] = drawbar == DrawbarModel::per_interval ? ocp::ParameterRole::per_interval
-                                                           : ocp::ParameterRole::constant;
+  switch (drawbar) {
+    case DrawbarModel::per_interval:
+      roles[par::beta] = ocp::ParameterRole::per_interval;
+      break;
+    case DrawbarModel::window_constant:
+      break;
+    case DrawbarModel::link_yaw:
+      roles[par::beta] = ocp::ParameterRole::unused;
+      break;
+  }
   return roles;
+}
+
+ocp::ArticulationSource articulation(DrawbarModel drawbar) {
+  return drawbar == DrawbarModel::link_yaw ? ocp::ArticulationSource::link_yaw
+                                           : ocp::ArticulationSource::parameter;
 }
 
 /// Paper order of D_update for each model state.
@@ -41,8 +54,9 @@ Nmhe::Nmhe(const NmheOptions& options, const model::VehicleConstants& constants,
            std::unique_ptr<ocp::OcpQpSolver> qp_backend)
     : options_(options),
       constants_(constants),
-      integrator_(ocp::VehicleKinematics{constants}, options.period_s,
-                  std::max(1, options.rk4_steps), ocp::ParameterSensitivity::compute),
+      integrator_(ocp::VehicleKinematics{constants, articulation(options.drawbar_model)},
+                  options.period_s, std::max(1, options.rk4_steps),
+                  ocp::ParameterSensitivity::compute),
       dynamics_(integrator_, parameter_roles(options.drawbar_model)) {
   const runtime::Status valid = validate(options_);
   if (!valid) throw std::invalid_argument(valid.message());
@@ -50,6 +64,7 @@ Nmhe::Nmhe(const NmheOptions& options, const model::VehicleConstants& constants,
   const int nz = dynamics_.state_size();
   const int nw = dynamics_.input_size();
   const bool beta_per_interval = options_.drawbar_model == DrawbarModel::per_interval;
+  const bool link_yaw = options_.drawbar_model == DrawbarModel::link_yaw;
 
   output_weight_ = Eigen::VectorXd::Zero(model::kOutputSize);
   const double position = 1.0 / (options_.sigma_position_m * options_.sigma_position_m);
@@ -64,16 +79,21 @@ Nmhe::Nmhe(const NmheOptions& options, const model::VehicleConstants& constants,
   // Node residuals: what eq. (5) takes from the (augmented) state.
   std::vector<int> node_outputs = {out::xt, out::yt, out::xi, out::yi, out::v};
   std::vector<int> node_columns = {st::xt, st::yt, st::xi, st::yi, st::v};
-  if (!beta_per_interval) {
+  if (options_.drawbar_model == DrawbarModel::window_constant) {
     node_outputs.push_back(out::beta);
     node_columns.push_back(nx + par::beta);  // beta is the 4th constant parameter.
   }
+  if (link_yaw) node_outputs.push_back(out::beta);
   const int ny = static_cast<int>(node_outputs.size());
   Eigen::MatrixXd output_map = Eigen::MatrixXd::Zero(ny, nz);
   node_outputs_.resize(ny);
   for (int r = 0; r < ny; ++r) {
     node_outputs_(r) = node_outputs[r];
-    output_map(r, node_columns[r]) = 1.0;
+    if (r < static_cast<int>(node_columns.size())) output_map(r, node_columns[r]) = 1.0;
+  }
+  if (link_yaw) {  // beta = psi^t - psi^L.
+    output_map(ny - 1, st::psit) = 1.0;
+    output_map(ny - 1, st::psii) = -1.0;
   }
   // Interval residuals: the measured actuator positions (and beta) against the inputs w.
   interval_outputs_.resize(nw);
@@ -82,17 +102,20 @@ Nmhe::Nmhe(const NmheOptions& options, const model::VehicleConstants& constants,
   interval_outputs_(model::input::hp) = out::hp;
   if (beta_per_interval) interval_outputs_(model::kInputSize) = out::beta;
 
-  // D_update (paper order) onto the augmented state.
-  initial_weight_ = Eigen::VectorXd::Zero(nz);
-  for (int i = 0; i < nx; ++i) initial_weight_(i) = options_.d_update[kPaperIndexOfState[i]];
+  // D_update (paper order) onto the augmented state. Its entries are the process-noise
+  // variances per period (docs/nmhe.md, "Arrival cost"): the prior that starts the window and
+  // the bound on every later arrival weight is their inverse.
+  Eigen::VectorXd process_noise_variance = Eigen::VectorXd::Zero(nz);
+  for (int i = 0; i < nx; ++i) process_noise_variance(i) = options_.d_update[kPaperIndexOfState[i]];
   const auto& constant = dynamics_.constant_parameters();
   for (std::size_t i = 0; i < constant.size(); ++i) {
-    initial_weight_(nx + static_cast<int>(i)) =
+    process_noise_variance(nx + static_cast<int>(i)) =
         options_.d_update[kPaperIndexOfParameter[constant[i]]];
   }
+  initial_weight_ = process_noise_variance.cwiseInverse();
 
   ocp::MheArrivalCostOptions arrival;
-  arrival.process_noise_covariance = initial_weight_.cwiseInverse().asDiagonal();
+  arrival.process_noise_covariance = process_noise_variance.asDiagonal();
   arrival.missing_input_variance = Eigen::VectorXd::Zero(nw);
   for (int i = 0; i < nw; ++i) {
     arrival.missing_input_variance(i) = 1.0 / output_weight_(interval_outputs_(i));
@@ -113,7 +136,7 @@ Nmhe::Nmhe(const NmheOptions& options, const model::VehicleConstants& constants,
   if (beta_per_interval) {
     solver_->input_lower(model::kInputSize) = -options_.drawbar_limit_rad;
     solver_->input_upper(model::kInputSize) = options_.drawbar_limit_rad;
-  } else {
+  } else if (!link_yaw) {
     solver_->state_lower(nx + par::beta) = -options_.drawbar_limit_rad;
     solver_->state_upper(nx + par::beta) = options_.drawbar_limit_rad;
   }
@@ -161,7 +184,9 @@ void Nmhe::start(const runtime::Measurement& m) noexcept {
   state_guess_(st::psit) = psi_i + beta + delta_i;
   state_guess_(st::xi) = trailer.x();
   state_guess_(st::yi) = trailer.y();
-  state_guess_(st::psii) = psi_i;
+  // The link's yaw psi^L = psi^i + delta^i when the state carries it.
+  state_guess_(st::psii) =
+      options_.drawbar_model == DrawbarModel::link_yaw ? psi_i + delta_i : psi_i;
   state_guess_(st::v) = usable(m, out::v) ? std::max(0.0, m.values(out::v)) : 0.0;
   for (int parameter : {par::mu, par::kappa, par::eta}) {
     state_guess_(state_index_of_parameter(parameter)) = options_.initial_traction;
@@ -173,7 +198,9 @@ void Nmhe::start(const runtime::Measurement& m) noexcept {
     const int o = interval_outputs_(i);
     input_guess_(i) = usable(m, o) ? m.values(o) : 0.0;
   }
-  if (beta_state < 0) input_guess_(model::kInputSize) = beta;
+  if (options_.drawbar_model == DrawbarModel::per_interval) {
+    input_guess_(model::kInputSize) = beta;
+  }
   arrival_weight_ = initial_weight_.asDiagonal();
   solver_->initialize(state_guess_, input_guess_, state_guess_, arrival_weight_);
   (void)solver_->prepare();
@@ -182,6 +209,7 @@ void Nmhe::start(const runtime::Measurement& m) noexcept {
   prepare_pending_ = false;
   last_good_.time_s = m.time_s;
   last_good_.state = state_guess_.head(model::kStateSize);
+  last_good_.state(st::psii) = psi_i;
   last_good_.parameters << options_.initial_traction, options_.initial_traction,
       options_.initial_traction, beta;
   last_good_.traction_estimated = true;
@@ -223,9 +251,23 @@ void Nmhe::publish(runtime::Estimate& estimate, double time_s) noexcept {
   estimate.parameters(par::mu) = z(state_index_of_parameter(par::mu));
   estimate.parameters(par::kappa) = z(state_index_of_parameter(par::kappa));
   estimate.parameters(par::eta) = z(state_index_of_parameter(par::eta));
-  const int beta_state = state_index_of_parameter(par::beta);
-  estimate.parameters(par::beta) =
-      beta_state >= 0 ? z(beta_state) : solver_->newest_input()(model::kInputSize);
+  switch (options_.drawbar_model) {
+    case DrawbarModel::per_interval:
+      estimate.parameters(par::beta) = solver_->newest_input()(model::kInputSize);
+      break;
+    case DrawbarModel::window_constant:
+      estimate.parameters(par::beta) = z(state_index_of_parameter(par::beta));
+      break;
+    case DrawbarModel::link_yaw: {
+      // The wheel's heading under the newest interval's steering; beta within its bound like
+      // every published estimate (the state itself is left as solved).
+      const double link_yaw = z(st::psii);
+      estimate.state(st::psii) = link_yaw - solver_->newest_input()(model::input::delta_i);
+      estimate.parameters(par::beta) = std::clamp(
+          z(st::psit) - link_yaw, -options_.drawbar_limit_rad, options_.drawbar_limit_rad);
+      break;
+    }
+  }
   estimate.traction_estimated = true;
 }
 

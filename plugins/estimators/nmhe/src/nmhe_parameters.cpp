@@ -67,10 +67,10 @@ runtime::ParameterSchema nmhe_parameter_schema() {
                      "beta v"});
   schema.add({.key = keys::kDrawbarModel,
               .type = runtime::ParameterType::string,
-              .default_value = std::string("per_interval"),
-              .choices = {"per_interval", "window_constant"},
-              .doc = "beta estimated per interval (it changes within the window) or once per "
-                     "window as the paper's p"});
+              .default_value = std::string("link_yaw"),
+              .choices = {"per_interval", "window_constant", "link_yaw"},
+              .doc = "beta from the state's hitch-link yaw (beta = psi^t - link yaw), per "
+                     "interval like the inputs, or once per window as the paper's p"});
   schema.add(real_spec(keys::kInitialTraction, d.initial_traction, 0.0, 1.0, "",
                        "mu = kappa = eta assumed at the start"));
   schema.add(real_spec(keys::kDrawbarLimit, d.drawbar_limit_rad, 1e-3, 1.5, "rad",
@@ -108,14 +108,17 @@ runtime::Status read_options(const runtime::ParameterSet& parameters, double per
       }
       for (int i = 0; i < kDUpdateSize; ++i) read.d_update[i] = d[i];
     }
-    const std::string drawbar = string_or(parameters, keys::kDrawbarModel, "per_interval");
+    const std::string drawbar = string_or(parameters, keys::kDrawbarModel, "link_yaw");
     if (drawbar == "per_interval") {
       read.drawbar_model = DrawbarModel::per_interval;
     } else if (drawbar == "window_constant") {
       read.drawbar_model = DrawbarModel::window_constant;
+    } else if (drawbar == "link_yaw") {
+      read.drawbar_model = DrawbarModel::link_yaw;
     } else {
-      return runtime::Status::error(std::string("nmhe: ") + keys::kDrawbarModel + " = \"" +
-                                    drawbar + "\" must be \"per_interval\" or \"window_constant\"");
+      return runtime::Status::error(
+          std::string("nmhe: ") + keys::kDrawbarModel + " = \"" + drawbar +
+          "\" must be \"per_interval\", \"window_constant\" or \"link_yaw\"");
     }
     read.initial_traction = real_or(parameters, keys::kInitialTraction, read.initial_traction);
     read.drawbar_limit_rad = real_or(parameters, keys::kDrawbarLimit, read.drawbar_limit_rad);

@@ -4,7 +4,9 @@
 //   - a `constant` parameter becomes an extra state with p_{k+1} = p_k (estimated once per
 //     window, as traction in the paper's MHE);
 //   - a `per_interval` parameter becomes an extra input, held over one interval like the model's
-//     own inputs (for a quantity that is measured every sample and changes within the window).
+//     own inputs (for a quantity that is measured every sample and changes within the window);
+//   - an `unused` parameter is one the inner model takes from elsewhere (e.g. the hitch angle
+//     computed from the state): it is not a decision variable and is passed as 0.
 //
 //   z = (x, p_constant),  w = (u, p_per_interval),
 //   z_next = (F(x, u, p), p_constant).
@@ -19,7 +21,7 @@
 
 namespace furrow::ocp {
 
-enum class ParameterRole { constant, per_interval };
+enum class ParameterRole { constant, per_interval, unused };
 
 class MheAugmentedDynamics final : public AugmentedDynamics {
  public:

@@ -15,6 +15,12 @@ enum class ArticulationSource {
   /// beta = psi^t - psi^i - delta^i at every instant (the angle convention of docs/model.md), so
   /// the prediction knows that a towed trailer's hitch angle follows its steering.
   state,
+  /// The state's trailer-yaw slot holds the yaw of the link at the hitch, psi^L = psi^i +
+  /// delta^i = psi^t - beta (the trailer body in the forward layout, the drawbar otherwise);
+  /// beta = psi^t - psi^L and the trailer wheel heads along psi^L - delta^i. Eq. (1)'s trailer yaw
+  /// rate, derived for a held delta^i, is the link's; a step of delta^i turns the wheel at once
+  /// instead of leaving it on its old heading (docs/nmhe.md, "The hitch link's yaw").
+  link_yaw,
 };
 
 struct VehicleKinematics {
@@ -30,6 +36,13 @@ struct VehicleKinematics {
                                   const model::Parameters<Scalar>& p) const {
     if (articulation == ArticulationSource::parameter) {
       return model::derivative<Scalar>(x, u, p, constants);
+    }
+    if (articulation == ArticulationSource::link_yaw) {
+      model::State<Scalar> wheel = x;
+      wheel(model::state::psii) = x(model::state::psii) - u(model::input::delta_i);
+      model::Parameters<Scalar> hitch = p;
+      hitch(model::param::beta) = x(model::state::psit) - x(model::state::psii);
+      return model::derivative<Scalar>(wheel, u, hitch, constants);
     }
     model::Parameters<Scalar> consistent = p;
     consistent(model::param::beta) =

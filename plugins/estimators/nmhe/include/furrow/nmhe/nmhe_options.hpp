@@ -13,6 +13,9 @@ namespace furrow::nmhe {
 enum class DrawbarModel {
   per_interval,     ///< One value per interval, like the inputs (beta changes within 3 s).
   window_constant,  ///< One value for the whole window, as the paper's p (with D_update's entry).
+  /// Not a decision variable: the state carries the hitch link's yaw psi^L = psi^t - beta
+  /// (ocp::ArticulationSource::link_yaw) and beta is measured as psi^t - psi^L at every node.
+  link_yaw,
 };
 
 namespace keys {
@@ -60,7 +63,7 @@ struct NmheOptions {
   /// Arrival-cost update weight (the inverse process-noise covariance), paper order.
   std::array<double, kDUpdateSize> d_update = {10.0, 10.0, 0.1,  10.0, 10.0, 0.1,
                                                0.25, 0.25, 0.25, 1.0,  1.0};
-  DrawbarModel drawbar_model = DrawbarModel::per_interval;
+  DrawbarModel drawbar_model = DrawbarModel::link_yaw;
   double initial_traction = 1.0;                 ///< mu = kappa = eta at the start.
   double drawbar_limit_rad = 0.349065850398866;  ///< |beta| <= 20 deg.
 
