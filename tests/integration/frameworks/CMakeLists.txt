@@ -1,3 +1,3 @@
-# tests/integration/frameworks: `furrow run` end to end for the EKF + NMPC and EKF + ISL-LMPC frameworks on the simulated wet figure-8.
+# tests/integration/frameworks: `furrow run` end to end for the NMHE + NMPC, EKF + NMPC and EKF + ISL-LMPC frameworks on the simulated wet figure-8.
 furrow_add_test(framework_run_test SOURCES framework_run_test.cpp ../run/process.cpp TIMEOUT 900)
 target_include_directories(framework_run_test PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../run")

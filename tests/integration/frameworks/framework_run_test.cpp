@@ -1,7 +1,8 @@
-// `furrow run configs/ekf_nmpc.toml` and `configs/ekf_lmpc.toml`: each framework completes the
-// paper's wet figure-8 on the simulated vehicle (seed 7), stays on track, never needs the
-// fallback, keeps every command within the actuator bounds; and the NMPC tracks the trailer
-// better than the ISL-LMPC, the paper's finding.
+// `furrow run configs/nmhe_nmpc.toml`, `configs/ekf_nmpc.toml` and `configs/ekf_lmpc.toml`: each
+// framework completes the paper's wet figure-8 on the simulated vehicle (seed 7), stays on track,
+// never needs the fallback, keeps every command within the actuator bounds; the NMHE's learnt
+// traction makes the NMPC track better than with the EKF, and NMHE + NMPC tracks better than
+// EKF + ISL-LMPC, the paper's findings.
 
 #include <gtest/gtest.h>
 
@@ -37,6 +38,7 @@ const FrameworkRun& run_of(const std::string& config) {
 
 struct Tracking {
   double tractor_straight, tractor_curve, tractor_max, trailer_straight, trailer_curve;
+  double tractor_mean, trailer_mean;
 };
 
 Tracking tracking_of(const FrameworkRun& run) {
@@ -45,7 +47,9 @@ Tracking tracking_of(const FrameworkRun& run) {
           json_number(s, {"tracking", "tractor", "curve_mean_m"}),
           json_number(s, {"tracking", "tractor", "max_m"}),
           json_number(s, {"tracking", "trailer", "straight_mean_m"}),
-          json_number(s, {"tracking", "trailer", "curve_mean_m"})};
+          json_number(s, {"tracking", "trailer", "curve_mean_m"}),
+          json_number(s, {"tracking", "tractor", "mean_m"}),
+          json_number(s, {"tracking", "trailer", "mean_m"})};
 }
 
 class Framework : public ::testing::TestWithParam<std::string> {};
@@ -97,7 +101,8 @@ TEST_P(Framework, EveryCommandIsFiniteAndWithinTheActuatorBounds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(OnTheWetFigureEight, Framework,
-                         ::testing::Values(std::string("ekf_nmpc"), std::string("ekf_lmpc")));
+                         ::testing::Values(std::string("nmhe_nmpc"), std::string("ekf_nmpc"),
+                                           std::string("ekf_lmpc")));
 
 TEST(EkfNmpcRun, TracksTheCurvesBetterThanThePapersFieldFigure) {
   const FrameworkRun& run = run_of("ekf_nmpc");
@@ -150,4 +155,40 @@ TEST(FrameworkComparison, NmpcTracksTheTrailerBetterThanTheIslLmpc) {
 }
 
 }  // namespace
+TEST(FrameworkComparison, NmheLearntTractionMakesTheNmpcTrackBetterThanWithTheEkf) {
+  const FrameworkRun& nmhe = run_of("nmhe_nmpc");
+  const FrameworkRun& ekf = run_of("ekf_nmpc");
+  ASSERT_EQ(nmhe.result.exit_code, 0) << nmhe.result.err;
+  ASSERT_EQ(ekf.result.exit_code, 0) << ekf.result.err;
+  const Tracking n = tracking_of(nmhe), e = tracking_of(ekf);
+  std::printf("NMHE + NMPC: tractor %.3f / %.3f (mean %.3f), trailer %.3f / %.3f (mean %.3f) m\n",
+              n.tractor_straight, n.tractor_curve, n.tractor_mean, n.trailer_straight,
+              n.trailer_curve, n.trailer_mean);
+  // Same scenario (wet patches: mu 0.8, kappa and eta 0.7), seed and controller; only the
+  // estimator differs. Measured (seeds 7, 3, 11): tractor mean 14.9 / 16.9 / 14.2 cm against the
+  // EKF's 20.8 / 20.7 / 20.5 cm; on curves 9.4 / 8.8 / 9.2 against 18.6 / 19.2 / 18.7 cm. On the
+  // wet patches the EKF's full-traction model leaves 0.3 m of error that the NMHE's mu, kappa,
+  // eta remove. Margins: 15 % on the whole run, 30 % on the curves, both sides of the hitch.
+  EXPECT_LT(n.tractor_mean, 0.85 * e.tractor_mean);
+  EXPECT_LT(n.trailer_mean, 0.85 * e.trailer_mean);
+  EXPECT_LT(n.tractor_curve, 0.7 * e.tractor_curve);
+  EXPECT_LT(n.trailer_curve, 0.7 * e.trailer_curve);
+  EXPECT_LT(n.tractor_curve, 0.3309);  // The paper's field figure for NMHE + NMPC.
+}
+
+TEST(FrameworkComparison, NmheNmpcTracksBetterThanEkfIslLmpc) {
+  const FrameworkRun& nmhe_nmpc = run_of("nmhe_nmpc");
+  const FrameworkRun& ekf_lmpc = run_of("ekf_lmpc");
+  ASSERT_EQ(nmhe_nmpc.result.exit_code, 0) << nmhe_nmpc.result.err;
+  ASSERT_EQ(ekf_lmpc.result.exit_code, 0) << ekf_lmpc.result.err;
+  const Tracking n = tracking_of(nmhe_nmpc), l = tracking_of(ekf_lmpc);
+  // The paper's finding (Sec. V), on both bodies and both kinds of segment. Measured: tractor
+  // 21.9 / 9.4 cm against 26.3 / 17.8 cm, trailer 21.4 / 8.9 cm against 58.9 / 47.2 cm.
+  EXPECT_LT(n.tractor_straight, l.tractor_straight);
+  EXPECT_LT(n.tractor_curve, 0.7 * l.tractor_curve);
+  EXPECT_LT(2.0 * n.trailer_straight, l.trailer_straight);
+  EXPECT_LT(2.0 * n.trailer_curve, l.trailer_curve);
+}
+
 }  // namespace furrow::testing
+
