@@ -11,6 +11,12 @@ furrow_add_test(nmhe_mhe_recursive_qp_test
   LABELS nmhe
   TIMEOUT 120)
 
+furrow_add_test(nmhe_link_yaw_model_test
+  SOURCES nmhe_link_yaw_model_test.cpp
+  LIBRARIES Furrow::ocp
+  LABELS nmhe
+  TIMEOUT 60)
+
 # Closed on the simulated vehicle.
 foreach(contract
     learns_traction
