@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "furrow/lmpc/state_transform.hpp"
+#include "furrow/model/hitch_geometry.hpp"
 
 namespace furrow::lmpc {
 
@@ -16,18 +17,15 @@ namespace {
 /// kappa, eta); an estimate that low means the vehicle is stuck and no transform helps.
 constexpr double kMinTraction = 0.2;
 
-/// The trailer's pose from the hitch (common sign convention): RJ1 is the tractor's reference
-/// point, the drawbar points back along psi^d = psi^t - beta, the trailer along
-/// psi^i = psi^d - delta^i, its wheel L^i behind RJ2.
+/// The trailer's pose from the tractor's, the measured beta and delta^i, for the vehicle's hitch
+/// layout (model/hitch_geometry.hpp): the wheel heads along psi^t - beta - delta^i.
 fm::StateVector with_trailer_from_hitch(fm::StateVector x, double beta_rad, double delta_i_rad,
                                         const fm::VehicleConstants& c) noexcept {
-  const double drawbar_yaw_rad = x(fm::state::psit) - beta_rad;
-  const double trailer_yaw_rad = drawbar_yaw_rad - delta_i_rad;
-  x(fm::state::xi) = x(fm::state::xt) - c.hitch_offset_m * std::cos(drawbar_yaw_rad) -
-                     c.trailer_length_m * std::cos(trailer_yaw_rad);
-  x(fm::state::yi) = x(fm::state::yt) - c.hitch_offset_m * std::sin(drawbar_yaw_rad) -
-                     c.trailer_length_m * std::sin(trailer_yaw_rad);
-  x(fm::state::psii) = trailer_yaw_rad;
+  const Eigen::Vector2d wheel = fm::trailer_wheel_m(x(fm::state::xt), x(fm::state::yt),
+                                                    x(fm::state::psit), beta_rad, delta_i_rad, c);
+  x(fm::state::xi) = wheel.x();
+  x(fm::state::yi) = wheel.y();
+  x(fm::state::psii) = x(fm::state::psit) - beta_rad - delta_i_rad;
   return x;
 }
 }  // namespace
