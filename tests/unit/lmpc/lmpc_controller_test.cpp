@@ -139,18 +139,23 @@ TEST(LmpcController, FollowsTheFigureEightFromStandstillAndStopsAtItsEnd) {
   EXPECT_LT(r.final_distance_to_end_m, 1.5);
 }
 
-TEST(LmpcController, BandedAndSparseBackendsGiveTheSameClosedLoop) {
-  // Every tick through the interior point solvers (no unconstrained shortcut).
+TEST(LmpcController, ActiveSetBandedAndSparseBackendsGiveTheSameClosedLoop) {
+  // The condensed active-set solver against every tick through the interior point solvers
+  // (no unconstrained shortcut).
   fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  const ClosedLoopResult active_set = run_closed_loop(parameters, 0.0);
   parameters.set("unconstrained_first", false);
+  parameters.set("qp_solver", std::string("riccati_ipm"));
   const ClosedLoopResult banded = run_closed_loop(parameters, 0.0);
   parameters.set("qp_solver", std::string("sparse_ipm"));
   const ClosedLoopResult sparse = run_closed_loop(parameters, 0.0);
+  EXPECT_TRUE(active_set.all_ok);
   EXPECT_TRUE(banded.all_ok);
   EXPECT_LT(banded.tractor_mean_m, 0.1);
   EXPECT_TRUE(sparse.all_ok);
-  // Both converge to 1e-8 KKT residual on the same QPs; closed loops agree to ~1e-6 m.
+  // All converge to 1e-8 KKT residual on the same QPs; closed loops agree to ~1e-6 m.
   EXPECT_NEAR(sparse.tractor_mean_m, banded.tractor_mean_m, 1e-4);
+  EXPECT_NEAR(active_set.tractor_mean_m, banded.tractor_mean_m, 1e-4);
 }
 
 TEST(LmpcController, HorizonIsThreeSecondsAtTheRunsPeriod) {
@@ -274,49 +279,97 @@ TEST(LmpcController, WithLearnedTractionTheCommandRealisesTheWantedVirtualInput)
 namespace furrow::lmpc {
 namespace {
 
-LmpcQp paper_qp(bool unconstrained_first, double max_velocity_mps) {
+LmpcQp paper_qp(const std::string& solver, bool unconstrained_first, double max_velocity_mps) {
   LmpcSettings settings;
+  settings.qp_solver = solver;
   settings.unconstrained_first = unconstrained_first;
   settings.max_velocity_mps = max_velocity_mps;
   return LmpcQp(discretise_exactly(2.05, 0.2), 15, settings);
 }
 
-/// Figure-8 window at t = 30 s, start 10 cm off, previous u_z = 0.
-double first_input_difference(double max_velocity_mps, bool* fast_path_used) {
+/// Figure-8 window at t = 30 s; the start `behind_s` seconds back along the path and 10 cm off,
+/// previous u_z = 0. Solves `a` and `b` and returns the largest difference of their du.
+double input_change_difference(LmpcQp& a, LmpcQp& b, double behind_s = 0.0) {
   const reference::Figure8Reference figure8(reference::Figure8Options{}, fm::VehicleConstants{});
-  LmpcQp fast = paper_qp(true, max_velocity_mps);
-  LmpcQp ipm = paper_qp(false, max_velocity_mps);
   for (int j = 0; j <= 15; ++j) {
     const LinearState r = to_linear_state<double>(figure8.at(30.0 + 0.2 * j).state, 1.0);
-    fast.set_reference(j, r);
-    ipm.set_reference(j, r);
+    a.set_reference(j, r);
+    b.set_reference(j, r);
   }
-  fm::StateVector x = figure8.at(30.0).state;
+  fm::StateVector x = figure8.at(30.0 - behind_s).state;
   x(fm::state::yt) += 0.1;
   const LinearState z0 = to_linear_state<double>(x, 1.0);
-  const ocp::QpSolveReport a = fast.solve(z0, VirtualInput::Zero());
-  const ocp::QpSolveReport b = ipm.solve(z0, VirtualInput::Zero());
-  EXPECT_TRUE(a.solution_usable);
-  EXPECT_TRUE(b.solution_usable);
-  EXPECT_LT(a.kkt_residual, 1e-8);
-  *fast_path_used = fast.last_solve_was_unconstrained();
-  return (fast.first_input() - ipm.first_input()).cwiseAbs().maxCoeff();
+  const ocp::QpSolveReport ra = a.solve(z0, VirtualInput::Zero());
+  const ocp::QpSolveReport rb = b.solve(z0, VirtualInput::Zero());
+  EXPECT_TRUE(ra.solution_usable) << ra.message;
+  EXPECT_TRUE(rb.solution_usable) << rb.message;
+  EXPECT_LT(ra.kkt_residual, 1e-8);
+  EXPECT_LT(rb.kkt_residual, 1e-8);
+  EXPECT_LE((a.first_input() - b.first_input()).cwiseAbs().maxCoeff(),
+            (a.input_changes() - b.input_changes()).cwiseAbs().maxCoeff());
+  return (a.input_changes() - b.input_changes()).cwiseAbs().maxCoeff();
 }
 
 TEST(LmpcQp, UnconstrainedOptimumEqualsTheInteriorPointSolutionWhenNoBoundBinds) {
   // At 2 m/s no speed bound binds on the 1 m/s figure-8: the precomputed map is used and
   // agrees with riccati_ipm (converged to 1e-8 KKT residual) to 1e-6.
-  bool fast_path_used = false;
-  EXPECT_LT(first_input_difference(2.0, &fast_path_used), 1e-6);
-  EXPECT_TRUE(fast_path_used);
+  LmpcQp fast = paper_qp("riccati_ipm", true, 2.0);
+  LmpcQp ipm = paper_qp("riccati_ipm", false, 2.0);
+  EXPECT_LT(input_change_difference(fast, ipm), 1e-6);
+  EXPECT_TRUE(fast.last_solve_was_unconstrained());
 }
 
 TEST(LmpcQp, InteriorPointSolverRunsWhenASpeedBoundBinds) {
   // At 0.9 m/s the 1 m/s reference needs more: the prediction violates the bound, the
   // interior point solver takes over and both give the same constrained solution.
-  bool fast_path_used = true;
-  EXPECT_LT(first_input_difference(0.9, &fast_path_used), 1e-6);
-  EXPECT_FALSE(fast_path_used);
+  LmpcQp fast = paper_qp("riccati_ipm", true, 0.9);
+  LmpcQp ipm = paper_qp("riccati_ipm", false, 0.9);
+  EXPECT_LT(input_change_difference(fast, ipm), 1e-6);
+  EXPECT_FALSE(fast.last_solve_was_unconstrained());
+}
+
+/// Signed multiplier of each speed bound from the interior point solution, in the condensed
+/// solver's row order ((k - 1) 4 + j for speed j at stage k).
+Eigen::VectorXd banded_bound_multipliers(const LmpcQp& qp) {
+  constexpr int kBounded[] = {z::vxt, z::vyt, z::vxi, z::vyi};
+  Eigen::VectorXd y(4 * qp.horizon());
+  for (int k = 1; k <= qp.horizon(); ++k) {
+    for (int j = 0; j < 4; ++j) {
+      y((k - 1) * 4 + j) =
+          qp.solution().lam_x_upper[k](kBounded[j]) - qp.solution().lam_x_lower[k](kBounded[j]);
+    }
+  }
+  return y;
+}
+
+TEST(LmpcQp, ActiveSetSolverAgreesWithTheInteriorPointSolverWithAndWithoutBindingBounds) {
+  struct Case {
+    double max_velocity_mps;
+    double behind_s;  ///< How far the start lags the reference.
+    int min_active;
+  };
+  // No bound (2 m/s, on the path); the 0.9 m/s bound under the 1 m/s reference; the paper's
+  // 2 m/s bound when the vehicle is 4 s behind its reference and the LMPC wants to catch up.
+  for (const Case& c : {Case{2.0, 0.0, 0}, Case{0.9, 0.0, 1}, Case{2.0, 4.0, 1}}) {
+    SCOPED_TRACE(c.max_velocity_mps);
+    SCOPED_TRACE(c.behind_s);
+    LmpcQp active_set = paper_qp("condensed_active_set", true, c.max_velocity_mps);
+    LmpcQp ipm = paper_qp("riccati_ipm", false, c.max_velocity_mps);
+    ASSERT_NE(active_set.active_set(), nullptr);
+    EXPECT_EQ(active_set.active_set()->blocks(), 4);  // x^t, y^t, x^i, y^i.
+    // Both at the 1e-8 KKT residual of strongly convex QPs (R >= 0.01 I): du to 1e-6.
+    EXPECT_LT(input_change_difference(active_set, ipm, c.behind_s), 1e-6);
+    EXPECT_GE(active_set.active_bound_count(), c.min_active);
+    if (c.min_active == 0) EXPECT_EQ(active_set.active_bound_count(), 0);
+    // The multipliers are the same too (the IPM's are within ~1e-7 at its residual).
+    EXPECT_LT((active_set.active_set()->multipliers() - banded_bound_multipliers(ipm))
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-5);
+    std::printf("v_max %.1f, %.0f s behind: %d active bounds, largest multiplier %.3g\n",
+                c.max_velocity_mps, c.behind_s, active_set.active_bound_count(),
+                active_set.largest_bound_multiplier());
+  }
 }
 
 }  // namespace

@@ -1,11 +1,14 @@
 // The LMPC's tick path (prepare, feedback) allocates nothing: from standstill along the figure-8,
-// with the precomputed unconstrained optimum, when a speed bound binds and the interior point
-// solver runs, with every tick through the interior point solver, and on a non-finite estimate.
+// with no speed bound binding and when one binds on most ticks, through the condensed active-set
+// solver (warm and cold) and the interior point path (unconstrained first, or every tick), and
+// on a non-finite estimate.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <type_traits>
+#include <vector>
 
 #include "allocation_counter.hpp"
 #include "furrow/lmpc/lmpc_controller.hpp"
@@ -52,8 +55,9 @@ fm::StateVector step_plant(const fm::StateVector& x, const fm::InputVector& u, d
 struct TickPathCounts {
   long allocations = 0;
   int failed_ticks = 0;
-  int interior_point_ticks = 0;  ///< Ticks whose QP went to the interior point solver.
-  int binding_ticks = 0;         ///< Of those, ticks with a speed bound's multiplier > 1e-6.
+  int solver_ticks = 0;   ///< Ticks not answered by the unconstrained-first shortcut.
+  int binding_ticks = 0;  ///< Ticks with a speed bound's multiplier > 1e-6.
+  int max_iterations = 0;
 };
 
 /// `ticks` closed-loop ticks from standstill on the figure-8; a NaN estimate at tick `nan_tick`.
@@ -93,12 +97,12 @@ TickPathCounts run(const fr::ParameterSet& parameters, int ticks, int nan_tick =
       EXPECT_FALSE(feedback_status.usable());  // The failure path is counted as well.
     }
     const LmpcQp& qp = controller.qp();
-    if (k != nan_tick && !qp.last_solve_was_unconstrained()) {
-      ++counts.interior_point_ticks;
-      double largest = 0.0;
-      for (const auto& lam : qp.solution().lam_x_upper) largest = std::max(largest, lam.maxCoeff());
-      for (const auto& lam : qp.solution().lam_x_lower) largest = std::max(largest, lam.maxCoeff());
-      counts.binding_ticks += largest > 1e-6;
+    if (k != nan_tick) {
+      counts.solver_ticks += !qp.last_solve_was_unconstrained();
+      counts.binding_ticks += qp.largest_bound_multiplier() > 1e-6;
+      std::vector<double> diagnostics(controller.diagnostic_names().size());
+      controller.diagnostics(diagnostics);
+      counts.max_iterations = std::max(counts.max_iterations, static_cast<int>(diagnostics[0]));
     }
     x = step_plant(x, command.input, context.period_s, vehicle);
   }
@@ -108,33 +112,58 @@ TickPathCounts run(const fr::ParameterSet& parameters, int ticks, int nan_tick =
 // 75 ticks = 15 s: accelerating from standstill onto the first arc of the 1 m/s figure-8.
 constexpr int kTicks = 75;
 
-TEST(LmpcTickPath, PrepareAndFeedbackAllocateNothingWithTheUnconstrainedOptimum) {
-  const TickPathCounts counts = run(defaults(), kTicks);
-  EXPECT_EQ(counts.allocations, 0);
-  EXPECT_EQ(counts.failed_ticks, 0);
+fr::ParameterSet with_solver(const std::string& solver, double max_velocity_mps) {
+  fr::ParameterSet parameters = defaults();
+  parameters.set("qp_solver", solver);
+  parameters.set("max_velocity_mps", max_velocity_mps);
+  return parameters;
 }
 
-TEST(LmpcTickPath, PrepareAndFeedbackAllocateNothingWhenASpeedBoundBinds) {
-  // A 0.9 m/s bound under the 1 m/s reference: the unconstrained prediction violates it, the
-  // interior point solver (riccati_ipm, 12 x 4 kernel) runs with the bound active.
-  fr::ParameterSet parameters = defaults();
-  parameters.set("max_velocity_mps", 0.9);
-  const TickPathCounts counts = run(parameters, kTicks);
-  EXPECT_EQ(counts.allocations, 0);
-  EXPECT_EQ(counts.failed_ticks, 0);
-  EXPECT_GT(counts.binding_ticks, 10);
-  std::printf("interior point ticks %d, with a binding speed bound %d\n",
-              counts.interior_point_ticks, counts.binding_ticks);
+TEST(LmpcTickPath, PrepareAndFeedbackAllocateNothingWhenNoBoundBinds) {
+  for (const std::string solver : {"condensed_active_set", "riccati_ipm"}) {
+    SCOPED_TRACE(solver);
+    const TickPathCounts counts = run(with_solver(solver, 2.0), kTicks);
+    EXPECT_EQ(counts.allocations, 0);
+    EXPECT_EQ(counts.failed_ticks, 0);
+  }
+}
+
+TEST(LmpcTickPath, PrepareAndFeedbackAllocateNothingWhenASpeedBoundBindsOnMostTicks) {
+  // A 0.9 m/s bound under the 1 m/s reference: from the time the vehicle is up to speed the
+  // optimum rides the bound, so the active-set solver adds (and, warm, keeps) active bounds,
+  // and the interior point path runs riccati_ipm (12 x 4 kernel) with the bound active.
+  struct Case {
+    std::string solver;
+    bool warm_start;
+  };
+  for (const Case& c : {Case{"condensed_active_set", true}, Case{"condensed_active_set", false},
+                        Case{"riccati_ipm", true}}) {
+    SCOPED_TRACE(c.solver + (c.warm_start ? " warm" : " cold"));
+    fr::ParameterSet parameters = with_solver(c.solver, 0.9);
+    parameters.set("warm_start", c.warm_start);
+    const TickPathCounts counts = run(parameters, kTicks);
+    EXPECT_EQ(counts.allocations, 0);
+    EXPECT_EQ(counts.failed_ticks, 0);
+    EXPECT_GT(counts.binding_ticks, kTicks / 2);
+    std::printf("%s%s: %d of %d ticks with a binding speed bound, at most %d iterations\n",
+                c.solver.c_str(), c.warm_start ? "" : " (cold)", counts.binding_ticks, kTicks,
+                counts.max_iterations);
+  }
 }
 
 TEST(LmpcTickPath, EveryTickThroughTheInteriorPointSolverAllocatesNothing) {
-  fr::ParameterSet parameters = defaults();
+  fr::ParameterSet parameters = with_solver("riccati_ipm", 0.9);
   parameters.set("unconstrained_first", false);
-  parameters.set("max_velocity_mps", 0.9);
   const TickPathCounts counts = run(parameters, kTicks, /*nan_tick=*/40);
   EXPECT_EQ(counts.allocations, 0);
   EXPECT_EQ(counts.failed_ticks, 0);
-  EXPECT_EQ(counts.interior_point_ticks, kTicks - 1);
+  EXPECT_EQ(counts.solver_ticks, kTicks - 1);
+}
+
+TEST(LmpcTickPath, ANonFiniteEstimateOnTheActiveSetPathAllocatesNothing) {
+  const TickPathCounts counts = run(with_solver("condensed_active_set", 0.9), kTicks, 40);
+  EXPECT_EQ(counts.allocations, 0);
+  EXPECT_EQ(counts.failed_ticks, 0);
 }
 
 }  // namespace

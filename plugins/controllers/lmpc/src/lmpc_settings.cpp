@@ -50,19 +50,27 @@ fr::ParameterSchema lmpc_schema() {
       .add({.key = "qp_solver",
             .type = fr::ParameterType::string,
             .default_value = d.qp_solver,
-            .choices = {"riccati_ipm", "sparse_ipm"},
-            .doc = "QP backend of core/ocp"})
+            .choices = {"condensed_active_set", "riccati_ipm", "sparse_ipm"},
+            .doc = "QP backend of core/ocp: the condensed QP by the dual active-set method, or "
+                   "the banded QP by an interior point method"})
       .add({.key = "unconstrained_first",
             .type = fr::ParameterType::boolean,
             .default_value = d.unconstrained_first,
-            .doc = "Use the precomputed unconstrained optimum when it keeps every speed bound "
-                   "(then it is the QP's exact solution); else run qp_solver"})
+            .doc = "Interior point backends: use the precomputed unconstrained optimum when it "
+                   "keeps every speed bound (then it is the QP's exact solution); else run "
+                   "qp_solver"})
+      .add({.key = "warm_start",
+            .type = fr::ParameterType::boolean,
+            .default_value = d.warm_start,
+            .doc = "condensed_active_set: start from the previous tick's active set shifted by "
+                   "one stage (false: from the unconstrained optimum)"})
       .add({.key = "qp_max_iterations",
             .type = fr::ParameterType::integer,
             .default_value = std::int64_t{d.qp_max_iterations},
             .minimum = 1.0,
             .maximum = 1000.0,
-            .doc = "Interior-point iteration limit per tick"})
+            .doc = "Iteration limit per tick (interior point iterations, or active-set adds "
+                   "plus drops)"})
       .add(real_spec("qp_tolerance", d.qp_tolerance, 1e-14, 1e-2, "",
                      "KKT residual (max-norm) at which the QP counts as converged"))
       .add(real_spec("min_steering_speed_mps", d.min_steering_speed_mps, 1e-3, 2.0, "m/s",
@@ -99,6 +107,7 @@ fr::Status read_lmpc_settings(const fr::ParameterSet& parameters, LmpcSettings& 
   s.max_velocity_mps = parameters.real("max_velocity_mps");
   s.qp_solver = parameters.string("qp_solver");
   s.unconstrained_first = parameters.boolean("unconstrained_first");
+  s.warm_start = parameters.boolean("warm_start");
   s.qp_max_iterations = static_cast<int>(parameters.integer("qp_max_iterations"));
   s.qp_tolerance = parameters.real("qp_tolerance");
   s.min_steering_speed_mps = parameters.real("min_steering_speed_mps");

@@ -19,9 +19,14 @@ struct LmpcSettings {
   /// R on the change of u_z between samples.
   std::array<double, 4> input_change_weights{1.0, 1.0, 0.01, 0.01};
   double max_velocity_mps = 2.0;  ///< |z3|, |z4|, |z7|, |z8| <= this over the horizon.
-  std::string qp_solver = "riccati_ipm";
-  /// Try the precomputed unconstrained optimum first; the QP solver runs when a bound binds.
+  /// "condensed_active_set" (the condensed QP, dual active set), "riccati_ipm", "sparse_ipm".
+  std::string qp_solver = "condensed_active_set";
+  /// Interior point backends: try the precomputed unconstrained optimum first; the QP solver
+  /// runs when a bound binds.
   bool unconstrained_first = true;
+  /// condensed_active_set: start from the previous tick's active set, shifted by one stage.
+  bool warm_start = true;
+  /// Per tick: interior point iterations, or active-set adds plus drops.
   int qp_max_iterations = 50;
   double qp_tolerance = 1e-8;
   /// Below this ground speed steering is held at the previous command (w^2 divides). 0.3 m/s
