@@ -25,6 +25,31 @@ double sign_of(BoundSide side) noexcept {
   return side == BoundSide::upper ? 1.0 : -1.0;
 }
 
+// The active block is at most ~n square and touched once per step: plain loops over raw
+// columns beat Eigen's dynamic-size expression setup at these sizes (q <= 15 in the LMPC).
+
+/// x := L^{-1} x for the leading q x q block of column-major lower-triangular L.
+void forward_substitute(const double* factor, Eigen::Index stride, const double* inverse_diagonal,
+                        int q, double* x) noexcept {
+  for (int j = 0; j < q; ++j) {
+    const double v = x[j] * inverse_diagonal[j];
+    x[j] = v;
+    const double* column = factor + j * stride;
+    for (int i = j + 1; i < q; ++i) x[i] -= v * column[i];
+  }
+}
+
+/// x := L^{-T} x: a dot product with the part of column i below the diagonal.
+void backward_substitute(const double* factor, Eigen::Index stride, const double* inverse_diagonal,
+                         int q, double* x) noexcept {
+  for (int i = q - 1; i >= 0; --i) {
+    const double* column = factor + i * stride;
+    double v = x[i];
+    for (int j = i + 1; j < q; ++j) v -= column[j] * x[j];
+    x[i] = v * inverse_diagonal[i];
+  }
+}
+
 std::string shape(const Eigen::MatrixXd& m) {
   return std::to_string(m.rows()) + " x " + std::to_string(m.cols());
 }
@@ -66,12 +91,19 @@ void CondensedActiveSetQp::setup(const Eigen::MatrixXd& hessian, const Eigen::Ma
   }
 
   const Eigen::Index m = constraints.rows();
-  hessian_ = hessian;
-  constraints_ = constraints;
+  variables_ = static_cast<int>(n);
+  constraints_count_ = static_cast<int>(m);
   constraints_transposed_ = constraints.transpose();
-  const Eigen::MatrixXd inverse = factor.solve(Eigen::MatrixXd::Identity(n, n));
-  hessian_inverse_ = 0.5 * (inverse + inverse.transpose());
+  Eigen::MatrixXd inverse = factor.solve(Eigen::MatrixXd::Identity(n, n));
+  inverse = 0.5 * (inverse + inverse.transpose()).eval();
   primal_map_ = factor.solve(constraints.transpose());
+  // One product each gives (x0, C x0) from g and (H x, C x) from x.
+  unconstrained_map_.resize(n + m, n);
+  unconstrained_map_.topRows(n) = -inverse;
+  unconstrained_map_.bottomRows(m) = -(constraints * inverse);
+  residual_map_.resize(n + m, n);
+  residual_map_.topRows(n) = hessian;
+  residual_map_.bottomRows(m) = constraints;
   const Eigen::MatrixXd dual = constraints * primal_map_;
   dual_hessian_ = 0.5 * (dual + dual.transpose());
   inverse_row_norm_.resize(m);
@@ -81,10 +113,11 @@ void CondensedActiveSetQp::setup(const Eigen::MatrixXd& hessian, const Eigen::Ma
   }
 
   const Eigen::Index max_active = std::min(n, m);
-  unconstrained_.setZero(n);
-  unconstrained_rows_.setZero(m);
+  unconstrained_.setZero(n + m);
+  products_.setZero(n + m);
   rows_.setZero(m);
   schur_factor_.setZero(max_active, max_active);
+  inverse_diagonal_.setZero(max_active);
   schur_column_.setZero(max_active);
   forward_.setZero(max_active);
   direction_.setZero(max_active);
@@ -129,37 +162,24 @@ double CondensedActiveSetQp::bound_of(int row, BoundSide side) const noexcept {
 void CondensedActiveSetQp::project_candidate(int row) noexcept {
   const int q = active_count_;
   const double* g = dual_hessian_.col(row).data();
-  for (int j = 0; j < q; ++j) schur_column_(j) = g[active_[j].row];
-  // forward = L^{-1} G_Wp, row by row.
+  double* forward = forward_.data();
+  for (int j = 0; j < q; ++j) schur_column_(j) = forward[j] = g[active_[j].row];
+  const double* factor = schur_factor_.data();
+  const Eigen::Index stride = schur_factor_.rows();
+  forward_substitute(factor, stride, inverse_diagonal_.data(), q, forward);
   double norm2 = 0.0;
-  for (int i = 0; i < q; ++i) {
-    double v = schur_column_(i);
-    for (int j = 0; j < i; ++j) v -= schur_factor_(i, j) * forward_(j);
-    v /= schur_factor_(i, i);
-    forward_(i) = v;
-    norm2 += v * v;
-  }
+  for (int j = 0; j < q; ++j) norm2 += forward[j] * forward[j];
   candidate_schur_ = g[row] - norm2;
-  // direction = L^{-T} forward, by columns of L (contiguous).
-  for (int i = q - 1; i >= 0; --i) {
-    double v = forward_(i);
-    for (int j = i + 1; j < q; ++j) v -= schur_factor_(j, i) * direction_(j);
-    direction_(i) = v / schur_factor_(i, i);
-  }
+  double* direction = direction_.data();
+  for (int j = 0; j < q; ++j) direction[j] = forward[j];
+  backward_substitute(factor, stride, inverse_diagonal_.data(), q, direction);
 }
 
 void CondensedActiveSetQp::solve_active_schur(const double* rhs, double* out) const noexcept {
   const int q = active_count_;
-  for (int i = 0; i < q; ++i) {
-    double v = rhs[i];
-    for (int j = 0; j < i; ++j) v -= schur_factor_(i, j) * out[j];
-    out[i] = v / schur_factor_(i, i);
-  }
-  for (int i = q - 1; i >= 0; --i) {
-    double v = out[i];
-    for (int j = i + 1; j < q; ++j) v -= schur_factor_(j, i) * out[j];
-    out[i] = v / schur_factor_(i, i);
-  }
+  for (int j = 0; j < q; ++j) out[j] = rhs[j];
+  forward_substitute(schur_factor_.data(), schur_factor_.rows(), inverse_diagonal_.data(), q, out);
+  backward_substitute(schur_factor_.data(), schur_factor_.rows(), inverse_diagonal_.data(), q, out);
 }
 
 bool CondensedActiveSetQp::append_active(int row, BoundSide side,
@@ -168,6 +188,7 @@ bool CondensedActiveSetQp::append_active(int row, BoundSide side,
   if (q >= static_cast<int>(active_.size())) return false;
   for (int j = 0; j < q; ++j) schur_factor_(q, j) = forward_(j);
   schur_factor_(q, q) = std::sqrt(candidate_schur_);
+  inverse_diagonal_(q) = 1.0 / schur_factor_(q, q);
   active_[q] = {row, side};
   active_multipliers_[q] = signed_multiplier;
   row_side_[row] = static_cast<std::int8_t>(side);
@@ -182,7 +203,8 @@ void CondensedActiveSetQp::remove_active(int k) noexcept {
   for (int i = k + 1; i < q; ++i) work_(i) = schur_factor_(i, k);
   for (int i = k + 1; i < q; ++i) {
     const double diagonal = schur_factor_(i, i);
-    const double r = std::hypot(diagonal, work_(i));
+    // Entries of a Cholesky factor of G are bounded by sqrt(max G_ii): no overflow to guard.
+    const double r = std::sqrt(diagonal * diagonal + work_(i) * work_(i));
     const double c = r / diagonal;
     const double s = work_(i) / diagonal;
     schur_factor_(i, i) = r;
@@ -199,6 +221,7 @@ void CondensedActiveSetQp::remove_active(int k) noexcept {
       schur_factor_(a, b) = schur_factor_(source_a, source_b);
     }
   }
+  for (int a = k; a + 1 < q; ++a) inverse_diagonal_(a) = 1.0 / schur_factor_(a, a);
   row_side_[active_[k].row] = 0;
   for (int j = k; j + 1 < q; ++j) {
     active_[j] = active_[j + 1];
@@ -241,8 +264,8 @@ QpSolveReport CondensedActiveSetQp::solve(const Eigen::VectorXd& gradient,
   const double tolerance = options_.tolerance;
   const int max_active = static_cast<int>(active_.size());
 
-  unconstrained_.noalias() = -hessian_inverse_ * gradient;
-  unconstrained_rows_.noalias() = constraints_ * unconstrained_;
+  unconstrained_.noalias() = unconstrained_map_ * gradient;
+  const double* unconstrained_rows = unconstrained_.data() + variables_;
   std::fill(row_side_.begin(), row_side_.end(), std::int8_t{0});
   active_count_ = 0;
   int iterations = 0;
@@ -269,7 +292,7 @@ QpSolveReport CondensedActiveSetQp::solve(const Eigen::VectorXd& gradient,
     while (active_count_ > 0) {
       for (int j = 0; j < active_count_; ++j) {
         const ActiveBound& bound = active_[j];
-        work_(j) = unconstrained_rows_(bound.row) - bound_of(bound.row, bound.side);
+        work_(j) = unconstrained_rows[bound.row] - bound_of(bound.row, bound.side);
       }
       solve_active_schur(work_.data(), active_multipliers_.data());
       int worst = -1;
@@ -291,9 +314,12 @@ QpSolveReport CondensedActiveSetQp::solve(const Eigen::VectorXd& gradient,
   }
 
   for (;;) {
-    rows_ = unconstrained_rows_;
+    double* rows = rows_.data();
+    for (int i = 0; i < m; ++i) rows[i] = unconstrained_rows[i];
     for (int j = 0; j < active_count_; ++j) {
-      rows_.noalias() -= active_multipliers_[j] * dual_hessian_.col(active_[j].row);
+      const double u = active_multipliers_[j];
+      const double* column = dual_hessian_.col(active_[j].row).data();
+      for (int i = 0; i < m; ++i) rows[i] -= u * column[i];
     }
     int candidate = -1;
     BoundSide side = BoundSide::upper;
@@ -345,7 +371,7 @@ QpSolveReport CondensedActiveSetQp::solve(const Eigen::VectorXd& gradient,
                     "a violated row is a combination of active rows: the constraints are "
                     "inconsistent");
       }
-      double value = unconstrained_rows_(candidate) - diagonal * pending;
+      double value = unconstrained_rows[candidate] - diagonal * pending;
       for (int j = 0; j < q; ++j) value -= schur_column_(j) * active_multipliers_[j];
       const double violation = std::max(0.0, s * (value - bound));
       const double full_step = independent ? violation / candidate_schur_ : kInf;
@@ -369,15 +395,16 @@ QpSolveReport CondensedActiveSetQp::finish(const Eigen::VectorXd& gradient,
                                            const Eigen::VectorXd& upper,
                                            QpSolveReport report) noexcept {
   const int q = active_count_;
-  solution_ = unconstrained_;
+  solution_ = unconstrained_.head(variables_);
   multipliers_.setZero();
   for (int j = 0; j < q; ++j) {
     const int row = active_[j].row;
     solution_.noalias() -= active_multipliers_[j] * primal_map_.col(row);
     multipliers_(row) = active_multipliers_[j];
   }
-  constraint_values_.noalias() = constraints_ * solution_;
-  stationarity_.noalias() = hessian_ * solution_;
+  products_.noalias() = residual_map_ * solution_;
+  constraint_values_ = products_.tail(constraints_count_);
+  stationarity_ = products_.head(variables_);
   report.objective = 0.5 * solution_.dot(stationarity_) + gradient.dot(solution_);
   stationarity_ += gradient;
   double complementarity = 0.0;

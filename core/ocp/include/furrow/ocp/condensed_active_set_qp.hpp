@@ -57,8 +57,8 @@ class CondensedActiveSetQp {
   void setup(const Eigen::MatrixXd& hessian, const Eigen::MatrixXd& constraints,
              const CondensedActiveSetOptions& options);
 
-  int variables() const noexcept { return static_cast<int>(hessian_.rows()); }
-  int constraints() const noexcept { return static_cast<int>(constraints_.rows()); }
+  int variables() const noexcept { return variables_; }
+  int constraints() const noexcept { return constraints_count_; }
   const CondensedActiveSetOptions& options() const noexcept { return options_; }
 
   /// Solves for `gradient` (n) and the row bounds `lower`, `upper` (m). Statuses: converged;
@@ -102,9 +102,10 @@ class CondensedActiveSetQp {
 
   CondensedActiveSetOptions options_;
   bool ready_ = false;
-  Eigen::MatrixXd hessian_;                 ///< H.
-  Eigen::MatrixXd hessian_inverse_;         ///< H^{-1}, from the Cholesky factor.
-  Eigen::MatrixXd constraints_;             ///< C.
+  int variables_ = 0;
+  int constraints_count_ = 0;
+  Eigen::MatrixXd unconstrained_map_;       ///< [-H^{-1}; -C H^{-1}]: g -> (x0, C x0).
+  Eigen::MatrixXd residual_map_;            ///< [H; C]: x -> (H x, C x).
   Eigen::MatrixXd constraints_transposed_;  ///< C', so a row of C is a contiguous column.
   Eigen::MatrixXd primal_map_;              ///< M = H^{-1} C', n x m.
   Eigen::MatrixXd dual_hessian_;            ///< G = C H^{-1} C', m x m.
@@ -113,13 +114,14 @@ class CondensedActiveSetQp {
   // Per-solve memory, sized at setup.
   const double* lower_ = nullptr;  ///< The bounds of the solve in progress.
   const double* upper_ = nullptr;
-  Eigen::VectorXd unconstrained_;       ///< x0 = -H^{-1} g.
-  Eigen::VectorXd unconstrained_rows_;  ///< C x0.
-  Eigen::VectorXd rows_;                ///< C x of the current iterate: C x0 - G_:W u_W.
-  Eigen::MatrixXd schur_factor_;        ///< Lower Cholesky factor of G_WW, max_active square.
-  Eigen::VectorXd schur_column_;        ///< G_Wp of the candidate.
-  Eigen::VectorXd forward_;             ///< L^{-1} G_Wp.
-  Eigen::VectorXd direction_;           ///< G_WW^{-1} G_Wp.
+  Eigen::VectorXd unconstrained_;     ///< (x0, C x0), x0 = -H^{-1} g.
+  Eigen::VectorXd products_;          ///< (H x, C x) of the solution.
+  Eigen::VectorXd rows_;              ///< C x of the current iterate: C x0 - G_:W u_W.
+  Eigen::MatrixXd schur_factor_;      ///< Lower Cholesky factor of G_WW, max_active square.
+  Eigen::VectorXd inverse_diagonal_;  ///< 1 / L_ii.
+  Eigen::VectorXd schur_column_;      ///< G_Wp of the candidate.
+  Eigen::VectorXd forward_;           ///< L^{-1} G_Wp.
+  Eigen::VectorXd direction_;         ///< G_WW^{-1} G_Wp.
   Eigen::VectorXd work_;
   double candidate_schur_ = 0.0;  ///< G_pp - |L^{-1} G_Wp|^2.
   std::vector<ActiveBound> active_;
