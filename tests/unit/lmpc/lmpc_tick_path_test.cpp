@@ -58,6 +58,7 @@ struct TickPathCounts {
   int solver_ticks = 0;   ///< Ticks not answered by the unconstrained-first shortcut.
   int binding_ticks = 0;  ///< Ticks with a speed bound's multiplier > 1e-6.
   int max_iterations = 0;
+  int total_iterations = 0;
 };
 
 /// `ticks` closed-loop ticks from standstill on the figure-8; a NaN estimate at tick `nan_tick`.
@@ -103,6 +104,7 @@ TickPathCounts run(const fr::ParameterSet& parameters, int ticks, int nan_tick =
       std::vector<double> diagnostics(controller.diagnostic_names().size());
       controller.diagnostics(diagnostics);
       counts.max_iterations = std::max(counts.max_iterations, static_cast<int>(diagnostics[0]));
+      counts.total_iterations += static_cast<int>(diagnostics[0]);
     }
     x = step_plant(x, command.input, context.period_s, vehicle);
   }
@@ -136,6 +138,7 @@ TEST(LmpcTickPath, PrepareAndFeedbackAllocateNothingWhenASpeedBoundBindsOnMostTi
     std::string solver;
     bool warm_start;
   };
+  std::vector<int> total_iterations;
   for (const Case& c : {Case{"condensed_active_set", true}, Case{"condensed_active_set", false},
                         Case{"riccati_ipm", true}}) {
     SCOPED_TRACE(c.solver + (c.warm_start ? " warm" : " cold"));
@@ -145,10 +148,15 @@ TEST(LmpcTickPath, PrepareAndFeedbackAllocateNothingWhenASpeedBoundBindsOnMostTi
     EXPECT_EQ(counts.allocations, 0);
     EXPECT_EQ(counts.failed_ticks, 0);
     EXPECT_GT(counts.binding_ticks, kTicks / 2);
-    std::printf("%s%s: %d of %d ticks with a binding speed bound, at most %d iterations\n",
-                c.solver.c_str(), c.warm_start ? "" : " (cold)", counts.binding_ticks, kTicks,
-                counts.max_iterations);
+    std::printf(
+        "%s%s: %d of %d ticks with a binding speed bound, iterations at most %d, %d in all\n",
+        c.solver.c_str(), c.warm_start ? "" : " (cold)", counts.binding_ticks, kTicks,
+        counts.max_iterations, counts.total_iterations);
+    total_iterations.push_back(counts.total_iterations);
   }
+  // The shifted active set of the previous tick is nearly this tick's: measured 182 adds plus
+  // releases warm against 2220 cold over the 75 ticks.
+  EXPECT_LT(4 * total_iterations[0], total_iterations[1]);
 }
 
 TEST(LmpcTickPath, EveryTickThroughTheInteriorPointSolverAllocatesNothing) {

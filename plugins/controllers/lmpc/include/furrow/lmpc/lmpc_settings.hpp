@@ -27,7 +27,7 @@ struct LmpcSettings {
   /// condensed_active_set: start from the previous tick's active set, shifted by one stage.
   bool warm_start = true;
   /// Per tick: interior point iterations, or active-set adds plus drops.
-  int qp_max_iterations = 50;
+  int qp_max_iterations = 100;
   double qp_tolerance = 1e-8;
   /// Below this ground speed steering is held at the previous command (w^2 divides). 0.3 m/s
   /// is 3 sigma of the paper's wheel-speed noise, so a vehicle at rest does not steer on noise.
