@@ -34,11 +34,30 @@ void add_bound_terms(const Eigen::VectorXd& z, const Eigen::VectorXd& lower,
   }
 }
 
+// x * 0 is NaN exactly when x is infinite or NaN; the sum vectorises, where allFinite()
+// compares coefficient by coefficient (a third of a warm-started NMPC QP solve).
 bool finite(const Eigen::MatrixXd& m) noexcept {
-  return m.allFinite();
+  return (m.array() * 0.0).sum() == 0.0;
 }
 bool finite(const Eigen::VectorXd& v) noexcept {
-  return v.allFinite();
+  return (v.array() * 0.0).sum() == 0.0;
+}
+
+/// Row i of the column-major rows x cols matrix m times v (m(i, :) . v).
+double row_dot(const Eigen::MatrixXd& m, Eigen::Index i, const Eigen::VectorXd& v) noexcept {
+  const double* a = m.data() + i;
+  const Eigen::Index rows = m.rows();
+  double sum = 0.0;
+  for (Eigen::Index j = 0; j < v.size(); ++j) sum += a[j * rows] * v[j];
+  return sum;
+}
+
+/// Column i of m times v (m(:, i) . v).
+double col_dot(const Eigen::MatrixXd& m, Eigen::Index i, const Eigen::VectorXd& v) noexcept {
+  const double* a = m.data() + i * m.rows();
+  double sum = 0.0;
+  for (Eigen::Index j = 0; j < v.size(); ++j) sum += a[j] * v[j];
+  return sum;
 }
 
 template <typename Blocks>
@@ -50,10 +69,11 @@ bool all_finite(const Blocks& blocks) noexcept {
 }
 
 bool any_nan(const std::vector<Eigen::VectorXd>& blocks) noexcept {
+  bool nan = false;
   for (const auto& block : blocks) {
-    if (block.hasNaN()) return true;
+    for (Eigen::Index i = 0; i < block.size(); ++i) nan = nan || std::isnan(block[i]);
   }
-  return false;
+  return nan;
 }
 
 /// lower > upper, or a bound that excludes every real number.
@@ -91,8 +111,8 @@ KktResiduals kkt_residuals(const OcpQp& qp, const OcpQpSolution& s) noexcept {
   for (int k = 0; k <= n; ++k) {
     const bool fixed_x0 = (k == 0 && qp.initial_state_fixed);
     for (int i = 0; i < d.nx; ++i) {
-      double g = qp.Q[k].row(i).dot(s.x[k]) + qp.q[k][i];
-      if (k < n) g += qp.S[k].col(i).dot(s.u[k]) + qp.A[k].col(i).dot(s.pi[k]);
+      double g = row_dot(qp.Q[k], i, s.x[k]) + qp.q[k][i];
+      if (k < n) g += col_dot(qp.S[k], i, s.u[k]) + col_dot(qp.A[k], i, s.pi[k]);
       if (k > 0) g -= s.pi[k - 1][i];
       if (fixed_x0) {
         g -= s.lam_initial[i];
@@ -107,13 +127,13 @@ KktResiduals kkt_residuals(const OcpQp& qp, const OcpQpSolution& s) noexcept {
                     !fixed_x0, out);
     if (k == n) break;
     for (int i = 0; i < d.nu; ++i) {
-      const double g = qp.S[k].row(i).dot(s.x[k]) + qp.R[k].row(i).dot(s.u[k]) + qp.r[k][i] +
-                       qp.B[k].col(i).dot(s.pi[k]) + s.lam_u_upper[k][i] - s.lam_u_lower[k][i];
+      const double g = row_dot(qp.S[k], i, s.x[k]) + row_dot(qp.R[k], i, s.u[k]) + qp.r[k][i] +
+                       col_dot(qp.B[k], i, s.pi[k]) + s.lam_u_upper[k][i] - s.lam_u_lower[k][i];
       raise(out.stationarity, std::abs(g));
     }
     for (int i = 0; i < d.nx; ++i) {
       const double c =
-          qp.A[k].row(i).dot(s.x[k]) + qp.B[k].row(i).dot(s.u[k]) + qp.b[k][i] - s.x[k + 1][i];
+          row_dot(qp.A[k], i, s.x[k]) + row_dot(qp.B[k], i, s.u[k]) + qp.b[k][i] - s.x[k + 1][i];
       raise(out.dynamics, std::abs(c));
     }
     add_bound_terms(s.u[k], qp.u_lower[k], qp.u_upper[k], s.lam_u_lower[k], s.lam_u_upper[k], true,

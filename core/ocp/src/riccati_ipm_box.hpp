@@ -14,7 +14,10 @@ namespace furrow::ocp::riccati_detail {
 // the active set changes most: the robust 1 and 1 stay.
 inline constexpr double kColdSlackFloor = 1.0;
 inline constexpr double kColdMu = 1.0;
-inline constexpr double kWarmFloor = 1e-3;  // Floor of warm-started slacks and multipliers.
+// Floor of warm-started slacks and multipliers: the starting complementarity of the inactive
+// bounds (lam at the floor times their slack), which the first step's fraction to the boundary
+// 1 - mu leaves of every residual (docs/qp-solvers.md).
+inline constexpr double kWarmFloor = 1e-8;
 
 /// Absent (infinite) bounds have mask 0, bound 0, s = 1 and lam = 0, so that the masked formulas
 /// stay finite and contribute nothing; the masks are rebuilt at every solve. A block without any

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -27,6 +28,12 @@ class RiccatiIpmSolver::Kernel {
 namespace riccati_detail {
 
 inline constexpr double kFractionToBoundary = 0.995;
+// A warm start whose first step leaves more than this fraction of the residual is abandoned for
+// the cold start. Near the guess's active set the first step leaves about mu (1e-7 for the
+// NMPC); where the new QP makes bounds active, the guess's multipliers of those bounds sit at
+// the floor, the step runs into them, and an interior point that close to its boundary crawls
+// (steps of 1e-2 to 1e-5 for ten and more iterations where the cold start takes 6 to 9).
+inline constexpr double kWarmStartReduction = 1e-2;
 
 /// inverse = h^-1 through the Cholesky factor of the symmetric h (its upper triangle is read);
 /// false when h is not positive definite (or holds NaN). Written out for small compile-time
@@ -81,6 +88,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
   /// Small fixed-size products are fastest coefficient-wise (unrolled); Eigen would otherwise
   /// send 10 x 10 products through its blocked GEMM with packing.
   static constexpr bool kFixedSize = NX != Eigen::Dynamic && NU != Eigen::Dynamic;
+  static_assert(!kFixedSize || NX <= 32, "unit_columns_ holds one bit per state");
 
   template <typename L, typename R>
   static auto mul(const Eigen::MatrixBase<L>& l, const Eigen::MatrixBase<R>& r) {
@@ -109,6 +117,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     for (auto* v : {&b_, &pi_, &dpi_, &rdyn_}) v->assign(inputs, VecX::Zero(nx_));
     for (auto* v : {&q_, &x_, &dx_, &rx_, &gx_, &p_}) v->assign(states, VecX::Zero(nx_));
     for (auto* v : {&r_, &u_, &du_, &ru_, &gu_, &kff_}) v->assign(inputs, VecU::Zero(nu_));
+    unit_columns_.assign(kFixedSize ? inputs : 0, 0u);
     xbox_.resize(states);
     ubox_.resize(inputs);
     for (auto& box : xbox_) box.resize(nx_);
@@ -129,10 +138,21 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     if (!accept_solve_inputs(qp, solution, dims_, report)) return report;
     fixed_x0_ = qp.initial_state_fixed;
     load(qp);
-    start(qp, solution, options_.warm_start);
+    bool warm = options_.warm_start;
+    start(qp, solution, warm);
 
+    double first_residual = 0.0;
     for (int iteration = 0;; ++iteration) {
-      const double internal = residuals();
+      double internal = residuals();
+      if (iteration == 0) first_residual = internal;
+      if (warm && iteration == 1 && internal > options_.tolerance &&
+          !(internal <= kWarmStartReduction * first_residual)) {
+        // The guess's active set or multipliers are off, and an interior point that close to
+        // its boundary crawls: start again from the cold point (this step is not refunded).
+        warm = false;
+        start(qp, solution, false);
+        internal = residuals();
+      }
       if (!std::isfinite(internal)) {
         return finish(qp, solution, report, iteration, QpStatus::non_finite,
                       "iterates became non-finite");
@@ -160,6 +180,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
   void load(const OcpQp& qp) {
     for (int k = 0; k < n_; ++k) {
       A_[k] = qp.A[k];
+      if constexpr (kFixedSize) unit_columns_[k] = unit_columns(A_[k]);
       B_[k] = qp.B[k];
       b_[k] = qp.b[k];
       S_[k] = qp.S[k];
@@ -210,7 +231,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       rx.noalias() += mul(Q_[k], x_[k]);
       if (k < n_) {
         rx.noalias() += mul(S_[k].transpose(), u_[k]);
-        rx.noalias() += mul(A_[k].transpose(), pi_[k]);
+        add_transposed_dynamics(k, pi_[k], rx);
       }
       if (k > 0) rx -= pi_[k - 1];
       if (k > 0 || !fixed_x0_) stat = std::max(stat, rx.cwiseAbs().maxCoeff());
@@ -225,7 +246,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       if (nu_ > 0) stat = std::max(stat, ru.cwiseAbs().maxCoeff());
       auto& c = rdyn_[k];
       c = b_[k] - x_[k + 1];
-      c.noalias() += mul(A_[k], x_[k]);
+      add_dynamics(k, x_[k], c);
       c.noalias() += mul(B_[k], u_[k]);
       dyn = std::max(dyn, c.cwiseAbs().maxCoeff());
       prim = std::max(prim, ubox_[k].residuals(u_[k], comp));
@@ -265,7 +286,14 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     const MatXX& P = P_[k + 1];
     const MatXX& A = A_[k];
     const MatXU& B = B_[k];
-    PA_.noalias() = P.lazyProduct(A);
+    const std::uint32_t unit = unit_columns_[k];
+    for (int j = 0; j < NX; ++j) {
+      if (unit >> j & 1u) {
+        PA_.col(j) = P.col(j);
+      } else {
+        PA_.col(j).noalias() = P.lazyProduct(A.col(j));
+      }
+    }
     PB_.noalias() = P.lazyProduct(B);
     for (int j = 0; j < NU; ++j) {
       for (int i = 0; i <= j; ++i) Huu_(i, j) = R_[k](i, j) + B.col(i).dot(PB_.col(j));
@@ -284,7 +312,15 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     const MatUX& K = K_[k];
     for (int j = 0; j < NX; ++j) {
       for (int i = 0; i <= j; ++i) {
-        double v = Q(i, j) + A.col(i).dot(PA_.col(j));
+        // A(:, i) = e_i gives (A'PA)(i, j) = (PA)(i, j), and A(:, j) = e_j gives (PA)(j, i).
+        double v = Q(i, j);
+        if (unit >> i & 1u) {
+          v += PA_(i, j);
+        } else if (unit >> j & 1u) {
+          v += PA_(j, i);
+        } else {
+          v += A.col(i).dot(PA_.col(j));
+        }
         if constexpr (NU > 0) v -= Hux.col(i).dot(K.col(j));
         Pk(i, j) = v;
         Pk(j, i) = v;
@@ -319,6 +355,45 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     return true;
   }
 
+  /// Bit j set when column j of `a` is exactly the unit vector e_j: a state the dynamics carry
+  /// over unchanged and that no other state depends on (the positions of a translation-invariant
+  /// vehicle model: 4 of the NMPC QP's 10 columns). Products with such a column are a copy.
+  static std::uint32_t unit_columns(const MatXX& a) {
+    std::uint32_t mask = 0;
+    for (int j = 0; j < NX; ++j) {
+      bool unit = true;
+      for (int i = 0; i < NX; ++i) unit = unit && a(i, j) == (i == j ? 1.0 : 0.0);
+      if (unit) mask |= 1u << j;
+    }
+    return mask;
+  }
+
+  /// y += A_k v.
+  void add_dynamics(int k, const VecX& v, VecX& y) const {
+    if constexpr (kFixedSize) {
+      const std::uint32_t unit = unit_columns_[k];
+      for (int j = 0; j < NX; ++j) {
+        if (unit >> j & 1u) {
+          y(j) += v(j);
+        } else {
+          y += A_[k].col(j) * v(j);
+        }
+      }
+    } else {
+      y.noalias() += A_[k] * v;
+    }
+  }
+
+  /// y += A_k' v.
+  void add_transposed_dynamics(int k, const VecX& v, VecX& y) const {
+    if constexpr (kFixedSize) {
+      const std::uint32_t unit = unit_columns_[k];
+      for (int i = 0; i < NX; ++i) y(i) += (unit >> i & 1u) ? v(i) : A_[k].col(i).dot(v);
+    } else {
+      y.noalias() += A_[k].transpose() * v;
+    }
+  }
+
   /// kff = Huu_k^-1 kff.
   void solve_input_block(int k, VecU& v) {
     if constexpr (kFixedSize) {
@@ -340,7 +415,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       solve_input_block(k, kff_[k]);
       if (k == 0 && fixed_x0_) break;
       p_[k] = gx_[k];
-      p_[k].noalias() += mul(A_[k].transpose(), tmpx_);
+      add_transposed_dynamics(k, tmpx_, p_[k]);
       p_[k].noalias() -= mul(Hux_[k].transpose(), kff_[k]);
     }
     if (fixed_x0_) {
@@ -353,7 +428,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       du_[k] = -kff_[k];
       du_[k].noalias() -= mul(K_[k], dx_[k]);
       dx_[k + 1] = rdyn_[k];
-      dx_[k + 1].noalias() += mul(A_[k], dx_[k]);
+      add_dynamics(k, dx_[k], dx_[k + 1]);
       dx_[k + 1].noalias() += mul(B_[k], du_[k]);
       dpi_[k] = p_[k + 1];
       dpi_[k].noalias() += mul(P_[k + 1], dx_[k + 1]);
@@ -375,11 +450,15 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     }
   }
 
+  /// Fraction to the boundary tau = max(0.995, 1 - mu): near the solution the multipliers of
+  /// inactive bounds head for zero, so their limit is a full step, and a fixed 0.995 would leave
+  /// 0.5 % of every residual per iteration (linear convergence at rate 1/200).
   double max_step() const {
-    double alpha = 1.0 / kFractionToBoundary;
+    const double tau = std::max(kFractionToBoundary, 1.0 - mu_);
+    double alpha = 1.0 / tau;
     for (const auto& box : xbox_) box.limit_step(alpha);
     for (const auto& box : ubox_) box.limit_step(alpha);
-    return std::min(1.0, kFractionToBoundary * alpha);
+    return std::min(1.0, tau * alpha);
   }
 
   void newton_step() {
@@ -472,6 +551,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
   Stages<VecU> r_, u_, du_, ru_, gu_, kff_;
   Stages<Box<VecX>> xbox_;
   Stages<Box<VecU>> ubox_;
+  std::vector<std::uint32_t> unit_columns_;  ///< Per stage, fixed-size kernels only.
   MatXX PA_, P0_;
   MatXU PB_;
   MatUU Huu_;
