@@ -63,9 +63,15 @@ void LeastSquaresCost::residual(const Eigen::Ref<const Eigen::VectorXd>& x,
 
 double LeastSquaresCost::weighted_square(
     const Eigen::Ref<const Eigen::VectorXd>& residual) const noexcept {
+  // Plain loops: Eigen's dot on a strided dynamic row costs more in setup than in arithmetic at
+  // these sizes (the cost is evaluated at every feedback).
+  const Eigen::Index n = weight_.rows();
+  const double* w = weight_.data();
   double total = 0.0;
-  for (Eigen::Index i = 0; i < weight_.rows(); ++i) {
-    total += residual(i) * weight_.row(i).dot(residual);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double row = 0.0;
+    for (Eigen::Index j = 0; j < n; ++j) row += w[i + j * n] * residual(j);
+    total += residual(i) * row;
   }
   return total;
 }

@@ -1,9 +1,11 @@
 #include "furrow/ocp/rti_solver.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 namespace furrow::ocp {
 
@@ -14,22 +16,42 @@ double seconds_since(Clock::time_point start) noexcept {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+/// v[k] = v[k + 1] for every k, the last one kept: storage rotates by swaps, nothing allocates.
+void shift_one_stage(std::vector<Eigen::VectorXd>& v) noexcept {
+  for (std::size_t k = 0; k + 1 < v.size(); ++k) v[k].swap(v[k + 1]);
+  if (v.size() >= 2) v[v.size() - 1] = v[v.size() - 2];
+}
+
+/// Multipliers on the central path at mu = 1 for the distances to the bounds of a zero step,
+/// floored at 1 as riccati_ipm's cold start floors its slacks.
+void centred_multipliers(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                         Eigen::VectorXd& lam_lower, Eigen::VectorXd& lam_upper) noexcept {
+  for (Eigen::Index i = 0; i < lower.size(); ++i) {
+    lam_lower[i] = std::isfinite(lower[i]) ? 1.0 / std::max(-lower[i], 1.0) : 0.0;
+    lam_upper[i] = std::isfinite(upper[i]) ? 1.0 / std::max(upper[i], 1.0) : 0.0;
+  }
+}
+
+// Eigen's allFinite()/hasNaN() reduce coefficient by coefficient through comparisons; these
+// sums vectorise (x * 0 is NaN exactly when x is infinite or NaN) and cost a few percent of
+// prepare() instead of a quarter of it.
 template <class Vectors>
 bool all_finite(const Vectors& vectors) noexcept {
-  for (const auto& v : vectors) {
-    if (!v.allFinite()) return false;
-  }
-  return true;
+  double zero = 0.0;
+  for (const auto& v : vectors) zero += (v.array() * 0.0).sum();
+  return zero == 0.0;
 }
 
 // Bounds may hold +-infinity on purpose; only NaN is an error there.
 template <class Vectors>
 bool no_nan(const Vectors& vectors) noexcept {
+  bool nan = false;
   for (const auto& v : vectors) {
-    if (v.hasNaN()) return false;
+    for (Eigen::Index i = 0; i < v.size(); ++i) nan = nan || std::isnan(v.data()[i]);
   }
-  return true;
+  return !nan;
 }
+
 }  // namespace
 
 RtiSolver::RtiSolver(ShootingOcp& ocp, std::unique_ptr<OcpQpSolver> qp_solver,
@@ -70,6 +92,7 @@ RtiSolver::RtiSolver(ShootingOcp& ocp, std::unique_ptr<OcpQpSolver> qp_solver,
   next_state_ = Eigen::VectorXd::Zero(nx);
   state_difference_ = Eigen::VectorXd::Zero(nx);
   parameter_sensitivity_ = Eigen::MatrixXd::Zero(nx, ocp_.parameter_size());
+  qp_warm_start_ = qp_options.warm_start;
   qp_solver_->setup(dims, qp_options);
 }
 
@@ -86,6 +109,7 @@ bool RtiSolver::set_iterate(const ShootingTrajectory& trajectory) noexcept {
   for (std::size_t k = 0; k < trajectory.x.size(); ++k) iterate_.x[k] = trajectory.x[k];
   for (std::size_t k = 0; k < trajectory.u.size(); ++k) iterate_.u[k] = trajectory.u[k];
   prepared_ = false;
+  qp_guess_valid_ = false;
   return true;
 }
 
@@ -95,6 +119,7 @@ void RtiSolver::rollout_from(const Eigen::Ref<const Eigen::VectorXd>& initial_st
     ocp_.dynamics().simulate(iterate_.x[k], iterate_.u[k], ocp_.parameters, iterate_.x[k + 1]);
   }
   prepared_ = false;
+  qp_guess_valid_ = false;
 }
 
 void RtiSolver::shift() noexcept {
@@ -109,6 +134,27 @@ void RtiSolver::shift() noexcept {
   }  // With n == 1 the single input is already the one to repeat.
   ocp_.dynamics().simulate(iterate_.x[n - 1], iterate_.u[n - 1], ocp_.parameters, iterate_.x[n]);
   prepared_ = false;
+  if (qp_warm_start_ && qp_guess_valid_) shift_qp_multipliers();
+}
+
+void RtiSolver::shift_qp_multipliers() noexcept {
+  shift_one_stage(qp_solution_.pi);
+  shift_one_stage(qp_solution_.lam_x_lower);
+  shift_one_stage(qp_solution_.lam_x_upper);
+  shift_one_stage(qp_solution_.lam_u_lower);
+  shift_one_stage(qp_solution_.lam_u_upper);
+}
+
+void RtiSolver::centre_qp_multipliers() noexcept {
+  for (auto& pi : qp_solution_.pi) pi.setZero();
+  for (std::size_t k = 0; k < qp_.x_lower.size(); ++k) {
+    centred_multipliers(qp_.x_lower[k], qp_.x_upper[k], qp_solution_.lam_x_lower[k],
+                        qp_solution_.lam_x_upper[k]);
+  }
+  for (std::size_t k = 0; k < qp_.u_lower.size(); ++k) {
+    centred_multipliers(qp_.u_lower[k], qp_.u_upper[k], qp_solution_.lam_u_lower[k],
+                        qp_solution_.lam_u_upper[k]);
+  }
 }
 
 PrepareResult RtiSolver::prepare() noexcept {
@@ -201,7 +247,14 @@ OcpSolveResult RtiSolver::solve_and_step(const Eigen::Ref<const Eigen::VectorXd>
     result.message = "x_hat is not finite";
   } else {
     if (x_hat != nullptr) qp_.initial_state = *x_hat - iterate_.x[0];
+    if (qp_warm_start_) {
+      // The iterate already holds the last step: the new one starts at zero.
+      for (auto& dx : qp_solution_.x) dx.setZero();
+      for (auto& du : qp_solution_.u) du.setZero();
+      if (!qp_guess_valid_) centre_qp_multipliers();
+    }
     const QpSolveReport report = qp_solver_->solve(qp_, qp_solution_);
+    qp_guess_valid_ = report.solution_usable;
     last_qp_status_ = report.status;
     result.termination = termination_from(report.status);
     result.iterations = report.iterations;
@@ -213,6 +266,7 @@ OcpSolveResult RtiSolver::solve_and_step(const Eigen::Ref<const Eigen::VectorXd>
       }
       if (result.message.empty()) result.message = "the QP solution is not usable";
     } else if (!all_finite(qp_solution_.x) || !all_finite(qp_solution_.u)) {
+      qp_guess_valid_ = false;
       result.termination = OcpTermination::non_finite;
       result.message = "the QP step is not finite";
     } else {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <vector>
 
 #include "closed_loop.hpp"
 
@@ -55,6 +56,50 @@ TEST(NmpcClosedLoop, TracksACircleWithMismatchedTraction) {
   // and fails at once if traction, bounds or the reference window were mishandled.
   EXPECT_LT(tractor_mean, 0.25);
   EXPECT_LT(trailer_mean, 0.25);
+}
+
+struct CircleRun {
+  std::vector<TickRecord> records;
+  double mean_qp_iterations = 0.0;  ///< Over ticks 50 on (settled).
+};
+
+CircleRun run_circle(bool warm_start) {
+  const CircleReference circle(8.0, 1.0);
+  runtime::ParameterSet parameters = defaults_of(NmpcController::schema());
+  parameters.set("qp.warm_start", warm_start);
+  ClosedLoop loop(circle, parameters, kPlantTraction, kAssumedTraction);
+  EXPECT_TRUE(loop.status_message.empty()) << loop.status_message;
+  loop.state = circle.at(0.0).state;
+  loop.command.input << std::atan(1.4 / 8.0), 0.0, 62.5;
+  CircleRun run;
+  int iterations = 0;
+  for (int tick = 0; tick < 150; ++tick) {
+    run.records.push_back(loop.run(1).front());
+    if (tick >= 50) iterations += loop.controller.last_result().iterations;
+  }
+  run.mean_qp_iterations = iterations / 100.0;
+  return run;
+}
+
+TEST(NmpcClosedLoop, WarmStartedQpsSteerLikeColdOnesInFewerIterations) {
+  const CircleRun warm = run_circle(true);
+  const CircleRun cold = run_circle(false);
+  ASSERT_EQ(count_failed(warm.records), 0);
+  ASSERT_EQ(count_failed(cold.records), 0);
+  // Both solve every QP to the KKT tolerance 1e-6, so the commands differ by the solution's
+  // sensitivity to that residual (measured < 1e-6 rad and %); 1e-4 keeps a margin and is far
+  // below any input change the warm start could cause by a wrong multiplier (> 1e-2).
+  double largest = 0.0;
+  for (std::size_t i = 0; i < warm.records.size(); ++i) {
+    largest =
+        std::max(largest, (warm.records[i].input - cold.records[i].input).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(largest, 1e-4);
+  std::cout << "circle QP iterations per tick: warm " << warm.mean_qp_iterations << ", cold "
+            << cold.mean_qp_iterations << "\n";
+  // Measured 1 warm against 4 cold once settled.
+  EXPECT_LE(warm.mean_qp_iterations, 1.5);
+  EXPECT_GT(cold.mean_qp_iterations, 2.0 * warm.mean_qp_iterations);
 }
 
 TEST(NmpcClosedLoop, StartsFromStandstillAndReachesTheReferenceSpeed) {

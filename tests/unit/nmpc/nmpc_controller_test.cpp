@@ -38,6 +38,7 @@ TEST(NmpcSchema, DefaultsAreThePapersEquationNine) {
   EXPECT_EQ(settings.intervals, 15);
   EXPECT_EQ(settings.solver, NlpSolver::rti);
   EXPECT_EQ(settings.qp_solver, "riccati_ipm");
+  EXPECT_TRUE(settings.qp_warm_start);
 }
 
 TEST(NmpcSchema, RejectsAPeriodThatIsNotAWholeNumberOfIntervals) {

@@ -4,3 +4,4 @@ furrow_add_test(rti_qp_assembly_test SOURCES rti_qp_assembly_test.cpp LIBRARIES 
 furrow_add_test(rti_converges_to_ipopt_test SOURCES rti_converges_to_ipopt_test.cpp
   LIBRARIES Furrow::ocp)
 furrow_add_test(rti_allocation_free_test SOURCES rti_allocation_free_test.cpp LIBRARIES Furrow::ocp)
+furrow_add_test(rti_warm_start_test SOURCES rti_warm_start_test.cpp LIBRARIES Furrow::ocp)

@@ -8,6 +8,7 @@
 #include <memory>
 #include <new>
 #include <string>
+#include <tuple>
 
 #include "dense_reference_qp_solver.hpp"
 #include "furrow/ocp/rti_solver.hpp"
@@ -85,13 +86,17 @@ std::unique_ptr<OcpQpSolver> backend(const std::string& name) {
   return make_qp_solver(name);
 }
 
-class RtiAllocation : public ::testing::TestWithParam<std::string> {};
+// (backend, warm-started QP): the warm start shifts the multipliers in shift() and centres them
+// in feedback() after rollout_from(); both must stay allocation-free.
+class RtiAllocation : public ::testing::TestWithParam<std::tuple<std::string, bool>> {};
 
 TEST_P(RtiAllocation, PrepareFeedbackAndShiftAllocateNothing) {
   TrackingProblem problem;
-  std::unique_ptr<OcpQpSolver> qp_solver = backend(GetParam());
-  ASSERT_NE(qp_solver, nullptr) << GetParam();
-  RtiSolver rti(problem.ocp, std::move(qp_solver), QpSolverOptions{});
+  std::unique_ptr<OcpQpSolver> qp_solver = backend(std::get<0>(GetParam()));
+  ASSERT_NE(qp_solver, nullptr) << std::get<0>(GetParam());
+  QpSolverOptions qp_options;
+  qp_options.warm_start = std::get<1>(GetParam());
+  RtiSolver rti(problem.ocp, std::move(qp_solver), qp_options);
   const Eigen::VectorXd x_hat = TrackingProblem::displaced_state(0.3, 0.05);
   rti.rollout_from(x_hat);
   Eigen::VectorXd shifted_estimate = x_hat;
@@ -113,7 +118,8 @@ TEST_P(RtiAllocation, PrepareFeedbackAndShiftAllocateNothing) {
 }
 
 INSTANTIATE_TEST_SUITE_P(QpBackends, RtiAllocation,
-                         ::testing::Values("dense_reference", "riccati_ipm"));
+                         ::testing::Combine(::testing::Values("dense_reference", "riccati_ipm"),
+                                            ::testing::Bool()));
 
 TEST(RtiAllocation, TheCounterSeesAnAllocation) {
   const long before = g_allocations.load();

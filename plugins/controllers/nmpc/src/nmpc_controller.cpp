@@ -29,6 +29,7 @@ runtime::Status NmpcController::configure(const runtime::ParameterSet& parameter
       ocp::QpSolverOptions qp_options;
       qp_options.max_iterations = settings.qp_max_iterations;
       qp_options.tolerance = settings.qp_tolerance;
+      qp_options.warm_start = settings.qp_warm_start;
       rti = std::make_unique<ocp::RtiSolver>(problem->ocp(), std::move(qp_solver), qp_options,
                                              ocp::RtiOptions{ocp::ShiftTail::zero_input});
     } else {
@@ -106,6 +107,7 @@ void NmpcController::reinitialise(const reference::Reference& reference, double 
                                   const AugmentedState& z0) noexcept {
   ocp::ShootingTrajectory& w = rti_ ? rti_->mutable_iterate() : ipopt_iterate_;
   problem_->feedforward_guess(reference, time_s, z0, w);
+  if (rti_) rti_->discard_qp_warm_start();  // The old multipliers belong to the old guess.
   ++reinitialisations_;
 }
 

@@ -104,6 +104,12 @@ runtime::ParameterSchema nmpc_parameter_schema() {
                           "QP iteration limit per tick"));
   schema.add(real_spec(keys::kQpTolerance, d.qp_tolerance, 1e-14, 1.0, "",
                        "QP KKT residual tolerance (max-norm)"));
+  schema.add(ParameterSpec{.key = keys::kQpWarmStart,
+                           .type = ParameterType::boolean,
+                           .default_value = d.qp_warm_start,
+                           .doc = "start each QP from the previous QP's multipliers, shifted "
+                                  "one interval with the guess, and a zero step (false: centred "
+                                  "multipliers every tick, a cold interior point start)"});
   schema.add(integer_spec(keys::kIpoptMaxIterations, d.ipopt_max_iterations, 1, 100000,
                           "Ipopt iteration limit per tick"));
   schema.add(real_spec(keys::kIpoptTolerance, d.ipopt_tolerance, 1e-14, 1.0, "", "Ipopt tol"));
@@ -151,6 +157,7 @@ runtime::Status read_settings(const runtime::ParameterSet& parameters, double pe
     s.qp_solver = parameters.string(keys::kQpSolver);
     s.qp_max_iterations = static_cast<int>(parameters.integer(keys::kQpMaxIterations));
     s.qp_tolerance = parameters.real(keys::kQpTolerance);
+    s.qp_warm_start = parameters.boolean(keys::kQpWarmStart);
     s.ipopt_max_iterations = static_cast<int>(parameters.integer(keys::kIpoptMaxIterations));
     s.ipopt_tolerance = parameters.real(keys::kIpoptTolerance);
     s.recovery_jump_ratio = parameters.real(keys::kRecoveryJumpRatio);

@@ -9,6 +9,13 @@
 //   shift()          warm start for the next sample: move every node one interval ahead and
 //                    integrate the last one.
 //
+// With qp_options.warm_start the QP starts near its solution: a zero step (the iterate already
+// holds the last one) and the last QP's multipliers pi and bound multipliers, moved one stage
+// ahead by every shift() along with the nodes. Without a usable previous QP solution (before
+// the first feedback, after a failed one, set_iterate(), rollout_from() or
+// discard_qp_warm_start()) the multipliers are centred on the bounds instead, as a cold start
+// does.
+//
 // Construction sizes all memory (QP, solution, scratch); prepare(), feedback() and shift()
 // allocate nothing (if the QP backend allocates nothing), never throw, and report through
 // typed results. A failed feedback leaves the iterate untouched.
@@ -50,6 +57,9 @@ class RtiSolver {
   /// without gaps, e.g. after a start or a jump of the estimate.
   void rollout_from(const Eigen::Ref<const Eigen::VectorXd>& initial_state) noexcept;
   void shift() noexcept;
+  /// The next QP starts from centred multipliers instead of the last QP's; for callers that
+  /// rebuild the guess through mutable_iterate().
+  void discard_qp_warm_start() noexcept { qp_guess_valid_ = false; }
 
   PrepareResult prepare() noexcept;
   /// For InitialState::fixed.
@@ -71,6 +81,8 @@ class RtiSolver {
  private:
   OcpSolveResult solve_and_step(const Eigen::Ref<const Eigen::VectorXd>* x_hat) noexcept;
   bool qp_data_finite() const noexcept;
+  void shift_qp_multipliers() noexcept;
+  void centre_qp_multipliers() noexcept;
 
   ShootingOcp& ocp_;
   std::unique_ptr<OcpQpSolver> qp_solver_;
@@ -80,6 +92,8 @@ class RtiSolver {
   ShootingTrajectory iterate_;
   bool prepared_ = false;
   QpStatus last_qp_status_ = QpStatus::converged;
+  bool qp_warm_start_ = false;   ///< The backend starts from qp_solution_.
+  bool qp_guess_valid_ = false;  ///< qp_solution_ holds usable multipliers of a previous QP.
 
   // Constant Gauss-Newton blocks and gradient maps of the least-squares costs.
   Eigen::MatrixXd stage_hessian_xx_;

@@ -35,6 +35,8 @@ struct NmpcSettings {
   std::string qp_solver = "riccati_ipm";
   int qp_max_iterations = 30;
   double qp_tolerance = 1e-6;
+  /// Start each QP from the last QP's multipliers shifted with the iterate (RtiSolver).
+  bool qp_warm_start = true;
   int ipopt_max_iterations = 200;
   double ipopt_tolerance = 1e-8;
   /// Re-initialise the guess by a rollout from x_hat when the estimate jumps by more than this
@@ -64,6 +66,7 @@ inline constexpr const char* kSolver = "solver";
 inline constexpr const char* kQpSolver = "qp_solver";
 inline constexpr const char* kQpMaxIterations = "qp.max_iterations";
 inline constexpr const char* kQpTolerance = "qp.tolerance";
+inline constexpr const char* kQpWarmStart = "qp.warm_start";
 inline constexpr const char* kIpoptMaxIterations = "ipopt.max_iterations";
 inline constexpr const char* kIpoptTolerance = "ipopt.tolerance";
 inline constexpr const char* kRecoveryJumpRatio = "recovery.jump_ratio";
