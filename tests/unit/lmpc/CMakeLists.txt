@@ -7,3 +7,5 @@ furrow_add_test(lmpc_controller_test SOURCES lmpc_controller_test.cpp
   LIBRARIES furrow_lmpc_core Furrow::reference)
 furrow_add_test(lmpc_tick_path_test SOURCES lmpc_tick_path_test.cpp
   LIBRARIES furrow_lmpc_core Furrow::reference)
+furrow_add_test(lmpc_split_condensed_qp_test SOURCES split_condensed_qp_test.cpp
+  LIBRARIES furrow_lmpc_core)

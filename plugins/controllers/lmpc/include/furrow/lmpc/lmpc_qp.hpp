@@ -13,8 +13,8 @@
 // - "condensed_active_set" (default): core/ocp's dual active-set solver on that condensed QP, H
 //   factored and C H^-1 C' formed at setup; warm-started from the previous tick's active set
 //   shifted by one stage (`warm_start`). With no bound active its answer is the unconstrained
-//   optimum after zero iterations. Q, S and R are diagonal, so the QP falls apart into its four
-//   axes (SplitCondensedQp), each solved on its own.
+//   optimum after zero iterations. Q, S (terminal) and R are diagonal, so the QP falls apart into
+//   its four axes (SplitCondensedQp), each solved on its own.
 // - "riccati_ipm", "sparse_ipm": the banded OCP QP through an interior point backend. With
 //   `unconstrained_first` each solve first evaluates the precomputed unconstrained optimum and
 //   checks the speed bounds along its prediction; if none is violated it is the QP's exact
