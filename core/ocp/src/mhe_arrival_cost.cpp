@@ -13,6 +13,7 @@ MheArrivalCost::MheArrivalCost(int state_size, int input_size, int output_size,
       nw_(input_size),
       options_(std::move(options)),
       ldlt_(state_size),
+      llt_(state_size),
       eigen_(state_size) {
   if (state_size < 1 || input_size < 0 || output_size < 0) {
     throw std::invalid_argument("MheArrivalCost: sizes must be nz >= 1, nw >= 0, ny >= 0");
@@ -130,7 +131,29 @@ ArrivalUpdateStatus MheArrivalCost::update(
     return ArrivalUpdateStatus::kept_previous;
   }
 
-  // Bounded inverse: clamp the eigenvalues of the covariance.
+  // Bounded inverse: clamp the eigenvalues of the covariance. A successful Cholesky factor
+  // proves it positive definite, and then lambda_max <= trace(S) and lambda_min >=
+  // 1 / trace(S^-1): when both traces lie within the bounds no clamp can act and the factor's
+  // inverse is the clamped one (to round-off), without the eigendecomposition.
+  llt_.compute(next_covariance_);
+  if (llt_.info() == Eigen::Success && next_covariance_.trace() <= options_.max_variance) {
+    next_weight_ = llt_.solve(identity_);
+    if (next_weight_.allFinite() && next_weight_.trace() * options_.min_variance <= 1.0) {
+      for (int i = 0; i < nz_; ++i) {
+        for (int j = i + 1; j < nz_; ++j) {
+          const double mean = 0.5 * (next_weight_(i, j) + next_weight_(j, i));
+          next_weight_(i, j) = mean;
+          next_weight_(j, i) = mean;
+        }
+      }
+      covariance_ = next_covariance_;
+      weight_ = next_weight_;
+      for (int i = 0; i < nz_; ++i) {
+        state_(i) = std::clamp(next_mean_(i), state_lower(i), state_upper(i));
+      }
+      return ArrivalUpdateStatus::updated;
+    }
+  }
   eigen_.compute(next_covariance_);
   if (eigen_.info() != Eigen::Success) return ArrivalUpdateStatus::kept_previous;
   for (int i = 0; i < nz_; ++i) {

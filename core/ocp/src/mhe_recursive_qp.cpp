@@ -92,37 +92,83 @@ class BoxQp {
 };
 
 /// L with L L' = P from P's lower triangle (P symmetric); false unless positive definite.
-/// Left-looking; every update runs over whole columns (the entries above the diagonal are
-/// overwritten afterwards), which for compile-time sizes are fixed-length vector operations:
-/// faster here than the blocked library routines and than triangular-length loops.
+/// Right-looking: once column j is final it is subtracted from every later column, so the
+/// updates in a row of the loop are independent of each other (no chain of dependent vector
+/// operations). Every update runs over whole columns (the entries above the diagonal are
+/// zeroed once a column is final), which for compile-time sizes are fixed-length vector
+/// operations: faster here than the blocked library routines. Each column sees the same
+/// operations in the same order as in the left-looking form.
 template <class Input, class Matrix>
 bool lower_cholesky(const Input& P, Matrix& L) noexcept {
   const Eigen::Index n = P.rows();
+  L = P;
   for (Eigen::Index j = 0; j < n; ++j) {
-    L.col(j) = P.col(j);
-    for (Eigen::Index k = 0; k < j; ++k) L.col(j) -= L(j, k) * L.col(k);
     const double diagonal = L(j, j);
     if (!(diagonal > 0.0) || !std::isfinite(diagonal)) return false;
     L.col(j) *= 1.0 / std::sqrt(diagonal);
     L.col(j).head(j).setZero();
+    for (Eigen::Index i = j + 1; i < n; ++i) L.col(i) -= L(i, j) * L.col(j);
   }
   return true;
 }
 
-/// L^-1 of a lower-triangular L (zeros above the diagonal) with a positive diagonal, by forward
-/// substitution on the identity's columns in whole-column updates.
+/// X <- L^-1 X for a lower-triangular L (zeros above the diagonal) given the reciprocals of its
+/// diagonal: forward substitution in whole-column updates, row k of every column at a time
+/// (independent updates; each column sees the column-by-column order). `first_row(j)`: the
+/// first row of column j that may be nonzero (0 for a general X, j for the identity).
+template <class Matrix, class Rhs, class FirstRow>
+void forward_substitute(const Matrix& L, const double* reciprocal, Rhs& X,
+                        FirstRow first_row) noexcept {
+  const Eigen::Index n = L.rows();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    for (Eigen::Index j = 0; j < X.cols(); ++j) {
+      if (k < first_row(j)) continue;
+      const double x = X(k, j) * reciprocal[k];
+      X.col(j) -= x * L.col(k);  // Rows < k: L is 0 there; row k is set next.
+      X(k, j) = x;
+    }
+  }
+}
+
+template <class Matrix, class Rhs>
+void forward_substitute(const Matrix& L, const double* reciprocal, Rhs& X) noexcept {
+  forward_substitute(L, reciprocal, X, [](Eigen::Index) { return Eigen::Index{0}; });
+}
+
+/// L^-1 of a lower-triangular L (zeros above the diagonal) with a positive diagonal: forward
+/// substitution on the identity's columns (column j is zero above row j).
 template <class Matrix>
 void lower_inverse(const Matrix& L, Matrix& inverse) noexcept {
   const Eigen::Index n = L.rows();
   double reciprocal[MheRecursiveQp::kMaxStates];
   for (Eigen::Index k = 0; k < n; ++k) reciprocal[k] = 1.0 / L(k, k);
   inverse.setIdentity();
-  for (Eigen::Index j = 0; j < n; ++j) {
-    for (Eigen::Index k = j; k < n; ++k) {
-      const double x = inverse(k, j) * reciprocal[k];
-      inverse.col(j) -= x * L.col(k);  // Rows < k: L is 0 there; row k is set next.
-      inverse(k, j) = x;
-    }
+  forward_substitute(L, reciprocal, inverse, [](Eigen::Index j) { return j; });
+}
+
+/// x <- L^-T x (back substitution with the transpose), L as in forward_substitute.
+template <class Matrix, class Vector>
+void back_substitute_transposed(const Matrix& L, const double* reciprocal, Vector& x) noexcept {
+  for (Eigen::Index k = L.rows() - 1; k >= 0; --k) {
+    const double b = x(k);
+    x(k) = 0.0;  // The dot below then sums over the solved rows > k only.
+    x(k) = (b - L.col(k).dot(x)) * reciprocal[k];
+  }
+}
+
+/// Lower triangle of X'X (the upper one is not written): the columns' dot products.
+template <class Matrix, class Result>
+void lower_gram(const Matrix& X, Result& gram) noexcept {
+  for (Eigen::Index j = 0; j < X.cols(); ++j) {
+    for (Eigen::Index i = j; i < X.cols(); ++i) gram(i, j) = X.col(i).dot(X.col(j));
+  }
+}
+
+/// The upper triangle of a symmetric matrix from its lower one.
+template <class Matrix>
+void mirror_lower(Matrix& m) noexcept {
+  for (Eigen::Index j = 1; j < m.cols(); ++j) {
+    for (Eigen::Index i = 0; i < j; ++i) m(i, j) = m(j, i);
   }
 }
 
@@ -145,7 +191,8 @@ class Kernel final : public MheRecursiveQp {
         dhat_(dims.horizon, VecZ::Zero(dims.nx)),
         ehat_(dims.horizon, VecW::Zero(dims.nu)),
         mean_(dims.horizon, VecZ::Zero(dims.nx)),
-        cost_factor_inverse_(dims.horizon, MatZ::Zero(dims.nx, dims.nx)),
+        cost_factor_(dims.horizon, MatZ::Zero(dims.nx, dims.nx)),
+        cost_reciprocal_(dims.horizon, VecZ::Zero(dims.nx)),
         whitened_(dims.horizon, MatZ::Zero(dims.nx, dims.nx)),
         prediction_factor_inverse_(dims.horizon, MatZ::Zero(dims.nx, dims.nx)),
         input_map_(dims.horizon, MatWZ::Zero(dims.nu, dims.nx)),
@@ -182,16 +229,23 @@ class Kernel final : public MheRecursiveQp {
     for (int k = 0; k < N; ++k) {
       // V_k = 0.5 d'P d + p'd with P = L L': minimiser -P^-1 p, and with W = L^-1 A' the
       // prediction A P^-1 A' = W'W and the smoother's P^-1 A' = L^-T W (kept as L^-1, W).
-      if (!lower_cholesky(info_, factor_)) {
+      // Triangular solves with L instead of its inverse; P^-1 = L^-T L^-1, W'W symmetric.
+      MatZ& factor = cost_factor_[k];
+      if (!lower_cholesky(info_, factor)) {
         return {MheRecursiveStatus::not_applicable, "cost-to-arrive not positive definite"};
       }
-      MatZ& factor_inverse = cost_factor_inverse_[k];
-      lower_inverse(factor_, factor_inverse);
-      innovation_.noalias() = factor_inverse * info_vector_;
-      dhat_[k].noalias() = -factor_inverse.transpose() * innovation_;
+      double* reciprocal = cost_reciprocal_[k].data();
+      for (int i = 0; i < nz_; ++i) reciprocal[i] = 1.0 / factor(i, i);
+      innovation_ = info_vector_;
+      forward_substitute(factor, reciprocal, innovation_);
+      back_substitute_transposed(factor, reciprocal, innovation_);
+      dhat_[k] = -innovation_;
       const auto A = map_z(qp.A[k]);
-      whitened_[k].noalias() = factor_inverse.lazyProduct(A.transpose());
-      prediction_.noalias() = whitened_[k].transpose().lazyProduct(whitened_[k]);
+      MatZ& whitened = whitened_[k];
+      whitened = A.transpose();
+      forward_substitute(factor, reciprocal, whitened);
+      lower_gram(whitened, prediction_);
+      mirror_lower(prediction_);
       mean_[k].noalias() = A * dhat_[k];
       mean_[k] += qp.b[k];
       if (k == N - 1) {
@@ -245,8 +299,9 @@ class Kernel final : public MheRecursiveQp {
       whitened_innovation_.noalias() = prediction_factor_inverse_[k] * innovation_;
       innovation_.noalias() = prediction_factor_inverse_[k].transpose() * whitened_innovation_;
       whitened_innovation_.noalias() = whitened_[k] * innovation_;
+      back_substitute_transposed(cost_factor_[k], cost_reciprocal_[k].data(), whitened_innovation_);
       solution.x[k] = dhat_[k];
-      solution.x[k].noalias() += cost_factor_inverse_[k].transpose() * whitened_innovation_;
+      solution.x[k] += whitened_innovation_;
       solution.u[k] = ehat_[k];
       solution.u[k].noalias() += input_map_[k] * innovation_;
     }
@@ -314,8 +369,8 @@ class Kernel final : public MheRecursiveQp {
     }
     if (!lower_cholesky(prediction_, factor_)) return false;
     lower_inverse(factor_, prediction_factor_inverse_[k]);
-    prediction_inverse_.noalias() =
-        prediction_factor_inverse_[k].transpose().lazyProduct(prediction_factor_inverse_[k]);
+    lower_gram(prediction_factor_inverse_[k], prediction_inverse_);
+    mirror_lower(prediction_inverse_);
     return prediction_inverse_.allFinite();
   }
 
@@ -387,7 +442,8 @@ class Kernel final : public MheRecursiveQp {
   Stages<VecZ> dhat_;
   Stages<VecW> ehat_;
   Stages<VecZ> mean_;
-  Stages<MatZ> cost_factor_inverse_;
+  Stages<MatZ> cost_factor_;      ///< L_k with L_k L_k' = P_k.
+  Stages<VecZ> cost_reciprocal_;  ///< 1 / diag(L_k).
   Stages<MatZ> whitened_;
   Stages<MatZ> prediction_factor_inverse_;
   Stages<MatWZ> input_map_;

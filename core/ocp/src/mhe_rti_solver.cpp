@@ -75,11 +75,19 @@ MheRtiSolver::MheRtiSolver(DiscreteDynamics& dynamics, int horizon, Eigen::Matri
   no_parameter_sensitivity_ = Eigen::MatrixXd::Zero(nz_, dynamics.parameter_size());
   next_state_ = Eigen::VectorXd::Zero(nz_);
   output_residual_ = Eigen::VectorXd::Zero(ny_);
-  weighted_map_ = Eigen::MatrixXd::Zero(ny_, nz_);
   arrival_gradient_ = Eigen::VectorXd::Zero(nz_);
   shift_A_ = Eigen::MatrixXd::Zero(nz_, nz_);
   shift_B_ = Eigen::MatrixXd::Zero(nz_, nw_);
   last_interval_next_ = Eigen::VectorXd::Zero(nz_);
+  output_row_start_.assign(ny_ + 1, 0);
+  for (int r = 0; r < ny_; ++r) {
+    for (int i = 0; i < nz_; ++i) {
+      if (output_map_(r, i) == 0.0) continue;
+      output_column_.push_back(i);
+      output_value_.push_back(output_map_(r, i));
+    }
+    output_row_start_[r + 1] = static_cast<int>(output_column_.size());
+  }
 }
 
 void MheRtiSolver::initialize(const Eigen::Ref<const Eigen::VectorXd>& state_guess,
@@ -106,14 +114,29 @@ void MheRtiSolver::initialize(const Eigen::Ref<const Eigen::VectorXd>& state_gue
 }
 
 void MheRtiSolver::assemble_node_cost(int node) noexcept {
-  // 0.5 dz'Q dz + q'dz with Q = 2 C'WC, q = 2 C'W (C z - y): the GN model of ||C z - y||^2_W.
+  // 0.5 dz'Q dz + q'dz with Q = 2 C'WC, q = 2 C'W (C z - y): the GN model of ||C z - y||^2_W,
+  // summed over the measured rows of C and their nonzero entries only.
   const Eigen::VectorXd& z = iterate_.x[node];
   const Eigen::VectorXd& weight = node_weight_[node];
-  output_residual_.noalias() = output_map_ * z;
-  output_residual_ -= node_measurement_[node];
-  weighted_map_.noalias() = (2.0 * weight).asDiagonal() * output_map_;
-  qp_.Q[node].noalias() = output_map_.transpose().lazyProduct(weighted_map_);
-  qp_.q[node].noalias() = weighted_map_.transpose() * output_residual_;
+  const Eigen::VectorXd& measurement = node_measurement_[node];
+  Eigen::MatrixXd& Q = qp_.Q[node];
+  Eigen::VectorXd& q = qp_.q[node];
+  Q.setZero();
+  q.setZero();
+  for (int r = 0; r < ny_; ++r) {
+    if (weight(r) == 0.0) continue;
+    const int begin = output_row_start_[r];
+    const int end = output_row_start_[r + 1];
+    double residual = -measurement(r);
+    for (int e = begin; e < end; ++e) residual += output_value_[e] * z(output_column_[e]);
+    const double w = 2.0 * weight(r);
+    for (int e = begin; e < end; ++e) {
+      const int i = output_column_[e];
+      const double wc = w * output_value_[e];
+      q(i) += wc * residual;
+      for (int f = begin; f < end; ++f) Q(i, output_column_[f]) += wc * output_value_[f];
+    }
+  }
   if (node == 0) {
     arrival_gradient_ = z - arrival_.state();
     qp_.Q[0] += 2.0 * arrival_.weight();

@@ -93,6 +93,7 @@ class MheArrivalCost {
   Eigen::MatrixXd next_weight_;
   Eigen::VectorXd clamped_inverse_;
   Eigen::LDLT<Eigen::MatrixXd> ldlt_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen_;
 };
 

@@ -148,7 +148,11 @@ class MheRtiSolver {
   Eigen::MatrixXd no_parameter_sensitivity_;
   Eigen::VectorXd next_state_;
   Eigen::VectorXd output_residual_;
-  Eigen::MatrixXd weighted_map_;  ///< W C (ny x nz).
+  /// The nonzero entries of output_map_ row by row (compressed rows): the node costs touch
+  /// only these.
+  std::vector<int> output_row_start_;
+  std::vector<int> output_column_;
+  std::vector<double> output_value_;
   Eigen::VectorXd arrival_gradient_;
   Eigen::MatrixXd shift_A_;
   Eigen::MatrixXd shift_B_;
