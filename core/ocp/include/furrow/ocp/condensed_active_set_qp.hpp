@@ -71,8 +71,9 @@ class CondensedActiveSetQp {
                       const Eigen::VectorXd& upper, ActiveSetStart start) noexcept;
 
   /// Replaces the working set the next `working_set` start begins from. Returns false (and
-  /// leaves it empty) for a row out of range or a row listed twice, or for more entries than
-  /// variables. Bounds that are infinite or linearly dependent at solve time are skipped then.
+  /// leaves it empty) for a row out of range, a row listed twice, or more entries than
+  /// min(variables, constraints). Bounds that are infinite or linearly dependent at solve time
+  /// are skipped then.
   bool set_working_set(std::span<const ActiveBound> bounds) noexcept;
   void clear_working_set() noexcept { working_count_ = 0; }
   std::span<const ActiveBound> working_set() const noexcept {
