@@ -54,19 +54,18 @@ void MheAugmentedDynamics::assemble(const Eigen::MatrixXd& inner_A, const Eigen:
                                     const Eigen::MatrixXd& inner_P, Eigen::Ref<Eigen::MatrixXd> A,
                                     Eigen::Ref<Eigen::MatrixXd> B,
                                     Eigen::Ref<Eigen::MatrixXd> /*P*/) const noexcept {
+  // Every entry written once: z_next = (F(x, u, p), p_constant).
   const int nx = model_state_size();
   const int nu = model_input_size();
-  A.setZero();
-  B.setZero();
+  const int nc = static_cast<int>(constant_.size());
+  const int nq = static_cast<int>(per_interval_.size());
   A.topLeftCorner(nx, nx) = inner_A;
+  for (int i = 0; i < nc; ++i) A.col(nx + i).head(nx) = inner_P.col(constant_[i]);
+  A.bottomLeftCorner(nc, nx).setZero();
+  A.bottomRightCorner(nc, nc).setIdentity();
   B.topLeftCorner(nx, nu) = inner_B;
-  for (std::size_t i = 0; i < constant_.size(); ++i) {
-    A.col(nx + i).head(nx) = inner_P.col(constant_[i]);
-    A(nx + i, nx + i) = 1.0;
-  }
-  for (std::size_t i = 0; i < per_interval_.size(); ++i) {
-    B.col(nu + i).head(nx) = inner_P.col(per_interval_[i]);
-  }
+  for (int i = 0; i < nq; ++i) B.col(nu + i).head(nx) = inner_P.col(per_interval_[i]);
+  B.bottomRows(nc).setZero();
 }
 
 }  // namespace furrow::ocp

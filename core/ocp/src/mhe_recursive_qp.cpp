@@ -92,12 +92,11 @@ class BoxQp {
 };
 
 /// L with L L' = P from P's lower triangle (P symmetric); false unless positive definite.
-/// Right-looking: once column j is final it is subtracted from every later column, so the
-/// updates in a row of the loop are independent of each other (no chain of dependent vector
-/// operations). Every update runs over whole columns (the entries above the diagonal are
-/// zeroed once a column is final), which for compile-time sizes are fixed-length vector
-/// operations: faster here than the blocked library routines. Each column sees the same
-/// operations in the same order as in the left-looking form.
+/// Right-looking: once column j's pivot is known the column is subtracted from every later
+/// column, so the updates in a row of the loop are independent of each other (no chain of
+/// dependent vector operations). Every update runs over whole columns (the entries above the
+/// diagonal are zeroed once a column is final), which for compile-time sizes are fixed-length
+/// vector operations: faster here than the blocked library routines.
 template <class Input, class Matrix>
 bool lower_cholesky(const Input& P, Matrix& L) noexcept {
   const Eigen::Index n = P.rows();
@@ -105,9 +104,14 @@ bool lower_cholesky(const Input& P, Matrix& L) noexcept {
   for (Eigen::Index j = 0; j < n; ++j) {
     const double diagonal = L(j, j);
     if (!(diagonal > 0.0) || !std::isfinite(diagonal)) return false;
-    L.col(j) *= 1.0 / std::sqrt(diagonal);
+    // The later columns take the unscaled column over the pivot (l_ij l_j = u_ij u_j / d), so
+    // the next pivot waits for one division only; the square root runs beside it. Entries
+    // above a column's diagonal are don't-cares until it is final.
+    const double inverse_pivot = 1.0 / diagonal;
+    const double scale = 1.0 / std::sqrt(diagonal);
+    for (Eigen::Index i = j + 1; i < n; ++i) L.col(i) -= (L(i, j) * inverse_pivot) * L.col(j);
+    L.col(j) *= scale;
     L.col(j).head(j).setZero();
-    for (Eigen::Index i = j + 1; i < n; ++i) L.col(i) -= L(i, j) * L.col(j);
   }
   return true;
 }
@@ -130,9 +134,21 @@ void forward_substitute(const Matrix& L, const double* reciprocal, Rhs& X,
   }
 }
 
-template <class Matrix, class Rhs>
-void forward_substitute(const Matrix& L, const double* reciprocal, Rhs& X) noexcept {
-  forward_substitute(L, reciprocal, X, [](Eigen::Index) { return Eigen::Index{0}; });
+/// X <- L^-1 X and v <- L^-1 v in one sweep (v as one more column of X).
+template <class Matrix, class Rhs, class Vector>
+void forward_substitute_both(const Matrix& L, const double* reciprocal, Rhs& X,
+                             Vector& v) noexcept {
+  const Eigen::Index n = L.rows();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    for (Eigen::Index j = 0; j < X.cols(); ++j) {
+      const double x = X(k, j) * reciprocal[k];
+      X.col(j) -= x * L.col(k);
+      X(k, j) = x;
+    }
+    const double x = v(k) * reciprocal[k];
+    v -= x * L.col(k);
+    v(k) = x;
+  }
 }
 
 /// L^-1 of a lower-triangular L (zeros above the diagonal) with a positive diagonal: forward
@@ -188,7 +204,7 @@ class Kernel final : public MheRecursiveQp {
       : dims_(dims),
         nz_(dims.nx),
         nw_(dims.nu),
-        dhat_(dims.horizon, VecZ::Zero(dims.nx)),
+        whitened_gradient_(dims.horizon, VecZ::Zero(dims.nx)),
         ehat_(dims.horizon, VecW::Zero(dims.nu)),
         mean_(dims.horizon, VecZ::Zero(dims.nx)),
         cost_factor_(dims.horizon, MatZ::Zero(dims.nx, dims.nx)),
@@ -236,18 +252,18 @@ class Kernel final : public MheRecursiveQp {
       }
       double* reciprocal = cost_reciprocal_[k].data();
       for (int i = 0; i < nz_; ++i) reciprocal[i] = 1.0 / factor(i, i);
-      innovation_ = info_vector_;
-      forward_substitute(factor, reciprocal, innovation_);
-      back_substitute_transposed(factor, reciprocal, innovation_);
-      dhat_[k] = -innovation_;
+      // With g = L^-1 p: minimiser -L^-T g and A times it -W'g, so g is kept (the smoother
+      // applies L^-T once) and solved for together with W.
       const auto A = map_z(qp.A[k]);
       MatZ& whitened = whitened_[k];
+      VecZ& whitened_gradient = whitened_gradient_[k];
       whitened = A.transpose();
-      forward_substitute(factor, reciprocal, whitened);
+      whitened_gradient = info_vector_;
+      forward_substitute_both(factor, reciprocal, whitened, whitened_gradient);
       lower_gram(whitened, prediction_);
       mirror_lower(prediction_);
-      mean_[k].noalias() = A * dhat_[k];
-      mean_[k] += qp.b[k];
+      mean_[k] = qp.b[k];
+      mean_[k].noalias() -= whitened.transpose() * whitened_gradient;
       if (k == N - 1) {
         last_prediction_partial_ = prediction_;
         last_mean_partial_ = mean_[k];
@@ -290,8 +306,8 @@ class Kernel final : public MheRecursiveQp {
     const MheRecursiveResult boxed = apply_node_bounds(qp, feasibility_tolerance);
     if (!boxed.solved()) return boxed;
 
-    // Smoother back to node 0: y = M^-1 (d_{k+1} - m_k), d_k = dhat + P^-1 A' y,
-    // e_k = ehat + R^-1 B' y.
+    // Smoother back to node 0: y = M^-1 (d_{k+1} - m_k), d_k = dhat + P^-1 A' y =
+    // L^-T (W y - g), e_k = ehat + R^-1 B' y.
     solution.x[N] = step_;
     for (int k = N - 1; k >= 0; --k) {
       innovation_ = solution.x[k + 1];
@@ -299,9 +315,9 @@ class Kernel final : public MheRecursiveQp {
       whitened_innovation_.noalias() = prediction_factor_inverse_[k] * innovation_;
       innovation_.noalias() = prediction_factor_inverse_[k].transpose() * whitened_innovation_;
       whitened_innovation_.noalias() = whitened_[k] * innovation_;
+      whitened_innovation_ -= whitened_gradient_[k];
       back_substitute_transposed(cost_factor_[k], cost_reciprocal_[k].data(), whitened_innovation_);
-      solution.x[k] = dhat_[k];
-      solution.x[k] += whitened_innovation_;
+      solution.x[k] = whitened_innovation_;
       solution.u[k] = ehat_[k];
       solution.u[k].noalias() += input_map_[k] * innovation_;
     }
@@ -439,7 +455,7 @@ class Kernel final : public MheRecursiveQp {
   // Per interval k: minimisers of V_k and of the input cost, the predicted mean m_k, and what
   // the smoother needs: P_k^-1 A_k' = L_k^-T W_k, the inverse Cholesky factor of M_k,
   // R_k^-1 B_k'.
-  Stages<VecZ> dhat_;
+  Stages<VecZ> whitened_gradient_;  ///< L_k^-1 p_k.
   Stages<VecW> ehat_;
   Stages<VecZ> mean_;
   Stages<MatZ> cost_factor_;      ///< L_k with L_k L_k' = P_k.
