@@ -14,7 +14,14 @@
 //         const Eigen::Matrix<Scalar, kParameterSize, 1>& p) const;   // xdot
 //   };
 // The input and parameters are held constant over the interval (zero-order hold).
+//
+// Optionally the Model declares the states its right-hand side reads:
+//     static constexpr std::array<bool, kStateSize> kStateEntersRhs = {...};
+// A state marked false (e.g. a position under translation invariance) enters no stage, so
+// x_next = x + h sum b_i k_i depends on it only through x itself: its column of A is the unit
+// vector and it is not seeded. Fewer AutoDiff directions give the same A, B, P.
 
+#include <array>
 #include <stdexcept>
 #include <string>
 #include <unsupported/Eigen/AutoDiff>
@@ -24,6 +31,34 @@
 namespace furrow::ocp {
 
 enum class ParameterSensitivity : bool { skip = false, compute = true };
+
+namespace rk4_detail {
+template <class Model>
+constexpr std::array<bool, Model::kStateSize> states_entering_rhs() noexcept {
+  std::array<bool, Model::kStateSize> entering{};
+  if constexpr (requires { Model::kStateEntersRhs; }) {
+    entering = Model::kStateEntersRhs;
+  } else {
+    entering.fill(true);
+  }
+  return entering;
+}
+template <class Model>
+constexpr std::array<int, Model::kStateSize> state_directions() noexcept {
+  std::array<int, Model::kStateSize> direction{};
+  int seeded = 0;
+  for (int i = 0; i < Model::kStateSize; ++i) {
+    direction[i] = states_entering_rhs<Model>()[i] ? seeded++ : -1;
+  }
+  return direction;
+}
+template <class Model>
+constexpr int seeded_states() noexcept {
+  int seeded = 0;
+  for (bool entering : states_entering_rhs<Model>()) seeded += entering ? 1 : 0;
+  return seeded;
+}
+}  // namespace rk4_detail
 
 template <class Model>
 class Rk4Integrator final : public DiscreteDynamics {
@@ -81,9 +116,9 @@ class Rk4Integrator final : public DiscreteDynamics {
                  Eigen::Ref<Eigen::MatrixXd> A, Eigen::Ref<Eigen::MatrixXd> B,
                  Eigen::Ref<Eigen::MatrixXd> P) noexcept override {
     if (parameter_sensitivity_ == ParameterSensitivity::compute) {
-      linearize_seeded<kNx + kNu + kNp>(x, u, p, x_next, A, B, &P);
+      linearize_seeded<kSeededStates + kNu + kNp>(x, u, p, x_next, A, B, &P);
     } else {
-      linearize_seeded<kNx + kNu>(x, u, p, x_next, A, B, nullptr);
+      linearize_seeded<kSeededStates + kNu>(x, u, p, x_next, A, B, nullptr);
     }
   }
 
@@ -106,7 +141,11 @@ class Rk4Integrator final : public DiscreteDynamics {
     return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
 
-  // Seeds directions in the order (x, u, p); kDirections decides whether p is seeded.
+  /// AutoDiff direction of each state, -1 for one the right-hand side does not read.
+  static constexpr std::array<int, kNx> kStateDirection = rk4_detail::state_directions<Model>();
+  static constexpr int kSeededStates = rk4_detail::seeded_states<Model>();
+
+  // Seeds directions in the order (seeded x, u, p); kDirections decides whether p is seeded.
   template <int kDirections>
   void linearize_seeded(const Eigen::Ref<const Eigen::VectorXd>& x,
                         const Eigen::Ref<const Eigen::VectorXd>& u,
@@ -115,15 +154,18 @@ class Rk4Integrator final : public DiscreteDynamics {
                         Eigen::Ref<Eigen::MatrixXd> B, Eigen::Ref<Eigen::MatrixXd>* P) const {
     using Derivatives = Eigen::Matrix<double, kDirections, 1>;
     using Dual = Eigen::AutoDiffScalar<Derivatives>;
-    constexpr bool seed_parameters = kDirections == kNx + kNu + kNp;
+    constexpr bool seed_parameters = kDirections == kSeededStates + kNu + kNp;
 
     State<Dual> state;
     Input<Dual> input;
     Parameters<Dual> parameters;
-    for (int i = 0; i < kNx; ++i) state(i) = Dual(x(i), kDirections, i);
-    for (int i = 0; i < kNu; ++i) input(i) = Dual(u(i), kDirections, kNx + i);
+    for (int i = 0; i < kNx; ++i) {
+      state(i) = kStateDirection[i] >= 0 ? Dual(x(i), kDirections, kStateDirection[i])
+                                         : Dual(x(i), Derivatives::Zero());
+    }
+    for (int i = 0; i < kNu; ++i) input(i) = Dual(u(i), kDirections, kSeededStates + i);
     for (int i = 0; i < kNp; ++i) {
-      parameters(i) = seed_parameters ? Dual(p(i), kDirections, kNx + kNu + i)
+      parameters(i) = seed_parameters ? Dual(p(i), kDirections, kSeededStates + kNu + i)
                                       : Dual(p(i), Derivatives::Zero());
     }
     for (int step = 0; step < steps_; ++step) {
@@ -132,10 +174,12 @@ class Rk4Integrator final : public DiscreteDynamics {
     for (int i = 0; i < kNx; ++i) {
       x_next(i) = state(i).value();
       const Derivatives& d = state(i).derivatives();
-      A.row(i) = d.template segment<kNx>(0).transpose();
-      B.row(i) = d.template segment<kNu>(kNx).transpose();
+      for (int j = 0; j < kNx; ++j) {
+        A(i, j) = kStateDirection[j] >= 0 ? d(kStateDirection[j]) : (i == j ? 1.0 : 0.0);
+      }
+      B.row(i) = d.template segment<kNu>(kSeededStates).transpose();
       if constexpr (seed_parameters) {
-        P->row(i) = d.template segment<kNp>(kNx + kNu).transpose();
+        P->row(i) = d.template segment<kNp>(kSeededStates + kNu).transpose();
       }
     }
   }

@@ -2,6 +2,8 @@
 // The paper's adaptive kinematic model (furrow::model::derivative, eq. 1) in the Model shape
 // that Rk4Integrator takes, so that NMPC and NMHE integrate the very same right-hand side.
 
+#include <array>
+
 #include "furrow/model/adaptive_kinematic_model.hpp"
 #include "furrow/model/vehicle_constants.hpp"
 #include "furrow/model/vehicle_layout.hpp"
@@ -27,6 +29,15 @@ struct VehicleKinematics {
   static constexpr int kStateSize = model::kStateSize;
   static constexpr int kInputSize = model::kInputSize;
   static constexpr int kParameterSize = model::kParameterSize;
+  /// Eq. (1) reads the yaws and the speed, never the positions (translation invariance), in
+  /// every articulation source: Rk4Integrator seeds no AutoDiff direction for them.
+  static constexpr std::array<bool, kStateSize> kStateEntersRhs = [] {
+    std::array<bool, kStateSize> entering{};
+    entering[model::state::psit] = true;
+    entering[model::state::psii] = true;
+    entering[model::state::v] = true;
+    return entering;
+  }();
 
   model::VehicleConstants constants{};
   ArticulationSource articulation = ArticulationSource::parameter;
