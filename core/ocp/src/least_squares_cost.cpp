@@ -30,6 +30,12 @@ LeastSquaresCost::LeastSquaresCost(Eigen::MatrixXd state_map, Eigen::MatrixXd in
   if (!weight_.isApprox(weight_.transpose(), 1e-12)) {
     throw std::invalid_argument("LeastSquaresCost: weight must be symmetric");
   }
+  diagonal_weight_ = true;
+  for (Eigen::Index j = 0; j < weight_.cols(); ++j) {
+    for (Eigen::Index i = 0; i < weight_.rows(); ++i) {
+      diagonal_weight_ = diagonal_weight_ && (i == j || weight_(i, j) == 0.0);
+    }
+  }
 }
 
 LeastSquaresCost LeastSquaresCost::on_state(const Eigen::MatrixXd& weight) {
@@ -68,6 +74,10 @@ double LeastSquaresCost::weighted_square(
   const Eigen::Index n = weight_.rows();
   const double* w = weight_.data();
   double total = 0.0;
+  if (diagonal_weight_) {  // The paper's weights: n products instead of n^2.
+    for (Eigen::Index i = 0; i < n; ++i) total += residual(i) * (w[i + i * n] * residual(i));
+    return total;
+  }
   for (Eigen::Index i = 0; i < n; ++i) {
     double row = 0.0;
     for (Eigen::Index j = 0; j < n; ++j) row += w[i + j * n] * residual(j);

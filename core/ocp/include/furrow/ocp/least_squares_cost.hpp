@@ -43,6 +43,7 @@ class LeastSquaresCost {
   Eigen::MatrixXd state_map_;
   Eigen::MatrixXd input_map_;
   Eigen::MatrixXd weight_;
+  bool diagonal_weight_ = false;  ///< Every off-diagonal entry of weight_ is exactly zero.
 };
 
 }  // namespace furrow::ocp
