@@ -1,8 +1,9 @@
 // `furrow run configs/nmhe_nmpc.toml`, `configs/ekf_nmpc.toml` and `configs/ekf_lmpc.toml`: each
 // framework completes the paper's wet figure-8 on the simulated vehicle (seed 7), stays on track,
 // never needs the fallback, keeps every command within the actuator bounds; the NMHE's learnt
-// traction makes the NMPC track better than with the EKF, and NMHE + NMPC tracks better than
-// EKF + ISL-LMPC, the paper's findings.
+// traction makes the NMPC track better than with the EKF, NMHE + NMPC tracks better than
+// EKF + ISL-LMPC (the paper's findings), and the LMPC's wheel-heading trailer steering beats
+// the paper's inverse.
 
 #include <gtest/gtest.h>
 
@@ -24,16 +25,23 @@ struct FrameworkRun {
   std::string summary;
 };
 
-/// Each config runs once per test process, whichever test asks first.
-const FrameworkRun& run_of(const std::string& config) {
+/// Each (config, override) runs once per test process, whichever test asks first.
+const FrameworkRun& run_of(const std::string& config, const std::string& override_setting = "") {
   static std::map<std::string, FrameworkRun> runs;
-  auto found = runs.find(config);
+  const std::string key = config + " " + override_setting;
+  auto found = runs.find(key);
   if (found != runs.end()) return found->second;
   FrameworkRun run;
-  run.directory = temporary_directory(config + "_run");
-  run.result = run_furrow({"run", "configs/" + config + ".toml", "--out", run.directory});
+  run.directory = temporary_directory(config + (override_setting.empty() ? "" : "_set") + "_run");
+  std::vector<std::string> arguments = {"run", "configs/" + config + ".toml", "--out",
+                                        run.directory};
+  if (!override_setting.empty()) {
+    arguments.push_back("--set");
+    arguments.push_back(override_setting);
+  }
+  run.result = run_furrow(arguments);
   if (run.result.exit_code == 0) run.summary = read_file(run.directory + "/summary.json");
-  return runs.emplace(config, std::move(run)).first->second;
+  return runs.emplace(key, std::move(run)).first->second;
 }
 
 struct Tracking {
@@ -130,31 +138,33 @@ TEST(EkfLmpcRun, StaysOnTheTrackWithinThePapersErrorRange) {
               t.tractor_straight, t.tractor_curve, t.tractor_max, t.trailer_straight,
               t.trailer_curve);
   // The paper's ISL-LMPC on the real vehicle: tractor 19 / 37 cm, trailer 15 / 33 cm (straight /
-  // curve). Measured here (seed 7): tractor 26.3 / 17.8 cm, trailer 58.9 / 47.2 cm: the ISL
-  // inverse steers the trailer by beta, which the trailer's own hitch dynamics undo
-  // (docs/lmpc.md). Bounds: measured plus ~30 %; a controller that loses the track is metres off.
+  // curve). Measured here (seed 7): tractor 26.3 / 17.8 cm, trailer 27.2 / 18.3 cm, the trailer
+  // steered by its wheel's heading (docs/lmpc.md). Bounds: measured plus ~30 %; a controller
+  // that loses the track is metres off.
   EXPECT_LT(t.tractor_straight, 0.35);
-  EXPECT_LT(t.tractor_curve, 0.33);
+  EXPECT_LT(t.tractor_curve, 0.25);
   EXPECT_LT(t.tractor_max, 2.3);
-  EXPECT_LT(t.trailer_straight, 0.77);
-  EXPECT_LT(t.trailer_curve, 0.62);
+  EXPECT_LT(t.trailer_straight, 0.35);
+  EXPECT_LT(t.trailer_curve, 0.25);
 }
 
-TEST(FrameworkComparison, NmpcTracksTheTrailerBetterThanTheIslLmpc) {
-  const FrameworkRun& nmpc = run_of("ekf_nmpc");
-  const FrameworkRun& lmpc = run_of("ekf_lmpc");
-  ASSERT_EQ(nmpc.result.exit_code, 0) << nmpc.result.err;
-  ASSERT_EQ(lmpc.result.exit_code, 0) << lmpc.result.err;
-  const Tracking n = tracking_of(nmpc), l = tracking_of(lmpc);
-  // Same scenario, seed and estimator. Measured: trailer 23.4 / 18.2 cm (NMPC) against 58.9 /
-  // 47.2 cm (LMPC); the tractors are within 3 cm of each other (23.5 / 18.6 against 26.3 /
-  // 17.8 cm), so the comparison is the trailer's, with a margin of 2x.
-  EXPECT_LT(2.0 * n.trailer_straight, l.trailer_straight);
-  EXPECT_LT(2.0 * n.trailer_curve, l.trailer_curve);
-  EXPECT_LT(n.tractor_straight, l.tractor_straight);
+TEST(FrameworkComparison, WheelHeadingTrailerSteeringHalvesTheTrailerErrorOfThePapersInverse) {
+  const FrameworkRun& heading = run_of("ekf_lmpc");
+  const FrameworkRun& paper = run_of("ekf_lmpc", "controller.trailer_steering=\"yaw_rate\"");
+  ASSERT_EQ(heading.result.exit_code, 0) << heading.result.err;
+  ASSERT_EQ(paper.result.exit_code, 0) << paper.result.err;
+  const Tracking h = tracking_of(heading), p = tracking_of(paper);
+  std::printf("EKF + LMPC, paper's trailer inverse: tractor %.3f / %.3f, trailer %.3f / %.3f m\n",
+              p.tractor_straight, p.tractor_curve, p.trailer_straight, p.trailer_curve);
+  // The paper's inverse sets eta delta^i + beta from the wanted yaw rate with beta measured; on
+  // a towed trailer beta follows -eta delta^i and the steering runs to its stop (675 of 907
+  // ticks at 25 deg). Measured trailer 55.3 / 59.3 cm against 27.2 / 18.3 cm; the tractors
+  // agree within 1 cm.
+  EXPECT_LT(2.0 * h.trailer_straight, p.trailer_straight);
+  EXPECT_LT(2.0 * h.trailer_curve, p.trailer_curve);
+  EXPECT_LT(h.tractor_curve, p.tractor_curve + 0.02);
 }
 
-}  // namespace
 TEST(FrameworkComparison, NmheLearntTractionMakesTheNmpcTrackBetterThanWithTheEkf) {
   const FrameworkRun& nmhe = run_of("nmhe_nmpc");
   const FrameworkRun& ekf = run_of("ekf_nmpc");
@@ -183,12 +193,13 @@ TEST(FrameworkComparison, NmheNmpcTracksBetterThanEkfIslLmpc) {
   ASSERT_EQ(ekf_lmpc.result.exit_code, 0) << ekf_lmpc.result.err;
   const Tracking n = tracking_of(nmhe_nmpc), l = tracking_of(ekf_lmpc);
   // The paper's finding (Sec. V), on both bodies and both kinds of segment. Measured: tractor
-  // 21.9 / 9.4 cm against 26.3 / 17.8 cm, trailer 21.4 / 8.9 cm against 58.9 / 47.2 cm.
+  // 21.9 / 9.4 cm against 26.3 / 17.8 cm, trailer 21.4 / 8.9 cm against 27.2 / 18.3 cm: alike
+  // on the straights (both carry the standing start), half on the curves.
   EXPECT_LT(n.tractor_straight, l.tractor_straight);
+  EXPECT_LT(n.trailer_straight, l.trailer_straight);
   EXPECT_LT(n.tractor_curve, 0.7 * l.tractor_curve);
-  EXPECT_LT(2.0 * n.trailer_straight, l.trailer_straight);
-  EXPECT_LT(2.0 * n.trailer_curve, l.trailer_curve);
+  EXPECT_LT(n.trailer_curve, 0.7 * l.trailer_curve);
 }
 
+}  // namespace
 }  // namespace furrow::testing
-

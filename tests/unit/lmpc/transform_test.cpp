@@ -198,5 +198,32 @@ TEST(InputTransform, ClampsToActuatorBoundsAndSaysWhich) {
   EXPECT_DOUBLE_EQ(out.input(fm::input::hp), 0.0);
 }
 
+TEST(InputTransform, WheelHeadingSteeringRecoversTheSteeringStepThatTurnsTheWheel) {
+  // The trailer wheel heads along psi^i = psi^L - delta^i, psi^L the hitch link's yaw, so a
+  // steering step from delta0 to delta1 over one period T turns the wheel at
+  // psi^L'(delta0) - (delta1 - delta0) / T. Build u_z with that turn rate (perpendicular to the
+  // wheel's heading, any longitudinal part) and the inverse must return delta1.
+  const Traction traction{0.9, 0.8, 0.85};
+  const double period_s = 0.2, beta = 0.12, tractor_steering = -0.2;
+  for (double delta0 : {-0.3, 0.0, 0.2}) {
+    for (double step : {-0.05, 0.0, 0.08}) {
+      const fm::StateVector x = state(0.4, 0.4 - beta - delta0, 1.3);
+      fm::ParameterVector p;
+      p << traction.mu, traction.kappa, traction.eta, beta;
+      const double link_rate = fm::derivative<double>(x, input(tractor_steering, delta0, 0.0), p,
+                                                      kVehicle)(fm::state::psii);
+      const double turn_rate = link_rate - step / period_s;
+      const double w = traction.mu * x(fm::state::v);
+      const double heading = x(fm::state::psii), longitudinal = 0.3;
+      VirtualInput u_z;
+      u_z << 0.1, -0.2, longitudinal * std::cos(heading) - w * turn_rate * std::sin(heading),
+          longitudinal * std::sin(heading) + w * turn_rate * std::cos(heading);
+      const double delta1 = wheel_heading_trailer_steering(u_z, x, beta, tractor_steering, delta0,
+                                                           traction, kVehicle, period_s);
+      EXPECT_NEAR(delta1, delta0 + step, 1e-12) << delta0 << " " << step;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace furrow::lmpc

@@ -72,4 +72,19 @@ ActuatorInput to_actuator_input(const VirtualInput& u_z, const fm::StateVector& 
   return out;
 }
 
+double wheel_heading_trailer_steering(const VirtualInput& u_z, const fm::StateVector& x,
+                                      double beta_rad, double tractor_steering_rad,
+                                      double held_delta_i_rad, const Traction& traction,
+                                      const fm::VehicleConstants& c, double period_s) noexcept {
+  fm::ParameterVector p;
+  p << traction.mu, traction.kappa, traction.eta, beta_rad;
+  fm::InputVector held;
+  held << tractor_steering_rad, held_delta_i_rad, 0.0;
+  const double link_rate = fm::derivative<double>(x, held, p, c)(fm::state::psii);
+  const double w = traction.mu * x(fm::state::v);
+  const double wanted_rate =
+      (-u_z(2) * std::sin(x(fm::state::psii)) + u_z(3) * std::cos(x(fm::state::psii))) / w;
+  return held_delta_i_rad + period_s * (link_rate - wanted_rate);
+}
+
 }  // namespace furrow::lmpc

@@ -160,8 +160,16 @@ fr::TickStatus LmpcController::feedback(const fr::ControlRequest& request,
   }
   const VirtualInput u_z = qp_->first_input();
   const Eigen::Vector2d held(previous(fm::input::delta_t), previous(fm::input::delta_i));
-  const ActuatorInput actuator = to_actuator_input(u_z, x, beta_rad, traction, vehicle_, bounds_,
-                                                   settings_.min_steering_speed_mps, held);
+  ActuatorInput actuator = to_actuator_input(u_z, x, beta_rad, traction, vehicle_, bounds_,
+                                             settings_.min_steering_speed_mps, held);
+  if (settings_.trailer_steering == TrailerSteering::wheel_heading && !actuator.steering_held) {
+    const double wanted_delta_i_rad =
+        wheel_heading_trailer_steering(u_z, x, beta_rad, actuator.input(fm::input::delta_t),
+                                       previous(fm::input::delta_i), traction, vehicle_, period_s_);
+    const double imax = bounds_.max_trailer_steering_rad;
+    actuator.input(fm::input::delta_i) = std::clamp(wanted_delta_i_rad, -imax, imax);
+    actuator.clamped_delta_i = actuator.input(fm::input::delta_i) != wanted_delta_i_rad;
+  }
   if (!actuator.input.allFinite()) {
     write_hold(request, command);
     return fr::TickStatus::failed("lmpc: non-finite actuator input");

@@ -86,7 +86,14 @@ fr::ParameterSchema lmpc_schema() {
             .default_value = std::string("hitch_geometry"),
             .choices = {"hitch_geometry", "estimate"},
             .doc = "Trailer pose for z5..z8: from the tractor pose, beta and the last delta^i, "
-                   "or the estimator's x^i, y^i, psi^i"});
+                   "or the estimator's x^i, y^i, psi^i"})
+      .add({.key = "trailer_steering",
+            .type = fr::ParameterType::string,
+            .default_value = std::string("wheel_heading"),
+            .choices = {"wheel_heading", "yaw_rate"},
+            .doc = "delta^i from the trailer's virtual input: turn the wheel's heading at the "
+                   "wanted rate (psi^i' = psi^L' - delta^i'), or the paper's inverse of eq. (1)'s "
+                   "yaw rate (drives a towed trailer's steering to its stop)"});
   return schema;
 }
 
@@ -114,6 +121,9 @@ fr::Status read_lmpc_settings(const fr::ParameterSet& parameters, LmpcSettings& 
   s.use_traction_estimates = parameters.boolean("use_traction_estimates");
   s.trailer_pose = parameters.string("trailer_pose") == "estimate" ? TrailerPose::estimate
                                                                    : TrailerPose::hitch_geometry;
+  s.trailer_steering = parameters.string("trailer_steering") == "yaw_rate"
+                           ? TrailerSteering::yaw_rate
+                           : TrailerSteering::wheel_heading;
   return fr::Status::ok();
 }
 

@@ -56,4 +56,17 @@ ActuatorInput to_actuator_input(const VirtualInput& u_z, const model::StateVecto
                                 const ActuatorBounds& bounds, double min_steering_speed_mps,
                                 const Eigen::Vector2d& held_steering_rad) noexcept;
 
+/// delta^i that turns the trailer wheel's heading at the rate u_z asks for, one period ahead.
+/// The wheel heads along psi^i = psi^L - delta^i, psi^L = psi^t - beta the yaw of the link at
+/// the hitch, so psi^i' = psi^L' - delta^i'. psi^L' is eq. (1)'s trailer yaw rate at the
+/// measured beta with the steering held at `held_delta_i_rad` (eq. (1) was derived for a held
+/// delta^i), taken with the tractor steering `tractor_steering_rad` about to be applied; the
+/// wanted rate is the perpendicular part of (u_z3, u_z4) over w. Unclamped; finite for finite
+/// arguments and |w| > 0.
+double wheel_heading_trailer_steering(const VirtualInput& u_z, const model::StateVector& x,
+                                      double beta_rad, double tractor_steering_rad,
+                                      double held_delta_i_rad, const Traction& traction,
+                                      const model::VehicleConstants& constants,
+                                      double period_s) noexcept;
+
 }  // namespace furrow::lmpc

@@ -11,6 +11,15 @@ namespace furrow::lmpc {
 
 enum class TrailerPose { hitch_geometry, estimate };
 
+/// How the trailer's virtual input becomes delta^i (docs/lmpc.md, "Trailer steering").
+enum class TrailerSteering {
+  /// Steer the wheel's heading: psi^i' = psi^L' - delta^i', with the link's yaw rate psi^L' from
+  /// eq. (1) at the measured beta; delta^i moves by one period of the difference.
+  wheel_heading,
+  /// The paper's inverse: sin(eta delta^i + beta) from the wanted yaw rate of eq. (1).
+  yaw_rate,
+};
+
 struct LmpcSettings {
   double horizon_s = 3.0;  ///< t_h; N = round(horizon_s / period_s) intervals.
   /// Q on (z - z_r), z = (x^t, y^t, w cos psi^t, w sin psi^t, x^i, y^i, w cos psi^i, w sin psi^i).
@@ -36,6 +45,7 @@ struct LmpcSettings {
   /// Where the trailer's pose (x^i, y^i, psi^i) comes from: the tractor's pose, beta and the
   /// last commanded delta^i through the hitch geometry, or the estimator's trailer states.
   TrailerPose trailer_pose = TrailerPose::hitch_geometry;
+  TrailerSteering trailer_steering = TrailerSteering::wheel_heading;
 };
 
 runtime::ParameterSchema lmpc_schema();
