@@ -1,5 +1,6 @@
 // The KKT residual every QP backend is held against, and the data checks every backend makes.
 
+#include <algorithm>
 #include <cmath>
 
 #include "furrow/ocp/qp_solver.hpp"
@@ -51,6 +52,21 @@ double row_dot(const Eigen::MatrixXd& m, Eigen::Index i, const Eigen::VectorXd& 
   for (Eigen::Index j = 0; j < v.size(); ++j) sum += a[j * rows] * v[j];
   return sum;
 }
+
+/// y[0, rows) += m v for the column-major m: the inner loop runs down a column, which the
+/// compiler vectorises (a row-wise dot product strides through memory).
+void add_product(const Eigen::MatrixXd& m, const Eigen::VectorXd& v, double* y) noexcept {
+  const Eigen::Index rows = m.rows();
+  for (Eigen::Index j = 0; j < m.cols(); ++j) {
+    const double* column = m.data() + j * rows;
+    const double vj = v[j];
+    for (Eigen::Index i = 0; i < rows; ++i) y[i] += column[i] * vj;
+  }
+}
+
+// Stages up to this size take the column-wise products into stack buffers; larger ones the
+// row-wise dot products, which need no buffer.
+constexpr Eigen::Index kBufferedSize = 64;
 
 /// Column i of m times v (m(:, i) . v).
 double col_dot(const Eigen::MatrixXd& m, Eigen::Index i, const Eigen::VectorXd& v) noexcept {
@@ -108,10 +124,25 @@ KktResiduals kkt_residuals(const OcpQp& qp, const OcpQpSolution& s) noexcept {
     return out;
   }
   const int n = d.horizon;
+  const bool buffered = d.nx <= kBufferedSize && d.nu <= kBufferedSize;
+  double qx[kBufferedSize], sx[kBufferedSize], ru[kBufferedSize], ax[kBufferedSize];
   for (int k = 0; k <= n; ++k) {
     const bool fixed_x0 = (k == 0 && qp.initial_state_fixed);
+    if (buffered) {
+      std::fill(qx, qx + d.nx, 0.0);
+      add_product(qp.Q[k], s.x[k], qx);
+      if (k < n) {
+        std::fill(sx, sx + d.nu, 0.0);
+        add_product(qp.S[k], s.x[k], sx);
+        std::fill(ru, ru + d.nu, 0.0);
+        add_product(qp.R[k], s.u[k], ru);
+        std::fill(ax, ax + d.nx, 0.0);
+        add_product(qp.A[k], s.x[k], ax);
+        add_product(qp.B[k], s.u[k], ax);
+      }
+    }
     for (int i = 0; i < d.nx; ++i) {
-      double g = row_dot(qp.Q[k], i, s.x[k]) + qp.q[k][i];
+      double g = (buffered ? qx[i] : row_dot(qp.Q[k], i, s.x[k])) + qp.q[k][i];
       if (k < n) g += col_dot(qp.S[k], i, s.u[k]) + col_dot(qp.A[k], i, s.pi[k]);
       if (k > 0) g -= s.pi[k - 1][i];
       if (fixed_x0) {
@@ -127,13 +158,16 @@ KktResiduals kkt_residuals(const OcpQp& qp, const OcpQpSolution& s) noexcept {
                     !fixed_x0, out);
     if (k == n) break;
     for (int i = 0; i < d.nu; ++i) {
-      const double g = row_dot(qp.S[k], i, s.x[k]) + row_dot(qp.R[k], i, s.u[k]) + qp.r[k][i] +
-                       col_dot(qp.B[k], i, s.pi[k]) + s.lam_u_upper[k][i] - s.lam_u_lower[k][i];
+      const double products =
+          buffered ? sx[i] + ru[i] : row_dot(qp.S[k], i, s.x[k]) + row_dot(qp.R[k], i, s.u[k]);
+      const double g = products + qp.r[k][i] + col_dot(qp.B[k], i, s.pi[k]) + s.lam_u_upper[k][i] -
+                       s.lam_u_lower[k][i];
       raise(out.stationarity, std::abs(g));
     }
     for (int i = 0; i < d.nx; ++i) {
-      const double c =
-          row_dot(qp.A[k], i, s.x[k]) + row_dot(qp.B[k], i, s.u[k]) + qp.b[k][i] - s.x[k + 1][i];
+      const double products =
+          buffered ? ax[i] : row_dot(qp.A[k], i, s.x[k]) + row_dot(qp.B[k], i, s.u[k]);
+      const double c = products + qp.b[k][i] - s.x[k + 1][i];
       raise(out.dynamics, std::abs(c));
     }
     add_bound_terms(s.u[k], qp.u_lower[k], qp.u_upper[k], s.lam_u_lower[k], s.lam_u_upper[k], true,
