@@ -1,11 +1,10 @@
-// nmhe_prepare / nmhe_feedback: the two halves of one NMHE real-time iteration (N = 15,
-// 10 augmented states, 4 augmented inputs) on measurements of the simulated vehicle driving
+// nmhe_prepare / nmhe_feedback: the two halves of one NMHE real-time iteration (default
+// options: N = 15, 10 augmented states, 3 inputs) on measurements of the simulated vehicle driving
 // a slalom on wet ground with the paper's noise. Each phase is timed on its own (manual time),
 // the other runs untimed in between. The clock is the thread's CPU time, so that time the
 // process spends descheduled on a loaded machine does not count.
 
 #include <benchmark/benchmark.h>
-
 #include <time.h>
 
 #include <vector>
