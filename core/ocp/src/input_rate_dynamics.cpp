@@ -22,23 +22,13 @@ void InputRateDynamics::assemble(const Eigen::MatrixXd& inner_A, const Eigen::Ma
                                  Eigen::Ref<Eigen::MatrixXd> P) const noexcept {
   const int nx = model_state_size();
   const int nu = model_input_size();
-  // dz_next/dz = [[A, B], [0, I]], dz_next/ddu = [[B], [I]], dz_next/dp = [[P], [0]]. Written
-  // coefficient by coefficient: Eigen's dynamic block assignments cost more in setup than in
-  // copying at these sizes, and prepare() assembles one per interval.
-  for (int j = 0; j < nx + nu; ++j) {
-    for (int i = 0; i < nx + nu; ++i) {
-      double value = 0.0;
-      if (i < nx) {
-        value = j < nx ? inner_A(i, j) : inner_B(i, j - nx);
-      } else {
-        value = (j >= nx && i == j) ? 1.0 : 0.0;
-      }
-      A(i, j) = value;
-    }
-  }
-  for (int j = 0; j < nu; ++j) {
-    for (int i = 0; i < nx + nu; ++i) B(i, j) = i < nx ? inner_B(i, j) : (i - nx == j ? 1.0 : 0.0);
-  }
+  // dz_next/dz = [[A, B], [0, I]], dz_next/ddu = [[B], [I]], dz_next/dp = [[P], [0]].
+  A.setZero();
+  A.topLeftCorner(nx, nx) = inner_A;
+  A.topRightCorner(nx, nu) = inner_B;
+  A.bottomRightCorner(nu, nu).setIdentity();
+  B.topRows(nx) = inner_B;
+  B.bottomRows(nu).setIdentity();
   if (inner().computes_parameter_sensitivity()) {
     P.topRows(nx) = inner_P;
     P.bottomRows(nu).setZero();
