@@ -36,12 +36,7 @@ struct DenseQp {
 DenseQp random_dense_qp(int n, int general, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  auto random_matrix = [&](int rows, int cols) {
-    Eigen::MatrixXd m(rows, cols);
-    for (int j = 0; j < cols; ++j)
-      for (int i = 0; i < rows; ++i) m(i, j) = uni(rng);
-    return m;
-  };
+  auto random_matrix = [&](int rows, int cols) { return testing::uniform_matrix(rng, rows, cols); };
   DenseQp qp;
   const Eigen::MatrixXd l = 0.5 * random_matrix(n, n);
   qp.hessian = l * l.transpose() + Eigen::MatrixXd::Identity(n, n);

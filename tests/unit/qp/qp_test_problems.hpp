@@ -18,17 +18,20 @@ struct RandomQpOptions {
   bool initial_state_fixed = true;
 };
 
+/// A rows x cols matrix of entries uniform in [-1, 1], drawn column by column from `rng`.
+inline Eigen::MatrixXd uniform_matrix(std::mt19937& rng, int rows, int cols) {
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  Eigen::MatrixXd m(rows, cols);
+  for (int j = 0; j < cols; ++j)
+    for (int i = 0; i < rows; ++i) m(i, j) = uni(rng);
+  return m;
+}
+
 /// A strictly convex OCP QP with mildly unstable dynamics, seeded. Each stage Hessian is
 /// L L' + 0.05 I for a random L, so [Q S'; S R] is positive definite.
 inline OcpQp random_qp(const OcpQpDimensions& d, unsigned seed, const RandomQpOptions& o = {}) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  auto random_matrix = [&](int rows, int cols) {
-    Eigen::MatrixXd m(rows, cols);
-    for (int j = 0; j < cols; ++j)
-      for (int i = 0; i < rows; ++i) m(i, j) = uni(rng);
-    return m;
-  };
+  auto random_matrix = [&](int rows, int cols) { return uniform_matrix(rng, rows, cols); };
   OcpQp qp(d);
   const int nv = d.nx + d.nu;
   for (int k = 0; k <= d.horizon; ++k) {
