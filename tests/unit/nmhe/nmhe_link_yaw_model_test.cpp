@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <sstream>
 
 #include "furrow/model/vehicle_constants.hpp"
 #include "furrow/model/vehicle_layout.hpp"
@@ -111,6 +114,30 @@ TEST(NmheLinkYawModel, SensitivitiesEqualCentralDifferences) {
   }
   // beta is taken from the state, so its parameter column is zero.
   EXPECT_EQ(P.col(par::beta).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(NmheLinkYawModel, OneRk4StepPerPeriodIsAsGoodAsTheConvergedFlow) {
+  // The NMHE's default integration.rk4_steps = 1 (as the NMPC's and the EKF's): at the extreme
+  // of the scenario's envelope (2 m/s, both steering angles at their bounds, a hard hitch
+  // angle) one RK4 step over 0.2 s must stay within a hundredth of the GNSS noise (0.3 mm
+  // against 0.03 m) and 3e-4 rad of 64 steps. Measured: 5.8e-5 m, 5.4e-5 rad, 3e-8 m/s.
+  const model::VehicleConstants constants;
+  const VehicleKinematics kinematics{constants, ArticulationSource::link_yaw};
+  Rk4Integrator<VehicleKinematics> one(kinematics, 0.2, 1), converged(kinematics, 0.2, 64);
+  Eigen::VectorXd x(model::kStateSize), u(model::kInputSize), p(model::kParameterSize);
+  x << 0.0, 0.0, 0.3, -2.0, -0.4, 0.9, 2.0;
+  u << 0.61, -0.436, 100.0;
+  p << 1.0, 1.0, 1.0, 0.0;
+  Eigen::VectorXd a(model::kStateSize), b(model::kStateSize);
+  one.simulate(x, u, p, a);
+  converged.simulate(x, u, p, b);
+  const Eigen::VectorXd gap = (a - b).cwiseAbs();
+  std::printf("one RK4 step against 64: %s\n",
+              (std::ostringstream{} << gap.transpose()).str().c_str());
+  EXPECT_LT(std::max({gap(st::xt), gap(st::yt), gap(st::xi), gap(st::yi)}), 3e-4)
+      << gap.transpose();
+  EXPECT_LT(std::max(gap(st::psit), gap(st::psii)), 3e-4) << gap.transpose();
+  EXPECT_LT(gap(st::v), 1e-6);
 }
 
 }  // namespace

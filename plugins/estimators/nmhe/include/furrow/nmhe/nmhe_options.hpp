@@ -44,7 +44,7 @@ inline constexpr int kDUpdateSize = 11;
 struct NmheOptions {
   double period_s = 0.2;   ///< Interval length: the run's control period.
   double horizon_s = 3.0;  ///< Window length; N = horizon_s / period_s intervals.
-  int rk4_steps = 2;       ///< RK4 steps per interval.
+  int rk4_steps = 1;       ///< RK4 steps per interval (one is within 6e-5 m of the flow).
   std::string qp_solver = "riccati_ipm";
   int qp_max_iterations = 40;
   double qp_tolerance = 1e-7;
