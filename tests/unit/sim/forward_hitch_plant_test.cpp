@@ -29,21 +29,9 @@ TEST(ForwardHitchPlant, IsTheDefaultLayout) {
 
 TEST(ForwardHitchPlant, TowedTrailerAlignsBehindAsTheClosedFormPredicts) {
   const TractorTrailerPlant plant(kVehicle, ActuatorSettings{});
-  PlantState z = plant.aligned_state(0.0, 0.0, 0.0, 1.0);
-  const double beta0 = 0.4;
-  z(plant::psid) = -beta0;
   // Straight tractor, delta^i = 0, eta = 1: the hinge moves straight at mu v, so
-  // beta' = -mu v sin(beta) / L^i and tan(beta/2) = tan(beta0/2) exp(-s / 1.3).
-  const Traction traction{0.8, 1.0, 1.0};
-  double distance_m = 0.0;
-  for (int second = 1; second <= 10; ++second) {
-    const double x_before = z(plant::xt);
-    run(plant, z, {0.0, 0.0, 62.5}, traction, 1.0);
-    distance_m += z(plant::xt) - x_before;
-    const double expected = 2.0 * std::atan(std::tan(beta0 / 2.0) * std::exp(-distance_m / 1.3));
-    // RK4 at 10 ms over a 1.3 m relaxation length at 0.8 m/s: error ~1e-10 rad.
-    EXPECT_NEAR(TractorTrailerPlant::beta_rad(z), expected, 1e-9) << "after " << second << " s";
-  }
+  // beta' = -mu v sin(beta) / L^i: relaxation length L^i = 1.3 m.
+  const PlantState z = testing::expect_hitch_angle_relaxes(plant, 0.4, 1.3, 10);
   // After 8 m (6 relaxation lengths) beta is below 1e-3 rad and the wheel is 0.2 m behind the
   // rear wheel (1.1 ahead, 1.3 back), off the tractor's line by exactly 1.3 sin(beta).
   const double beta = TractorTrailerPlant::beta_rad(z);

@@ -80,20 +80,9 @@ TEST(TractorTrailerPlant, TrailerOfftracksInsideTheTractorsCircleAsTheHitchGeome
 
 TEST(TractorTrailerPlant, TowedTrailerAlignsBehindAsTheClosedFormPredicts) {
   const TractorTrailerPlant plant(kVehicle, ActuatorSettings{});
-  PlantState z = plant.aligned_state(0.0, 0.0, 0.0, 1.0);
-  const double beta0 = 0.4;
-  z(plant::psid) = -beta0;
-  // Straight tractor, delta^i = 0, eta = 1: beta' = -mu v sin(beta) / (L^d + L^i), whose
-  // solution is tan(beta/2) = tan(beta0/2) exp(-s / 2.4) with s the distance driven.
-  const Traction traction{0.8, 1.0, 1.0};
-  double distance_m = 0.0;
-  for (int second = 1; second <= 15; ++second) {
-    const double x_before = z(plant::xt);
-    run(plant, z, {0.0, 0.0, 62.5}, traction, 1.0);
-    distance_m += z(plant::xt) - x_before;
-    const double expected = 2.0 * std::atan(std::tan(beta0 / 2.0) * std::exp(-distance_m / 2.4));
-    EXPECT_NEAR(TractorTrailerPlant::beta_rad(z), expected, 1e-9) << "after " << second << " s";
-  }
+  // Straight tractor, delta^i = 0, eta = 1: beta' = -mu v sin(beta) / (L^d + L^i), a
+  // relaxation length of 2.4 m.
+  const PlantState z = testing::expect_hitch_angle_relaxes(plant, 0.4, 2.4, 15);
   // 12 m driven = 5 trailer lengths: the trailer is behind the tractor within a few mm.
   const Eigen::Vector2d trailer = plant.trailer_wheel_m(z);
   EXPECT_NEAR(trailer.y(), 0.0, 1e-2);
