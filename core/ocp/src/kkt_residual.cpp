@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "furrow/ocp/qp_solver.hpp"
+#include "qp_solve_inputs.hpp"
 
 namespace furrow::ocp {
 namespace {
@@ -187,15 +188,15 @@ QpDataCheck check_qp_data(const OcpQp& qp, const OcpQpDimensions& dimensions) no
   if (!all_finite(qp.A) || !all_finite(qp.B) || !all_finite(qp.b) || !all_finite(qp.Q) ||
       !all_finite(qp.S) || !all_finite(qp.R) || !all_finite(qp.q) || !all_finite(qp.r) ||
       !qp.initial_state.allFinite()) {
-    return {QpStatus::non_finite, "QP data hold NaN or infinity outside the bounds"};
+    return {QpStatus::non_finite, kNonFiniteDataMessage};
   }
   if (any_nan(qp.x_lower) || any_nan(qp.x_upper) || any_nan(qp.u_lower) || any_nan(qp.u_upper)) {
-    return {QpStatus::non_finite, "QP bounds hold NaN"};
+    return {QpStatus::non_finite, kNanBoundMessage};
   }
   const std::size_t first_state = qp.initial_state_fixed ? 1 : 0;
   if (inconsistent(qp.x_lower, qp.x_upper, first_state) ||
       inconsistent(qp.u_lower, qp.u_upper, 0)) {
-    return {QpStatus::infeasible, "a lower bound exceeds its upper bound"};
+    return {QpStatus::infeasible, kInconsistentBoundsMessage};
   }
   return {};
 }

@@ -1,10 +1,19 @@
 #pragma once
 // The checks every QP backend makes before it touches the data: the QP's sizes and values
-// (check_qp_data) and the solution's sizes.
+// (check_qp_data) and the solution's sizes, and the messages of what they find.
+
+#include <string_view>
 
 #include "furrow/ocp/qp_solver.hpp"
 
 namespace furrow::ocp {
+
+// check_qp_data's findings, shared with the backends that make the same checks while loading.
+inline constexpr std::string_view kNonFiniteDataMessage =
+    "QP data hold NaN or infinity outside the bounds";
+inline constexpr std::string_view kNanBoundMessage = "QP bounds hold NaN";
+inline constexpr std::string_view kInconsistentBoundsMessage =
+    "a lower bound exceeds its upper bound";
 
 /// Fills `report` and returns false when `qp` or `solution` cannot be solved as set up.
 inline bool accept_solve_inputs(const OcpQp& qp, const OcpQpSolution& solution,

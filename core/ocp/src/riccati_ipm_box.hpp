@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace furrow::ocp::riccati_detail {
 
@@ -18,6 +19,18 @@ inline constexpr double kColdMu = 1.0;
 // bounds (lam at the floor times their slack), which the first step's fraction to the boundary
 // 1 - mu leaves of every residual (docs/qp-solvers.md).
 inline constexpr double kWarmFloor = 1e-8;
+
+/// What Box::load found wrong with a block's bounds, accumulated over blocks.
+struct BoxFlaws {
+  bool nan = false;           ///< A bound is NaN.
+  bool inconsistent = false;  ///< lower > upper, lower = +inf or upper = -inf (enforced only).
+};
+
+/// Max that keeps NaN once seen.
+inline void raise_to(double& worst, double value) {
+  if (std::isnan(worst)) return;
+  if (!(value <= worst)) worst = value;
+}
 
 /// Absent (infinite) bounds have mask 0, bound 0, s = 1 and lam = 0, so that the masked formulas
 /// stay finite and contribute nothing; the masks are rebuilt at every solve. A block without any
@@ -42,10 +55,15 @@ struct Box {
     }
   }
 
-  /// Masks and finite copies of the bounds; `enforced` false drops both (fixed x_0).
-  void load(const Eigen::VectorXd& l, const Eigen::VectorXd& u, bool enforced) {
+  /// Masks and finite copies of the bounds; `enforced` false drops both (fixed x_0). Records
+  /// NaN and inconsistent bounds in `flaws`.
+  void load(const Eigen::VectorXd& l, const Eigen::VectorXd& u, bool enforced, BoxFlaws& flaws) {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
     active = false;
     for (Eigen::Index i = 0; i < lower.size(); ++i) {
+      flaws.nan = flaws.nan || std::isnan(l[i]) || std::isnan(u[i]);
+      flaws.inconsistent =
+          flaws.inconsistent || (enforced && (l[i] > u[i] || l[i] == kInf || u[i] == -kInf));
       const bool hl = enforced && std::isfinite(l[i]);
       const bool hu = enforced && std::isfinite(u[i]);
       has_lower[i] = hl ? 1.0 : 0.0;
@@ -90,6 +108,29 @@ struct Box {
     comp = std::max(comp, std::max(s_lower.cwiseProduct(lam_lower).maxCoeff(),
                                    s_upper.cwiseProduct(lam_upper).maxCoeff()));
     return std::max(res_lower.cwiseAbs().maxCoeff(), res_upper.cwiseAbs().maxCoeff());
+  }
+
+  /// This block's share of kkt_residuals() at z: bound violation, |lam (z - bound)| and the
+  /// sign of lam. An inactive block has no finite bound and zero multipliers: nothing to add.
+  template <typename Parts>
+  void add_kkt_terms(const Vec& z, Parts& parts) const {
+    if (!active) return;
+    for (Eigen::Index i = 0; i < z.size(); ++i) {
+      if (has_lower[i] > 0.0) {
+        raise_to(parts.bounds, lower[i] - z[i]);
+        raise_to(parts.complementarity, std::abs(lam_lower[i] * (z[i] - lower[i])));
+      } else {
+        raise_to(parts.complementarity, std::abs(lam_lower[i]));
+      }
+      if (has_upper[i] > 0.0) {
+        raise_to(parts.bounds, z[i] - upper[i]);
+        raise_to(parts.complementarity, std::abs(lam_upper[i] * (upper[i] - z[i])));
+      } else {
+        raise_to(parts.complementarity, std::abs(lam_upper[i]));
+      }
+      raise_to(parts.dual_sign, -lam_lower[i]);
+      raise_to(parts.dual_sign, -lam_upper[i]);
+    }
   }
 
   double complementarity_sum() const {

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -129,15 +130,33 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     llt_p0_ = Eigen::LLT<MatXX>(nx_);
     tmpx_.setZero(nx_);
     tmpu_.setZero(nu_);
+    tmpx_objective_.setZero(nx_);
+    tmpu_objective_.setZero(nu_);
   }
 
   bool fixed_size() const noexcept override { return kFixedSize; }
 
   QpSolveReport solve(const OcpQp& qp, OcpQpSolution& solution) noexcept override {
     QpSolveReport report;
-    if (!accept_solve_inputs(qp, solution, dims_, report)) return report;
+    if (!has_dimensions(qp, dims_)) {
+      report.status = QpStatus::invalid_input;
+      report.message = "QP sizes differ from the dimensions given at setup";
+      return report;
+    }
     fixed_x0_ = qp.initial_state_fixed;
-    load(qp);
+    // The data checks of check_qp_data, made on the copies as they are loaded: one pass over
+    // the data instead of two.
+    const QpDataCheck check = load(qp);
+    if (!check.ok()) {
+      report.status = check.status;
+      report.message = check.message;
+      return report;
+    }
+    if (!has_dimensions(solution, dims_)) {
+      report.status = QpStatus::invalid_input;
+      report.message = "solution sizes differ from the dimensions given at setup";
+      return report;
+    }
     bool warm = options_.warm_start;
     start(qp, solution, warm);
 
@@ -159,7 +178,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       }
       if (internal <= options_.tolerance) {
         export_solution(solution);
-        report.kkt_residual = kkt_residual(qp, solution);
+        report.kkt_residual = solution_kkt_residual();
         if (report.kkt_residual <= options_.tolerance) {
           return finish(qp, solution, report, iteration, QpStatus::converged, "converged");
         }
@@ -177,7 +196,12 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
   }
 
  private:
-  void load(const OcpQp& qp) {
+  /// Copies the QP into the kernel's storage and checks it as check_qp_data does (same
+  /// statuses and messages, same precedence).
+  QpDataCheck load(const OcpQp& qp) {
+    // x * 0 is NaN exactly when x is infinite or NaN: one sum tests every coefficient.
+    double poison = 0.0;
+    BoxFlaws flaws;
     for (int k = 0; k < n_; ++k) {
       A_[k] = qp.A[k];
       if constexpr (kFixedSize) unit_columns_[k] = unit_columns(A_[k]);
@@ -186,16 +210,25 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       S_[k] = qp.S[k];
       R_[k] = qp.R[k];
       r_[k] = qp.r[k];
-      ubox_[k].load(qp.u_lower[k], qp.u_upper[k], nu_ > 0);
+      poison += (A_[k].array() * 0.0).sum() + (B_[k].array() * 0.0).sum() +
+                (b_[k].array() * 0.0).sum() + (S_[k].array() * 0.0).sum() +
+                (R_[k].array() * 0.0).sum() + (r_[k].array() * 0.0).sum();
+      ubox_[k].load(qp.u_lower[k], qp.u_upper[k], nu_ > 0, flaws);
     }
     for (int k = 0; k <= n_; ++k) {
       Q_[k] = qp.Q[k];
       q_[k] = qp.q[k];
-      xbox_[k].load(qp.x_lower[k], qp.x_upper[k], !(k == 0 && fixed_x0_));
+      poison += (Q_[k].array() * 0.0).sum() + (q_[k].array() * 0.0).sum();
+      xbox_[k].load(qp.x_lower[k], qp.x_upper[k], !(k == 0 && fixed_x0_), flaws);
     }
+    poison += (qp.initial_state.array() * 0.0).sum();
+    if (poison != 0.0) return {QpStatus::non_finite, kNonFiniteDataMessage};
+    if (flaws.nan) return {QpStatus::non_finite, kNanBoundMessage};
+    if (flaws.inconsistent) return {QpStatus::infeasible, kInconsistentBoundsMessage};
     bound_count_ = 0;
     for (const auto& box : xbox_) bound_count_ += box.count();
     for (const auto& box : ubox_) bound_count_ += box.count();
+    return {};
   }
 
   void start(const OcpQp& qp, const OcpQpSolution& guess, bool warm) {
@@ -253,7 +286,44 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       comp_sum += ubox_[k].complementarity_sum();
     }
     mu_ = bound_count_ > 0 ? comp_sum / bound_count_ : 0.0;
+    stationarity_ = stat;
+    dynamics_ = dyn;
     return std::max({stat, dyn, prim, comp});
+  }
+
+  /// kkt_residual() of the exported iterate, from the kernel's copies of the data: stationarity
+  /// and dynamics are the rows residuals() has just formed (x_0 = initial_state exactly, and
+  /// lam_initial balances x_0's row), the bound terms are measured against the bounds themselves
+  /// rather than through the slacks. Call right after residuals() and export_solution().
+  double solution_kkt_residual() const {
+    // The row maxima above skip NaN; one sum over every row and iterate catches it.
+    double poison = 0.0;
+    KktResiduals parts;
+    parts.stationarity = stationarity_;
+    parts.dynamics = dynamics_;
+    for (int k = 0; k <= n_; ++k) {
+      poison += (rx_[k].array() * 0.0).sum() + (x_[k].array() * 0.0).sum();
+      xbox_[k].add_kkt_terms(x_[k], parts);
+      if (k == n_) break;
+      poison += (ru_[k].array() * 0.0).sum() + (rdyn_[k].array() * 0.0).sum() +
+                (u_[k].array() * 0.0).sum() + (pi_[k].array() * 0.0).sum();
+      ubox_[k].add_kkt_terms(u_[k], parts);
+    }
+    return poison == 0.0 ? parts.max() : std::numeric_limits<double>::quiet_NaN();
+  }
+
+  /// qp_objective() of the current iterate, from the kernel's copies of the data.
+  double objective() const {
+    double cost = 0.0;
+    for (int k = 0; k <= n_; ++k) {
+      tmpx_objective_.noalias() = mul(Q_[k], x_[k]);
+      cost += x_[k].dot(0.5 * tmpx_objective_ + q_[k]);
+      if (k == n_) break;
+      tmpu_objective_.noalias() = mul(S_[k], x_[k]);
+      tmpu_objective_.noalias() += mul(R_[k], u_[k]) * 0.5;
+      cost += u_[k].dot(tmpu_objective_ + r_[k]);
+    }
+    return cost;
   }
 
   /// Riccati factorisation of the Newton matrix with the bounds' Hessian diagonal.
@@ -515,7 +585,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     report.status = status;
     report.message = message;
     if (status == QpStatus::converged) {
-      report.objective = qp_objective(qp, solution);
+      report.objective = objective();
       report.solution_usable = true;
       return report;
     }
@@ -524,7 +594,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       export_solution(solution);
       const KktResiduals parts = kkt_residuals(qp, solution);
       report.kkt_residual = parts.max();
-      report.objective = qp_objective(qp, solution);
+      report.objective = objective();
       const double usable = std::max(1e-6, 100.0 * options_.tolerance);
       report.solution_usable =
           std::isfinite(report.kkt_residual) && parts.dynamics <= usable && parts.bounds <= usable;
@@ -541,6 +611,8 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
   bool fixed_x0_ = true;
   int bound_count_ = 0;
   double mu_ = 0.0;
+  double stationarity_ = 0.0;  ///< Of the last residuals() call.
+  double dynamics_ = 0.0;
 
   Stages<MatXX> A_, Q_, P_;
   Stages<MatXU> B_;
@@ -558,6 +630,8 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
   Eigen::LLT<MatXX> llt_p0_;
   VecX tmpx_;
   VecU tmpu_;
+  mutable VecX tmpx_objective_;
+  mutable VecU tmpu_objective_;
 };
 
 template <int NX, int NU>

@@ -175,12 +175,14 @@ PrepareResult RtiSolver::prepare() noexcept {
     const int n = ocp_.horizon();
     const bool fixed = ocp_.initial_state() == InitialState::fixed;
     DiscreteDynamics& dynamics = ocp_.dynamics();
+    linearisation_cost_ = 0.0;
     for (int k = 0; k < n; ++k) {
       dynamics.linearize(iterate_.x[k], iterate_.u[k], ocp_.parameters, next_state_, qp_.A[k],
                          qp_.B[k], parameter_sensitivity_);
       qp_.b[k] = next_state_ - iterate_.x[k + 1];
       ocp_.stage_cost().residual(iterate_.x[k], iterate_.u[k], ocp_.stage_reference[k],
                                  stage_residual_);
+      linearisation_cost_ += ocp_.stage_cost().weighted_square(stage_residual_);
       qp_.q[k].noalias() = stage_gradient_x_ * stage_residual_;
       qp_.r[k].noalias() = stage_gradient_u_ * stage_residual_;
       qp_.x_lower[k] = ocp_.x_lower[k] - iterate_.x[k];
@@ -190,6 +192,7 @@ PrepareResult RtiSolver::prepare() noexcept {
     }
     ocp_.terminal_cost().residual(iterate_.x[n], Eigen::VectorXd(), ocp_.terminal_reference,
                                   terminal_residual_);
+    linearisation_cost_ += ocp_.terminal_cost().weighted_square(terminal_residual_);
     qp_.q[n].noalias() = terminal_gradient_x_ * terminal_residual_;
     qp_.x_lower[n] = ocp_.x_lower[n] - iterate_.x[n];
     qp_.x_upper[n] = ocp_.x_upper[n] - iterate_.x[n];
@@ -201,6 +204,8 @@ PrepareResult RtiSolver::prepare() noexcept {
       qp_.Q[0] = stage_hessian_xx_ + 2.0 * ocp_.arrival_weight;
       state_difference_ = iterate_.x[0] - ocp_.arrival_state;
       qp_.q[0].noalias() += 2.0 * ocp_.arrival_weight * state_difference_;
+      next_state_.noalias() = ocp_.arrival_weight * state_difference_;  // As scratch.
+      linearisation_cost_ += state_difference_.dot(next_state_);
     }
     if (!qp_data_finite()) {
       result.termination = OcpTermination::non_finite;
@@ -271,8 +276,17 @@ OcpSolveResult RtiSolver::solve_and_step(const Eigen::Ref<const Eigen::VectorXd>
       result.message = "the QP step is not finite";
     } else {
       for (std::size_t k = 0; k < iterate_.x.size(); ++k) iterate_.x[k] += qp_solution_.x[k];
-      for (std::size_t k = 0; k < iterate_.u.size(); ++k) iterate_.u[k] += qp_solution_.u[k];
-      result.cost = ocp_.objective(iterate_);
+      double step_squared = 0.0;
+      for (std::size_t k = 0; k < iterate_.u.size(); ++k) {
+        iterate_.u[k] += qp_solution_.u[k];
+        step_squared += qp_solution_.u[k].squaredNorm();
+      }
+      // The residuals are linear and the Gauss-Newton Hessian is exact, so the cost at the new
+      // iterate is the linearisation point's plus the QP objective of the step (less the input
+      // regularisation, which is in the QP but not in the cost): ocp.objective() without a
+      // second pass over the horizon.
+      result.cost = linearisation_cost_ + report.objective -
+                    0.5 * options_.input_regularization * step_squared;
       result.usable = std::isfinite(result.cost);
       if (!result.usable) {
         result.termination = OcpTermination::non_finite;

@@ -95,6 +95,7 @@ class DenseReferenceQpSolver final : public OcpQpSolver {
     residual_.noalias() = kkt_ * solution_;
     residual_ -= rhs_;
     report.kkt_residual = residual_.lpNorm<Eigen::Infinity>();
+    report.objective = qp_objective(qp, out);
     if (bound_violation > 0.0) {
       report.status = QpStatus::infeasible;
       report.message = "dense reference: a box bound would be active";

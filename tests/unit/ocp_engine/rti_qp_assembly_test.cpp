@@ -123,7 +123,9 @@ TEST(RtiQpAssembly, FeedbackPinsTheInitialDeltaAndLandsTheIterateOnTheEstimate) 
   EXPECT_EQ(result.termination, OcpTermination::converged);
   EXPECT_LT((rti.qp().initial_state - (x_hat - x_old)).lpNorm<Eigen::Infinity>(), 1e-15);
   EXPECT_LT((rti.iterate().x[0] - x_hat).lpNorm<Eigen::Infinity>(), 1e-12);
-  EXPECT_DOUBLE_EQ(result.cost, problem.ocp.objective(rti.iterate()));
+  // The cost is built from the linearisation point's and the QP's objective, not re-evaluated.
+  EXPECT_NEAR(result.cost, problem.ocp.objective(rti.iterate()), 1e-12);
+  EXPECT_GT(result.cost, 1.0);
   EXPECT_FALSE(rti.prepared()) << "a used QP must be prepared again";
   EXPECT_EQ(rti.feedback(x_hat).termination, OcpTermination::invalid_input);
 }
@@ -171,6 +173,43 @@ TEST(RtiQpAssembly, RefusesNonFiniteAndInconsistentData) {
   const ShootingTrajectory before = rti.iterate();
   EXPECT_EQ(rti.feedback(x_hat).termination, OcpTermination::non_finite);
   EXPECT_EQ(rti.iterate().x[1], before.x[1]) << "a refused feedback leaves the iterate alone";
+}
+
+// The feedback's cost is the linearisation point's plus the QP objective of the step, less the
+// input regularisation: it must be the objective re-evaluated at the new iterate, also with an
+// arrival cost, a regularised input block and bounds active (the tractor pinned at its stop).
+TEST(RtiFeedbackCost, IsTheObjectiveAtTheNewIterate) {
+  for (const InitialState initial : {InitialState::fixed, InitialState::free_with_arrival_cost}) {
+    for (const double regularization : {0.0, 0.5}) {
+      SCOPED_TRACE(::testing::Message() << "free x_0: " << (initial != InitialState::fixed)
+                                        << ", input regularisation " << regularization);
+      TrackingProblem problem(initial);
+      problem.ocp.arrival_weight = VectorXd::LinSpaced(10, 1.0, 10.0).asDiagonal();
+      problem.ocp.arrival_state = TrackingProblem::displaced_state(0.4, 0.1);
+      RtiOptions options;
+      options.input_regularization = regularization;
+      RtiSolver rti(problem.ocp, make_qp_solver("riccati_ipm"), QpSolverOptions{}, options);
+      // On the line, with gaps: every node nudged off the rollout.
+      for (auto& u : rti.mutable_iterate().u) u.setZero();
+      rti.rollout_from(TrackingProblem::displaced_state(0.0, 0.0));
+      for (int k = 0; k <= problem.ocp.horizon(); ++k) {
+        rti.mutable_iterate().x[k] += 1e-2 * VectorXd::LinSpaced(10, 1.0, 2.0) * std::sin(1.0 + k);
+      }
+      ASSERT_TRUE(rti.prepare().ready());
+      const VectorXd x_hat = TrackingProblem::displaced_state(1.5, 0.4);
+      const OcpSolveResult result =
+          initial == InitialState::fixed ? rti.feedback(x_hat) : rti.feedback();
+      ASSERT_TRUE(result.usable) << result.message;
+      const double objective = problem.ocp.objective(rti.iterate());
+      EXPECT_NEAR(result.cost, objective, 1e-12 * objective);
+      EXPECT_GT(objective, 0.5);
+      int at_stop = 0;
+      for (int k = 1; k <= problem.ocp.horizon(); ++k) {
+        at_stop += std::abs(std::abs(rti.iterate().x[k](7)) - 35 * testing::kDegree) < 1e-6;
+      }
+      if (initial == InitialState::fixed) EXPECT_GT(at_stop, 0) << "no bound is active";
+    }
+  }
 }
 
 TEST(RtiShift, MovesNodesOneIntervalAheadAndHoldsTheInputAtTheTail) {

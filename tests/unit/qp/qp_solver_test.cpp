@@ -119,7 +119,9 @@ TEST_P(QpSolverContract, ConvergesOnSeededRandomQpsWithActiveBounds) {
       ASSERT_EQ(report.status, QpStatus::converged);
       EXPECT_TRUE(report.solution_usable);
       EXPECT_LE(kkt_residual(qp, solution), kTolerance);
-      EXPECT_DOUBLE_EQ(report.kkt_residual, kkt_residual(qp, solution));
+      // The backend may measure the residual on its own copy of the data, summing in another
+      // order: the same figure up to round-off.
+      EXPECT_NEAR(report.kkt_residual, kkt_residual(qp, solution), 1e-14);
       EXPECT_LE(bound_violation(qp, solution), kTolerance);
       EXPECT_NEAR(report.objective, qp_objective(qp, solution), 1e-12);
       EXPECT_LE(report.iterations, 30);
@@ -135,6 +137,8 @@ TEST_P(QpSolverContract, ConvergesOnTheNmpcShapedQpWithInputBoundsActive) {
   const QpSolveReport report = solver->solve(qp, solution);
   ASSERT_EQ(report.status, QpStatus::converged) << report.message;
   EXPECT_LE(kkt_residual(qp, solution), kTolerance);
+  EXPECT_NEAR(report.kkt_residual, kkt_residual(qp, solution), 1e-14);
+  EXPECT_NEAR(report.objective, qp_objective(qp, solution), 1e-12 * std::abs(report.objective));
   EXPECT_LE(bound_violation(qp, solution), kTolerance);
   EXPECT_GT(active_bounds(solution), 0);
   // 0.8 m beside and 0.15 rad off the reference, the tractor steers at its -35 deg stop for the
@@ -221,37 +225,62 @@ TEST_P(QpSolverContract, BoundsMayChangeBetweenSolvesIncludingWhichAreInfinite) 
   for (int k = 0; k < d.horizon; ++k) EXPECT_EQ(solution.lam_u_lower[k][0], 0.0);
 }
 
+// Shapes of riccati_ipm's general kernel and of its compile-time NMPC kernel (nx = 10, nu = 3),
+// which check the data as they load them.
+constexpr OcpQpDimensions kCheckedShapes[] = {{6, 3, 2}, {6, 10, 3}};
+
 TEST_P(QpSolverContract, ReportsLowerAboveUpperAsInfeasible) {
-  const OcpQpDimensions d{6, 3, 2};
-  OcpQp qp = random_qp(d, 3);
-  qp.u_lower[4][1] = 0.5;
-  qp.u_upper[4][1] = 0.2;
-  auto solver = make(d);
-  OcpQpSolution solution(d);
-  const QpSolveReport report = solver->solve(qp, solution);
-  EXPECT_EQ(report.status, QpStatus::infeasible);
-  EXPECT_EQ(report.message, "a lower bound exceeds its upper bound");
-  EXPECT_FALSE(report.solution_usable);
-  qp = random_qp(d, 3);
-  qp.x_upper[2][0] = -kInfinity;
-  EXPECT_EQ(solver->solve(qp, solution).status, QpStatus::infeasible);
+  for (const OcpQpDimensions& d : kCheckedShapes) {
+    SCOPED_TRACE(::testing::Message() << "nx=" << d.nx << " nu=" << d.nu);
+    OcpQp qp = random_qp(d, 3);
+    qp.u_lower[4][1] = 0.5;
+    qp.u_upper[4][1] = 0.2;
+    auto solver = make(d);
+    OcpQpSolution solution(d);
+    const QpSolveReport report = solver->solve(qp, solution);
+    EXPECT_EQ(report.status, QpStatus::infeasible);
+    EXPECT_EQ(report.message, "a lower bound exceeds its upper bound");
+    EXPECT_FALSE(report.solution_usable);
+    qp = random_qp(d, 3);
+    qp.x_upper[2][0] = -kInfinity;
+    EXPECT_EQ(solver->solve(qp, solution).status, QpStatus::infeasible);
+    // x_0's bounds do not apply when it is fixed: their disorder is no infeasibility.
+    qp = random_qp(d, 3);
+    qp.x_lower[0][0] = 1.0;
+    qp.x_upper[0][0] = -1.0;
+    EXPECT_EQ(solver->solve(qp, solution).status, QpStatus::converged);
+  }
 }
 
 TEST_P(QpSolverContract, ReportsNanDataAsNonFinite) {
-  const OcpQpDimensions d{6, 3, 2};
-  auto solver = make(d);
-  OcpQpSolution solution(d);
-  OcpQp qp = random_qp(d, 4);
-  qp.A[3](1, 2) = std::numeric_limits<double>::quiet_NaN();
-  QpSolveReport report = solver->solve(qp, solution);
-  EXPECT_EQ(report.status, QpStatus::non_finite);
-  EXPECT_FALSE(report.solution_usable);
-  qp = random_qp(d, 4);
-  qp.u_lower[0][0] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(solver->solve(qp, solution).status, QpStatus::non_finite);
-  qp = random_qp(d, 4);
-  qp.initial_state[1] = kInfinity;
-  EXPECT_EQ(solver->solve(qp, solution).status, QpStatus::non_finite);
+  for (const OcpQpDimensions& d : kCheckedShapes) {
+    SCOPED_TRACE(::testing::Message() << "nx=" << d.nx << " nu=" << d.nu);
+    auto solver = make(d);
+    OcpQpSolution solution(d);
+    OcpQp qp = random_qp(d, 4);
+    qp.A[3](1, 2) = std::numeric_limits<double>::quiet_NaN();
+    QpSolveReport report = solver->solve(qp, solution);
+    EXPECT_EQ(report.status, QpStatus::non_finite);
+    EXPECT_EQ(report.message, "QP data hold NaN or infinity outside the bounds");
+    EXPECT_FALSE(report.solution_usable);
+    qp = random_qp(d, 4);
+    qp.R[5](1, 1) = -kInfinity;
+    EXPECT_EQ(solver->solve(qp, solution).status, QpStatus::non_finite);
+    qp = random_qp(d, 4);
+    qp.u_lower[0][0] = std::numeric_limits<double>::quiet_NaN();
+    report = solver->solve(qp, solution);
+    EXPECT_EQ(report.status, QpStatus::non_finite);
+    EXPECT_EQ(report.message, "QP bounds hold NaN");
+    qp = random_qp(d, 4);
+    qp.initial_state[1] = kInfinity;
+    EXPECT_EQ(solver->solve(qp, solution).status, QpStatus::non_finite);
+    // NaN outranks a disordered bound, as in check_qp_data.
+    qp.initial_state[1] = 0.0;
+    qp.q[6](0) = std::numeric_limits<double>::quiet_NaN();
+    qp.u_lower[4][1] = 0.5;
+    qp.u_upper[4][1] = 0.2;
+    EXPECT_EQ(solver->solve(qp, solution).status, QpStatus::non_finite);
+  }
   EXPECT_EQ(qp_status_name(QpStatus::non_finite), "non_finite");
 }
 

@@ -34,6 +34,7 @@ struct QpSolveReport {
   QpStatus status = QpStatus::converged;
   int iterations = 0;
   double kkt_residual = 0.0;  ///< Max-norm of stationarity, primal residual, complementarity.
+  /// qp_objective() of the returned solution; RtiSolver builds the NLP cost from it.
   double objective = 0.0;
   std::string_view message{};  ///< String literal.
   /// Usable by a controller: converged, or max_iterations with a finite, feasible iterate.

@@ -91,6 +91,7 @@ class RtiSolver {
   OcpQpSolution qp_solution_;
   ShootingTrajectory iterate_;
   bool prepared_ = false;
+  double linearisation_cost_ = 0.0;  ///< ocp.objective() at the iterate prepare() linearised at.
   QpStatus last_qp_status_ = QpStatus::converged;
   bool qp_warm_start_ = false;   ///< The backend starts from qp_solution_.
   bool qp_guess_valid_ = false;  ///< qp_solution_ holds usable multipliers of a previous QP.
