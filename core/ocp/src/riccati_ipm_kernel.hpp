@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -85,11 +86,27 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
   using MatUU = Eigen::Matrix<double, NU, NU>;
   template <typename T>
   using Stages = std::vector<T, Eigen::aligned_allocator<T>>;
+  template <typename T>
+  using Mapped = Eigen::Map<const T>;
 
   /// Small fixed-size products are fastest coefficient-wise (unrolled); Eigen would otherwise
   /// send 10 x 10 products through its blocked GEMM with packing.
   static constexpr bool kFixedSize = NX != Eigen::Dynamic && NU != Eigen::Dynamic;
-  static_assert(!kFixedSize || NX <= 32, "unit_columns_ holds one bit per state");
+  static_assert(!kFixedSize || NX <= 32, "StageStructure holds one bit per state");
+
+  /// Exact structure of a stage's dynamics and cost that the fixed-size kernels exploit, found
+  /// afresh at every load. A column j of A that is the unit vector e_j is a state the dynamics
+  /// carry over and no other state depends on (the positions of a translation-invariant vehicle
+  /// model: 4 of the NMPC QP's 10 columns); a column that equals a column of B is a state that
+  /// enters the dynamics as that input does (the previous input of the input-rate augmentation,
+  /// u = u_prev + du: the NMPC QP's last 3). Products with such columns are copies of products
+  /// already formed.
+  struct StageStructure {
+    std::uint32_t unit = 0;        ///< Bit j: A(:, j) = e_j.
+    std::uint32_t from_input = 0;  ///< Bit j: A(:, j) = B(:, input[j]).
+    std::array<std::int8_t, kFixedSize ? NX : 1> input{};
+    bool s_zero = false;  ///< S = 0: no cross term between state and input.
+  };
 
   template <typename L, typename R>
   static auto mul(const Eigen::MatrixBase<L>& l, const Eigen::MatrixBase<R>& r) {
@@ -105,20 +122,24 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       : dims_(d), options_(o), n_(d.horizon), nx_(d.nx), nu_(d.nu) {
     const auto states = static_cast<std::size_t>(n_ + 1);
     const auto inputs = static_cast<std::size_t>(n_);
-    A_.assign(inputs, MatXX::Zero(nx_, nx_));
-    B_.assign(inputs, MatXU::Zero(nx_, nu_));
-    S_.assign(inputs, MatUX::Zero(nu_, nx_));
-    R_.assign(inputs, MatUU::Zero(nu_, nu_));
+    for (auto* v : {&A_, &Q_}) v->reserve(states);
+    B_.reserve(inputs);
+    S_.reserve(inputs);
+    R_.reserve(inputs);
+    for (auto* v : {&b_, &q_}) v->reserve(states);
+    r_.reserve(inputs);
     Huu_inv_.assign(kFixedSize ? inputs : 0, MatUU::Zero(nu_, nu_));
-    Q_.assign(states, MatXX::Zero(nx_, nx_));
     P_.assign(states, MatXX::Zero(nx_, nx_));
     K_.assign(inputs, MatUX::Zero(nu_, nx_));
     Hux_.assign(inputs, MatUX::Zero(nu_, nx_));
     llt_.assign(kFixedSize ? 0 : inputs, Eigen::LLT<MatUU>(nu_));
-    for (auto* v : {&b_, &pi_, &dpi_, &rdyn_}) v->assign(inputs, VecX::Zero(nx_));
-    for (auto* v : {&q_, &x_, &dx_, &rx_, &gx_, &p_}) v->assign(states, VecX::Zero(nx_));
-    for (auto* v : {&r_, &u_, &du_, &ru_, &gu_, &kff_}) v->assign(inputs, VecU::Zero(nu_));
-    unit_columns_.assign(kFixedSize ? inputs : 0, 0u);
+    for (auto* v : {&pi_, &dpi_, &rdyn_}) v->assign(inputs, VecX::Zero(nx_));
+    for (auto* v : {&x_, &dx_, &rx_, &gx_, &p_}) v->assign(states, VecX::Zero(nx_));
+    for (auto* v : {&u_, &du_, &ru_, &gu_, &kff_}) v->assign(inputs, VecU::Zero(nu_));
+    structure_.assign(kFixedSize ? inputs : 0, StageStructure{});
+    q_diagonal_.assign(kFixedSize ? states : 0, 0);
+    BtPB_.setZero(nu_, nu_);
+    BtPA_.setZero(nu_, nx_);
     xbox_.resize(states);
     ubox_.resize(inputs);
     for (auto& box : xbox_) box.resize(nx_);
@@ -130,6 +151,8 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     llt_p0_ = Eigen::LLT<MatXX>(nx_);
     tmpx_.setZero(nx_);
     tmpu_.setZero(nu_);
+    tmpu_dynamics_.setZero(nu_);
+    btx_.setZero(nu_);
     tmpx_objective_.setZero(nx_);
     tmpu_objective_.setZero(nu_);
   }
@@ -196,30 +219,37 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
   }
 
  private:
-  /// Copies the QP into the kernel's storage and checks it as check_qp_data does (same
-  /// statuses and messages, same precedence).
+  /// Maps the QP's blocks (no copy: the kernel reads `qp` in place for this solve) and checks
+  /// them as check_qp_data does (same statuses and messages, same precedence).
   QpDataCheck load(const OcpQp& qp) {
     // x * 0 is NaN exactly when x is infinite or NaN: one sum tests every coefficient.
     double poison = 0.0;
     BoxFlaws flaws;
+    for (auto* v : {&A_, &Q_}) v->clear();  // Capacity stays: nothing is allocated.
+    for (auto* v : {&b_, &q_}) v->clear();
+    B_.clear();
+    S_.clear();
+    R_.clear();
+    r_.clear();
     for (int k = 0; k < n_; ++k) {
-      A_[k] = qp.A[k];
-      if constexpr (kFixedSize) unit_columns_[k] = unit_columns(A_[k]);
-      B_[k] = qp.B[k];
-      b_[k] = qp.b[k];
-      S_[k] = qp.S[k];
-      R_[k] = qp.R[k];
-      r_[k] = qp.r[k];
+      A_.emplace_back(qp.A[k].data(), nx_, nx_);
+      B_.emplace_back(qp.B[k].data(), nx_, nu_);
+      b_.emplace_back(qp.b[k].data(), nx_);
+      S_.emplace_back(qp.S[k].data(), nu_, nx_);
+      R_.emplace_back(qp.R[k].data(), nu_, nu_);
+      r_.emplace_back(qp.r[k].data(), nu_);
       poison += (A_[k].array() * 0.0).sum() + (B_[k].array() * 0.0).sum() +
                 (b_[k].array() * 0.0).sum() + (S_[k].array() * 0.0).sum() +
                 (R_[k].array() * 0.0).sum() + (r_[k].array() * 0.0).sum();
       ubox_[k].load(qp.u_lower[k], qp.u_upper[k], nu_ > 0, flaws);
+      if constexpr (kFixedSize) structure_[k] = structure_of(A_[k], B_[k], S_[k]);
     }
     for (int k = 0; k <= n_; ++k) {
-      Q_[k] = qp.Q[k];
-      q_[k] = qp.q[k];
+      Q_.emplace_back(qp.Q[k].data(), nx_, nx_);
+      q_.emplace_back(qp.q[k].data(), nx_);
       poison += (Q_[k].array() * 0.0).sum() + (q_[k].array() * 0.0).sum();
       xbox_[k].load(qp.x_lower[k], qp.x_upper[k], !(k == 0 && fixed_x0_), flaws);
+      if constexpr (kFixedSize) q_diagonal_[k] = is_diagonal(Q_[k]);
     }
     poison += (qp.initial_state.array() * 0.0).sum();
     if (poison != 0.0) return {QpStatus::non_finite, kNonFiniteDataMessage};
@@ -261,10 +291,11 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     for (int k = 0; k <= n_; ++k) {
       auto& rx = rx_[k];
       rx = q_[k] + xbox_[k].lam_upper - xbox_[k].lam_lower;
-      rx.noalias() += mul(Q_[k], x_[k]);
+      add_state_hessian(k, x_[k], rx);
       if (k < n_) {
-        rx.noalias() += mul(S_[k].transpose(), u_[k]);
-        add_transposed_dynamics(k, pi_[k], rx);
+        tmpu_.noalias() = mul(B_[k].transpose(), pi_[k]);
+        if (!s_zero(k)) rx.noalias() += mul(S_[k].transpose(), u_[k]);
+        add_transposed_dynamics(k, pi_[k], tmpu_, rx);
       }
       if (k > 0) rx -= pi_[k - 1];
       if (k > 0 || !fixed_x0_) stat = std::max(stat, rx.cwiseAbs().maxCoeff());
@@ -272,15 +303,13 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       comp_sum += xbox_[k].complementarity_sum();
       if (k == n_) break;
       auto& ru = ru_[k];
-      ru = r_[k] + ubox_[k].lam_upper - ubox_[k].lam_lower;
-      ru.noalias() += mul(S_[k], x_[k]);
+      ru = r_[k] + ubox_[k].lam_upper - ubox_[k].lam_lower + tmpu_;
+      if (!s_zero(k)) ru.noalias() += mul(S_[k], x_[k]);
       ru.noalias() += mul(R_[k], u_[k]);
-      ru.noalias() += mul(B_[k].transpose(), pi_[k]);
       if (nu_ > 0) stat = std::max(stat, ru.cwiseAbs().maxCoeff());
       auto& c = rdyn_[k];
       c = b_[k] - x_[k + 1];
-      add_dynamics(k, x_[k], c);
-      c.noalias() += mul(B_[k], u_[k]);
+      add_dynamics(k, x_[k], u_[k], c);
       dyn = std::max(dyn, c.cwiseAbs().maxCoeff());
       prim = std::max(prim, ubox_[k].residuals(u_[k], comp));
       comp_sum += ubox_[k].complementarity_sum();
@@ -351,43 +380,58 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
 
   /// One stage for compile-time sizes: the symmetric blocks B'PB and A'PA - Hux'K are formed as
   /// upper triangles and mirrored (which also keeps P exactly symmetric along the horizon), and
-  /// Huu^-1 comes from a written-out Cholesky factorisation.
+  /// Huu^-1 comes from a written-out Cholesky factorisation. Columns of A that are unit vectors
+  /// or columns of B (StageStructure) take their products from P, PB and B'PA.
   bool factorize_stage_fixed(int k, bool last) {
     const MatXX& P = P_[k + 1];
-    const MatXX& A = A_[k];
-    const MatXU& B = B_[k];
-    const std::uint32_t unit = unit_columns_[k];
-    for (int j = 0; j < NX; ++j) {
-      if (unit >> j & 1u) {
-        PA_.col(j) = P.col(j);
-      } else {
-        PA_.col(j).noalias() = P.lazyProduct(A.col(j));
-      }
-    }
+    const auto& A = A_[k];
+    const auto& B = B_[k];
+    const StageStructure& st = structure_[k];
     PB_.noalias() = P.lazyProduct(B);
     for (int j = 0; j < NU; ++j) {
-      for (int i = 0; i <= j; ++i) Huu_(i, j) = R_[k](i, j) + B.col(i).dot(PB_.col(j));
-      Huu_(j, j) += ubox_[k].hessian[j] + options_.regularization;
+      for (int i = 0; i <= j; ++i) {
+        BtPB_(i, j) = B.col(i).dot(PB_.col(j));
+        BtPB_(j, i) = BtPB_(i, j);
+      }
     }
+    for (int j = 0; j < NX; ++j) {
+      if (st.unit >> j & 1u) {
+        PA_.col(j) = P.col(j);
+        BtPA_.col(j) = PB_.row(j).transpose();  // B' P e_j, P symmetric.
+      } else if (st.from_input >> j & 1u) {
+        PA_.col(j) = PB_.col(st.input[j]);
+        BtPA_.col(j) = BtPB_.col(st.input[j]);
+      } else {
+        PA_.col(j).noalias() = P.lazyProduct(A.col(j));
+        BtPA_.col(j).noalias() = B.transpose().lazyProduct(PA_.col(j));
+      }
+    }
+    Huu_ = R_[k] + BtPB_;
+    for (int j = 0; j < NU; ++j) Huu_(j, j) += ubox_[k].hessian[j] + options_.regularization;
     MatUX& Hux = Hux_[k];
-    Hux = S_[k];
-    Hux.noalias() += B.transpose().lazyProduct(PA_);
+    Hux = BtPA_;
+    if (!st.s_zero) Hux += S_[k];
     if constexpr (NU > 0) {
       if (!spd_inverse<NU>(Huu_, Huu_inv_[k])) return false;
       K_[k].noalias() = Huu_inv_[k].lazyProduct(Hux);
     }
     if (last) return true;
     MatXX& Pk = P_[k];
-    const MatXX& Q = Q_[k];
+    const auto& Q = Q_[k];
     const MatUX& K = K_[k];
     for (int j = 0; j < NX; ++j) {
       for (int i = 0; i <= j; ++i) {
-        // A(:, i) = e_i gives (A'PA)(i, j) = (PA)(i, j), and A(:, j) = e_j gives (PA)(j, i).
+        // (A'PA)(i, j) = A(:, i)' (PA)(:, j): A(:, i) = e_i gives (PA)(i, j), A(:, i) = B(:, m)
+        // gives (B'PA)(m, j); the same for j with P symmetric.
         double v = Q(i, j);
-        if (unit >> i & 1u) {
+        if (st.unit >> i & 1u) {
           v += PA_(i, j);
-        } else if (unit >> j & 1u) {
+        } else if (st.unit >> j & 1u) {
           v += PA_(j, i);
+        } else if (st.from_input >> i & 1u) {
+          v += BtPA_(st.input[i], j);
+        } else if (st.from_input >> j & 1u) {
+          v += BtPA_(st.input[j], i);
         } else {
           v += A.col(i).dot(PA_.col(j));
         }
@@ -425,40 +469,91 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     return true;
   }
 
-  /// Bit j set when column j of `a` is exactly the unit vector e_j: a state the dynamics carry
-  /// over unchanged and that no other state depends on (the positions of a translation-invariant
-  /// vehicle model: 4 of the NMPC QP's 10 columns). Products with such a column are a copy.
-  static std::uint32_t unit_columns(const MatXX& a) {
-    std::uint32_t mask = 0;
+  static StageStructure structure_of(const Mapped<MatXX>& a, const Mapped<MatXU>& b,
+                                     const Mapped<MatUX>& sk) {
+    StageStructure st;
     for (int j = 0; j < NX; ++j) {
       bool unit = true;
       for (int i = 0; i < NX; ++i) unit = unit && a(i, j) == (i == j ? 1.0 : 0.0);
-      if (unit) mask |= 1u << j;
-    }
-    return mask;
-  }
-
-  /// y += A_k v.
-  void add_dynamics(int k, const VecX& v, VecX& y) const {
-    if constexpr (kFixedSize) {
-      const std::uint32_t unit = unit_columns_[k];
-      for (int j = 0; j < NX; ++j) {
-        if (unit >> j & 1u) {
-          y(j) += v(j);
-        } else {
-          y += A_[k].col(j) * v(j);
+      if (unit) {
+        st.unit |= 1u << j;
+        continue;
+      }
+      for (int m = 0; m < NU; ++m) {
+        if (a.col(j) == b.col(m)) {
+          st.from_input |= 1u << j;
+          st.input[j] = static_cast<std::int8_t>(m);
+          break;
         }
       }
+    }
+    st.s_zero = (sk.array() == 0.0).all();
+    return st;
+  }
+
+  static std::uint8_t is_diagonal(const Mapped<MatXX>& q) {
+    for (int j = 0; j < NX; ++j) {
+      for (int i = 0; i < NX; ++i) {
+        if (i != j && q(i, j) != 0.0) return 0;
+      }
+    }
+    return 1;
+  }
+
+  bool s_zero(int k) const {
+    if constexpr (kFixedSize) {
+      return structure_[k].s_zero;
     } else {
-      y.noalias() += A_[k] * v;
+      return false;
     }
   }
 
-  /// y += A_k' v.
-  void add_transposed_dynamics(int k, const VecX& v, VecX& y) const {
+  /// y += Q_k v.
+  void add_state_hessian(int k, const VecX& v, VecX& y) const {
     if constexpr (kFixedSize) {
-      const std::uint32_t unit = unit_columns_[k];
-      for (int i = 0; i < NX; ++i) y(i) += (unit >> i & 1u) ? v(i) : A_[k].col(i).dot(v);
+      if (q_diagonal_[k]) {
+        y += Q_[k].diagonal().cwiseProduct(v);
+        return;
+      }
+    }
+    y.noalias() += mul(Q_[k], v);
+  }
+
+  /// y += A_k x + B_k u. A column of A that is B's column m adds x_j to u_m instead.
+  void add_dynamics(int k, const VecX& x, const VecU& u, VecX& y) {
+    if constexpr (kFixedSize) {
+      const StageStructure& st = structure_[k];
+      VecU& combined = tmpu_dynamics_;
+      combined = u;
+      for (int j = 0; j < NX; ++j) {
+        if (st.unit >> j & 1u) {
+          y(j) += x(j);
+        } else if (st.from_input >> j & 1u) {
+          combined(st.input[j]) += x(j);
+        } else {
+          y += A_[k].col(j) * x(j);
+        }
+      }
+      y.noalias() += B_[k].lazyProduct(combined);
+    } else {
+      y.noalias() += A_[k] * x;
+      y.noalias() += B_[k] * u;
+    }
+  }
+
+  /// y += A_k' v, given bv = B_k' v.
+  void add_transposed_dynamics(int k, const VecX& v, const VecU& bv, VecX& y) const {
+    if constexpr (kFixedSize) {
+      const StageStructure& st = structure_[k];
+      for (int i = 0; i < NX; ++i) {
+        if (st.unit >> i & 1u) {
+          y(i) += v(i);
+        } else if (st.from_input >> i & 1u) {
+          y(i) += bv(st.input[i]);
+        } else {
+          y(i) += A_[k].col(i).dot(v);
+        }
+      }
     } else {
       y.noalias() += A_[k].transpose() * v;
     }
@@ -480,12 +575,12 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     for (int k = n_ - 1; k >= 0; --k) {
       tmpx_ = p_[k + 1];
       tmpx_.noalias() += mul(P_[k + 1], rdyn_[k]);
-      kff_[k] = gu_[k];
-      kff_[k].noalias() += mul(B_[k].transpose(), tmpx_);
+      btx_.noalias() = mul(B_[k].transpose(), tmpx_);
+      kff_[k] = gu_[k] + btx_;
       solve_input_block(k, kff_[k]);
       if (k == 0 && fixed_x0_) break;
       p_[k] = gx_[k];
-      add_transposed_dynamics(k, tmpx_, p_[k]);
+      add_transposed_dynamics(k, tmpx_, btx_, p_[k]);
       p_[k].noalias() -= mul(Hux_[k].transpose(), kff_[k]);
     }
     if (fixed_x0_) {
@@ -498,8 +593,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       du_[k] = -kff_[k];
       du_[k].noalias() -= mul(K_[k], dx_[k]);
       dx_[k + 1] = rdyn_[k];
-      add_dynamics(k, dx_[k], dx_[k + 1]);
-      dx_[k + 1].noalias() += mul(B_[k], du_[k]);
+      add_dynamics(k, dx_[k], du_[k], dx_[k + 1]);
       dpi_[k] = p_[k + 1];
       dpi_[k].noalias() += mul(P_[k + 1], dx_[k + 1]);
     }
@@ -614,22 +708,33 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
   double stationarity_ = 0.0;  ///< Of the last residuals() call.
   double dynamics_ = 0.0;
 
-  Stages<MatXX> A_, Q_, P_;
-  Stages<MatXU> B_;
-  Stages<MatUX> S_, K_, Hux_;
-  Stages<MatUU> R_, Huu_inv_;
+  // The QP of the current solve, read in place.
+  std::vector<Mapped<MatXX>> A_, Q_;
+  std::vector<Mapped<MatXU>> B_;
+  std::vector<Mapped<MatUX>> S_;
+  std::vector<Mapped<MatUU>> R_;
+  std::vector<Mapped<VecX>> b_, q_;
+  std::vector<Mapped<VecU>> r_;
+
+  Stages<MatXX> P_;
+  Stages<MatUX> K_, Hux_;
+  Stages<MatUU> Huu_inv_;
   Stages<Eigen::LLT<MatUU>> llt_;
-  Stages<VecX> b_, q_, x_, dx_, pi_, dpi_, rx_, gx_, rdyn_, p_;
-  Stages<VecU> r_, u_, du_, ru_, gu_, kff_;
+  Stages<VecX> x_, dx_, pi_, dpi_, rx_, gx_, rdyn_, p_;
+  Stages<VecU> u_, du_, ru_, gu_, kff_;
   Stages<Box<VecX>> xbox_;
   Stages<Box<VecU>> ubox_;
-  std::vector<std::uint32_t> unit_columns_;  ///< Per stage, fixed-size kernels only.
+  std::vector<StageStructure> structure_;  ///< Per stage, fixed-size kernels only.
+  std::vector<std::uint8_t> q_diagonal_;   ///< Per stage: Q_k is diagonal (fixed-size only).
   MatXX PA_, P0_;
   MatXU PB_;
-  MatUU Huu_;
+  MatUX BtPA_;
+  MatUU Huu_, BtPB_;
   Eigen::LLT<MatXX> llt_p0_;
   VecX tmpx_;
   VecU tmpu_;
+  VecU tmpu_dynamics_;
+  VecU btx_;  ///< B_k' tmpx_ in back_solve().
   mutable VecX tmpx_objective_;
   mutable VecU tmpu_objective_;
 };

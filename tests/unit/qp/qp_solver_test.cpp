@@ -137,7 +137,8 @@ TEST_P(QpSolverContract, ConvergesOnTheNmpcShapedQpWithInputBoundsActive) {
   const QpSolveReport report = solver->solve(qp, solution);
   ASSERT_EQ(report.status, QpStatus::converged) << report.message;
   EXPECT_LE(kkt_residual(qp, solution), kTolerance);
-  EXPECT_NEAR(report.kkt_residual, kkt_residual(qp, solution), 1e-14);
+  // Data up to 1e2 (the hydrostat's per cent): round-off of a few 1e-14.
+  EXPECT_NEAR(report.kkt_residual, kkt_residual(qp, solution), 1e-12);
   EXPECT_NEAR(report.objective, qp_objective(qp, solution), 1e-12 * std::abs(report.objective));
   EXPECT_LE(bound_violation(qp, solution), kTolerance);
   EXPECT_GT(active_bounds(solution), 0);
@@ -165,6 +166,33 @@ TEST_P(QpSolverContract, UnconstrainedQpMatchesTheDenseKktSolution) {
       EXPECT_LE((solution.pi[k] - reference.pi[k]).cwiseAbs().maxCoeff(), 1e-9) << "k=" << k;
     }
     EXPECT_LE((solution.lam_initial - reference.lam_initial).cwiseAbs().maxCoeff(), 1e-9);
+  }
+}
+
+// riccati_ipm's compile-time kernel takes the products with A's unit columns and with its
+// columns that equal B's from products it has already formed, and skips S = 0 and Q's zero
+// off-diagonal: one Newton step must still solve the unconstrained QP exactly, with and
+// without that structure in the cost, and the bounded QP must converge.
+TEST_P(QpSolverContract, SolvesTheRtiInputRateQpExactly) {
+  for (const bool cross_terms : {false, true}) {
+    SCOPED_TRACE(::testing::Message() << "cross terms: " << cross_terms);
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      const OcpQp free = testing::input_rate_qp(seed, {false, cross_terms});
+      auto solver = make(free.dims);
+      OcpQpSolution solution(free.dims);
+      QpSolveReport report = solver->solve(free, solution);
+      ASSERT_EQ(report.status, QpStatus::converged) << report.message;
+      EXPECT_EQ(report.iterations, 1);
+      EXPECT_LE(max_primal_difference(solution, dense_reference(free)), 1e-9);
+
+      const OcpQp bounded = testing::input_rate_qp(seed, {true, cross_terms});
+      report = solver->solve(bounded, solution);
+      ASSERT_EQ(report.status, QpStatus::converged) << report.message;
+      EXPECT_LE(kkt_residual(bounded, solution), kTolerance);
+      EXPECT_LE(bound_violation(bounded, solution), kTolerance);
+      EXPECT_GT(active_bounds(solution), 0);
+      EXPECT_LE(report.iterations, 20);
+    }
   }
 }
 

@@ -62,6 +62,58 @@ inline OcpQp random_qp(const OcpQpDimensions& d, unsigned seed, const RandomQpOp
   return qp;
 }
 
+struct InputRateQpOptions {
+  bool bounds = true;        ///< |u_prev| <= 0.3 on nodes 1..N, tight enough to be active.
+  bool cross_terms = false;  ///< A random S and a full Q instead of S = 0 and a diagonal Q.
+};
+
+/// The shape of the RTI's NMPC QP (InputRateDynamics), random: z = (x, u_prev) with nx = 7 + 3,
+/// du the input, A = [[Ax, Bx], [0, I]] and B = [[Bx], [I]], so that A's last three columns
+/// are B's; Ax carries states 0, 1, 3, 4 over unchanged (unit columns, as the positions of the
+/// vehicle model). N = 15, x_0 fixed.
+inline OcpQp input_rate_qp(unsigned seed, const InputRateQpOptions& o = {}) {
+  constexpr int ns = 7, nu = 3, nx = ns + nu, horizon = 15;
+  std::mt19937 rng(seed);
+  OcpQp qp(OcpQpDimensions{horizon, nx, nu});
+  for (int k = 0; k <= horizon; ++k) {
+    const Eigen::MatrixXd l = uniform_matrix(rng, nx + nu, nx + nu) * 0.5;
+    const Eigen::MatrixXd h =
+        l * l.transpose() + 0.05 * Eigen::MatrixXd::Identity(nx + nu, nx + nu);
+    if (o.cross_terms) {
+      qp.Q[k] = h.topLeftCorner(nx, nx);
+    } else {
+      qp.Q[k] = h.diagonal().head(nx).asDiagonal();
+      qp.Q[k](2, 2) = 0.0;  // Unweighted states, as the paper's yaw angles.
+      qp.Q[k](5, 5) = 0.0;
+    }
+    qp.q[k] = uniform_matrix(rng, nx, 1) * 0.5;
+    if (k > 0 && o.bounds) {
+      qp.x_lower[k].tail(nu).setConstant(-0.3);
+      qp.x_upper[k].tail(nu).setConstant(0.3);
+    }
+    if (k == horizon) break;
+    qp.S[k] =
+        o.cross_terms ? Eigen::MatrixXd(h.bottomLeftCorner(nu, nx)) : Eigen::MatrixXd::Zero(nu, nx);
+    qp.R[k] = o.cross_terms ? Eigen::MatrixXd(h.bottomRightCorner(nu, nu))
+                            : Eigen::MatrixXd(Eigen::MatrixXd::Identity(nu, nu));
+    qp.r[k] = uniform_matrix(rng, nu, 1) * 0.5;
+    Eigen::MatrixXd ax = Eigen::MatrixXd::Identity(ns, ns) + 0.15 * uniform_matrix(rng, ns, ns);
+    for (const int j : {0, 1, 3, 4}) ax.col(j) = Eigen::VectorXd::Unit(ns, j);
+    const Eigen::MatrixXd bx = uniform_matrix(rng, ns, nu);
+    qp.A[k].setZero();
+    qp.A[k].topLeftCorner(ns, ns) = ax;
+    qp.A[k].topRightCorner(ns, nu) = bx;
+    qp.A[k].bottomRightCorner(nu, nu).setIdentity();
+    qp.B[k].topRows(ns) = bx;
+    qp.B[k].bottomRows(nu).setIdentity();
+    qp.b[k] = uniform_matrix(rng, nx, 1) * 0.1;
+  }
+  qp.initial_state_fixed = true;
+  qp.initial_state = uniform_matrix(rng, nx, 1) * 0.5;
+  qp.initial_state.tail(nu) *= 0.5;  // Within the bounds, as the applied input is.
+  return qp;
+}
+
 /// One RK4 step of eq. (1) over `dt_s`, in any scalar (AutoDiff for the Jacobians).
 template <class Scalar>
 model::State<Scalar> rk4_step(const model::State<Scalar>& x, const model::Input<Scalar>& u,
