@@ -1,4 +1,4 @@
-// `furrow run configs/nmhe_nmpc.toml`, `configs/ekf_nmpc.toml` and `configs/ekf_lmpc.toml`: each
+// `furrow run configs/nmhe_nmpc.toml`, `ekf_nmpc.toml`, `ekf_lmpc.toml` and `nmhe_lmpc.toml`: each
 // framework completes the paper's wet figure-8 on the simulated vehicle (seed 7), stays on track,
 // never needs the fallback, keeps every command within the actuator bounds; the NMHE's learnt
 // traction makes the NMPC track better than with the EKF, NMHE + NMPC tracks better than
@@ -110,7 +110,7 @@ TEST_P(Framework, EveryCommandIsFiniteAndWithinTheActuatorBounds) {
 
 INSTANTIATE_TEST_SUITE_P(OnTheWetFigureEight, Framework,
                          ::testing::Values(std::string("nmhe_nmpc"), std::string("ekf_nmpc"),
-                                           std::string("ekf_lmpc")));
+                                           std::string("ekf_lmpc"), std::string("nmhe_lmpc")));
 
 TEST(EkfNmpcRun, TracksTheCurvesBetterThanThePapersFieldFigure) {
   const FrameworkRun& run = run_of("ekf_nmpc");
@@ -146,6 +146,23 @@ TEST(EkfLmpcRun, StaysOnTheTrackWithinThePapersErrorRange) {
   EXPECT_LT(t.tractor_max, 2.3);
   EXPECT_LT(t.trailer_straight, 0.35);
   EXPECT_LT(t.trailer_curve, 0.25);
+}
+
+TEST(NmheLmpcRun, StaysOnTheTrackWithTheDampedTractorInputRates) {
+  const FrameworkRun& run = run_of("nmhe_lmpc");
+  ASSERT_EQ(run.result.exit_code, 0) << run.result.err;
+  const Tracking t = tracking_of(run);
+  std::printf("NMHE + LMPC: tractor %.3f / %.3f (max %.3f), trailer %.3f / %.3f m\n",
+              t.tractor_straight, t.tractor_curve, t.tractor_max, t.trailer_straight,
+              t.trailer_curve);
+  // Measured (seed 7): tractor 29.6 / 26.8 cm, trailer 30.1 / 25.9 cm, with the config's
+  // R = diag(10, 10, 0.01, 0.01); the paper's R leaves the track here (1.48 / 1.19 m). Below the
+  // paper's ISL-LMPC field figures on curves (tractor 37, trailer 33 cm).
+  EXPECT_LT(t.tractor_straight, 0.38);
+  EXPECT_LT(t.tractor_curve, 0.33);
+  EXPECT_LT(t.tractor_max, 2.3);
+  EXPECT_LT(t.trailer_straight, 0.38);
+  EXPECT_LT(t.trailer_curve, 0.33);
 }
 
 TEST(FrameworkComparison, WheelHeadingTrailerSteeringHalvesTheTrailerErrorOfThePapersInverse) {
