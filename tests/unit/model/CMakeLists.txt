@@ -2,3 +2,6 @@
 furrow_add_test(adaptive_kinematic_model_test
   SOURCES adaptive_kinematic_model_test.cpp
   LIBRARIES Furrow::model)
+furrow_add_test(trigonometry_test
+  SOURCES trigonometry_test.cpp
+  LIBRARIES Furrow::model)

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "furrow/model/trigonometry.hpp"
 #include "furrow/model/vehicle_constants.hpp"
 #include "furrow/model/vehicle_layout.hpp"
 
@@ -11,24 +12,25 @@ namespace furrow::model {
 
 /// xdot = f(x, u, p) of eq. (1).
 template <class Scalar>
-State<Scalar> derivative(const State<Scalar>& x, const Input<Scalar>& u, const Parameters<Scalar>& p,
-                         const VehicleConstants& c) {
-  using std::cos;
-  using std::sin;
-  using std::tan;
+State<Scalar> derivative(const State<Scalar>& x, const Input<Scalar>& u,
+                         const Parameters<Scalar>& p, const VehicleConstants& c) {
   const Scalar ground_speed = p(param::mu) * x(state::v);
-  const Scalar tractor_steer = tan(p(param::kappa) * u(input::delta_t));
+  const Scalar tractor_steer_angle = p(param::kappa) * u(input::delta_t);
+  const Scalar tractor_steer = tangent(tractor_steer_angle);
   const Scalar trailer_angle = p(param::eta) * u(input::delta_i) + p(param::beta);
+  const SinCos<Scalar> tractor_heading = sin_cos(x(state::psit));
+  const SinCos<Scalar> trailer_heading = sin_cos(x(state::psii));
+  const SinCos<Scalar> trailer = sin_cos(trailer_angle);
 
   State<Scalar> xdot;
-  xdot(state::xt) = ground_speed * cos(x(state::psit));
-  xdot(state::yt) = ground_speed * sin(x(state::psit));
+  xdot(state::xt) = ground_speed * tractor_heading.cos;
+  xdot(state::yt) = ground_speed * tractor_heading.sin;
   xdot(state::psit) = ground_speed * tractor_steer / c.tractor_wheelbase_m;
-  xdot(state::xi) = ground_speed * cos(x(state::psii));
-  xdot(state::yi) = ground_speed * sin(x(state::psii));
-  xdot(state::psii) = ground_speed / c.trailer_length_m *
-                      (sin(trailer_angle) + c.hitch_offset_m / c.tractor_wheelbase_m *
-                                                tractor_steer * cos(trailer_angle));
+  xdot(state::xi) = ground_speed * trailer_heading.cos;
+  xdot(state::yi) = ground_speed * trailer_heading.sin;
+  xdot(state::psii) =
+      ground_speed / c.trailer_length_m *
+      (trailer.sin + c.hitch_offset_m / c.tractor_wheelbase_m * tractor_steer * trailer.cos);
   xdot(state::v) = -x(state::v) / c.speed_time_constant_s +
                    c.hydrostat_gain_mps_per_pct / c.speed_time_constant_s * u(input::hp);
   return xdot;
@@ -36,7 +38,8 @@ State<Scalar> derivative(const State<Scalar>& x, const Input<Scalar>& u, const P
 
 /// y = h(x, u, p) of eq. (5).
 template <class Scalar>
-Output<Scalar> output_map(const State<Scalar>& x, const Input<Scalar>& u, const Parameters<Scalar>& p) {
+Output<Scalar> output_map(const State<Scalar>& x, const Input<Scalar>& u,
+                          const Parameters<Scalar>& p) {
   Output<Scalar> y;
   y(output::xt) = x(state::xt);
   y(output::yt) = x(state::yt);

@@ -43,7 +43,8 @@ using ParameterVector = Parameters<double>;
 using OutputVector = Output<double>;
 
 /// Column-name stems, in index order; used by logs and docs.
-inline constexpr const char* kStateNames[kStateSize] = {"xt", "yt", "psit", "xi", "yi", "psii", "v"};
+inline constexpr const char* kStateNames[kStateSize] = {"xt", "yt",   "psit", "xi",
+                                                        "yi", "psii", "v"};
 inline constexpr const char* kInputNames[kInputSize] = {"delta_t", "delta_i", "hp"};
 inline constexpr const char* kParameterNames[kParameterSize] = {"mu", "kappa", "eta", "beta"};
 inline constexpr const char* kOutputNames[kOutputSize] = {"xt",      "yt",      "xi", "yi",  "v",
