@@ -183,7 +183,7 @@ double kkt_residual(const OcpQp& qp, const OcpQpSolution& solution) noexcept {
 
 QpDataCheck check_qp_data(const OcpQp& qp, const OcpQpDimensions& dimensions) noexcept {
   if (!has_dimensions(qp, dimensions)) {
-    return {QpStatus::invalid_input, "QP sizes differ from the dimensions given at setup"};
+    return {QpStatus::invalid_input, kQpSizesMessage};
   }
   if (!all_finite(qp.A) || !all_finite(qp.B) || !all_finite(qp.b) || !all_finite(qp.Q) ||
       !all_finite(qp.S) || !all_finite(qp.R) || !all_finite(qp.q) || !all_finite(qp.r) ||

@@ -9,16 +9,25 @@
 namespace furrow::ocp {
 
 // check_qp_data's findings, shared with the backends that make the same checks while loading.
+inline constexpr std::string_view kQpSizesMessage =
+    "QP sizes differ from the dimensions given at setup";
 inline constexpr std::string_view kNonFiniteDataMessage =
     "QP data hold NaN or infinity outside the bounds";
 inline constexpr std::string_view kNanBoundMessage = "QP bounds hold NaN";
 inline constexpr std::string_view kInconsistentBoundsMessage =
     "a lower bound exceeds its upper bound";
 
-/// Fills `report` and returns false when `qp` or `solution` cannot be solved as set up.
-inline bool accept_solve_inputs(const OcpQp& qp, const OcpQpSolution& solution,
-                                const OcpQpDimensions& dimensions, QpSolveReport& report) noexcept {
-  const QpDataCheck check = check_qp_data(qp, dimensions);
+/// Fills `report` and returns false when `qp` or `solution` cannot be solved as set up. The
+/// checks run in check_qp_data's order: the QP's sizes, then `check_data()` (check_qp_data, or
+/// a backend's own that makes the same checks while it loads the data), then the solution's
+/// sizes.
+template <class DataCheck>
+bool accept_solve_inputs(const OcpQp& qp, const OcpQpSolution& solution,
+                         const OcpQpDimensions& dimensions, QpSolveReport& report,
+                         DataCheck&& check_data) noexcept {
+  const QpDataCheck check = has_dimensions(qp, dimensions)
+                                ? check_data()
+                                : QpDataCheck{QpStatus::invalid_input, kQpSizesMessage};
   if (!check.ok()) {
     report.status = check.status;
     report.message = check.message;
@@ -30,6 +39,12 @@ inline bool accept_solve_inputs(const OcpQp& qp, const OcpQpSolution& solution,
     return false;
   }
   return true;
+}
+
+inline bool accept_solve_inputs(const OcpQp& qp, const OcpQpSolution& solution,
+                                const OcpQpDimensions& dimensions, QpSolveReport& report) noexcept {
+  return accept_solve_inputs(qp, solution, dimensions, report,
+                             [&] { return check_qp_data(qp, dimensions); });
 }
 
 }  // namespace furrow::ocp

@@ -161,23 +161,9 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
 
   QpSolveReport solve(const OcpQp& qp, OcpQpSolution& solution) noexcept override {
     QpSolveReport report;
-    if (!has_dimensions(qp, dims_)) {
-      report.status = QpStatus::invalid_input;
-      report.message = "QP sizes differ from the dimensions given at setup";
-      return report;
-    }
     fixed_x0_ = qp.initial_state_fixed;
-    // The data checks of check_qp_data, made on the copies as they are loaded: one pass over
-    // the data instead of two.
-    const QpDataCheck check = load(qp);
-    if (!check.ok()) {
-      report.status = check.status;
-      report.message = check.message;
-      return report;
-    }
-    if (!has_dimensions(solution, dims_)) {
-      report.status = QpStatus::invalid_input;
-      report.message = "solution sizes differ from the dimensions given at setup";
+    // check_qp_data's checks, made as the data are mapped: one pass over them instead of two.
+    if (!accept_solve_inputs(qp, solution, dims_, report, [&] { return load(qp); })) {
       return report;
     }
     bool warm = options_.warm_start;

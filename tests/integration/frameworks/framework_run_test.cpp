@@ -112,57 +112,64 @@ INSTANTIATE_TEST_SUITE_P(OnTheWetFigureEight, Framework,
                          ::testing::Values(std::string("nmhe_nmpc"), std::string("ekf_nmpc"),
                                            std::string("ekf_lmpc"), std::string("nmhe_lmpc")));
 
-TEST(EkfNmpcRun, TracksTheCurvesBetterThanThePapersFieldFigure) {
-  const FrameworkRun& run = run_of("ekf_nmpc");
+/// Upper bounds on a run's mean errors, m (straight / curve, tractor and trailer) and on the
+/// tractor's largest error.
+struct TrackingBounds {
+  double tractor_straight, tractor_curve, tractor_max, trailer_straight, trailer_curve;
+};
+
+/// Runs `config`, prints its tracking as `label` and holds it within `bounds`.
+void expect_tracking_within(const std::string& config, const char* label,
+                            const TrackingBounds& bounds) {
+  const FrameworkRun& run = run_of(config);
   ASSERT_EQ(run.result.exit_code, 0) << run.result.err;
   const Tracking t = tracking_of(run);
-  std::printf("EKF + NMPC: tractor %.3f / %.3f (max %.3f), trailer %.3f / %.3f m\n",
+  std::printf("%s: tractor %.3f / %.3f (max %.3f), trailer %.3f / %.3f m\n", label,
               t.tractor_straight, t.tractor_curve, t.tractor_max, t.trailer_straight,
               t.trailer_curve);
+  EXPECT_LT(t.tractor_straight, bounds.tractor_straight);
+  EXPECT_LT(t.tractor_curve, bounds.tractor_curve);
+  EXPECT_LT(t.tractor_max, bounds.tractor_max);
+  EXPECT_LT(t.trailer_straight, bounds.trailer_straight);
+  EXPECT_LT(t.trailer_curve, bounds.trailer_curve);
+}
+
+TEST(EkfNmpcRun, TracksTheCurvesBetterThanThePapersFieldFigure) {
   // The paper's NMHE + NMPC on the field: tractor 33.09 cm on curves. Measured here (seeds 7,
   // 3, 11): tractor 23.5 / 22.5 / 22.8 cm straight, 18.6 / 19.2 / 18.7 cm on curves; trailer
   // within 0.5 cm of the tractor. The straight mean holds the standing start (the reference
   // leaves at 1 m/s while the vehicle accelerates with tau = 2.05 s: the 1.8 m maximum).
-  EXPECT_LT(t.tractor_curve, 0.3309);
-  EXPECT_LT(t.tractor_straight, 0.30);
-  EXPECT_LT(t.trailer_curve, 0.25);
-  EXPECT_LT(t.trailer_straight, 0.30);
-  EXPECT_LT(t.tractor_max, 2.0);
+  expect_tracking_within("ekf_nmpc", "EKF + NMPC",
+                         {.tractor_straight = 0.30,
+                          .tractor_curve = 0.3309,
+                          .tractor_max = 2.0,
+                          .trailer_straight = 0.30,
+                          .trailer_curve = 0.25});
 }
 
 TEST(EkfLmpcRun, StaysOnTheTrackWithinThePapersErrorRange) {
-  const FrameworkRun& run = run_of("ekf_lmpc");
-  ASSERT_EQ(run.result.exit_code, 0) << run.result.err;
-  const Tracking t = tracking_of(run);
-  std::printf("EKF + LMPC: tractor %.3f / %.3f (max %.3f), trailer %.3f / %.3f m\n",
-              t.tractor_straight, t.tractor_curve, t.tractor_max, t.trailer_straight,
-              t.trailer_curve);
   // The paper's ISL-LMPC on the real vehicle: tractor 19 / 37 cm, trailer 15 / 33 cm (straight /
   // curve). Measured here (seed 7): tractor 26.3 / 17.8 cm, trailer 27.2 / 18.3 cm, the trailer
   // steered by its wheel's heading (docs/lmpc.md). Bounds: measured plus ~30 %; a controller
   // that loses the track is metres off.
-  EXPECT_LT(t.tractor_straight, 0.35);
-  EXPECT_LT(t.tractor_curve, 0.25);
-  EXPECT_LT(t.tractor_max, 2.3);
-  EXPECT_LT(t.trailer_straight, 0.35);
-  EXPECT_LT(t.trailer_curve, 0.25);
+  expect_tracking_within("ekf_lmpc", "EKF + LMPC",
+                         {.tractor_straight = 0.35,
+                          .tractor_curve = 0.25,
+                          .tractor_max = 2.3,
+                          .trailer_straight = 0.35,
+                          .trailer_curve = 0.25});
 }
 
 TEST(NmheLmpcRun, StaysOnTheTrackWithTheDampedTractorInputRates) {
-  const FrameworkRun& run = run_of("nmhe_lmpc");
-  ASSERT_EQ(run.result.exit_code, 0) << run.result.err;
-  const Tracking t = tracking_of(run);
-  std::printf("NMHE + LMPC: tractor %.3f / %.3f (max %.3f), trailer %.3f / %.3f m\n",
-              t.tractor_straight, t.tractor_curve, t.tractor_max, t.trailer_straight,
-              t.trailer_curve);
   // Measured (seed 7): tractor 29.6 / 26.8 cm, trailer 30.1 / 25.9 cm, with the config's
   // R = diag(10, 10, 0.01, 0.01); the paper's R leaves the track here (1.48 / 1.19 m). Below the
   // paper's ISL-LMPC field figures on curves (tractor 37, trailer 33 cm).
-  EXPECT_LT(t.tractor_straight, 0.38);
-  EXPECT_LT(t.tractor_curve, 0.33);
-  EXPECT_LT(t.tractor_max, 2.3);
-  EXPECT_LT(t.trailer_straight, 0.38);
-  EXPECT_LT(t.trailer_curve, 0.33);
+  expect_tracking_within("nmhe_lmpc", "NMHE + LMPC",
+                         {.tractor_straight = 0.38,
+                          .tractor_curve = 0.33,
+                          .tractor_max = 2.3,
+                          .trailer_straight = 0.38,
+                          .trailer_curve = 0.33});
 }
 
 TEST(FrameworkComparison, WheelHeadingTrailerSteeringHalvesTheTrailerErrorOfThePapersInverse) {
