@@ -7,6 +7,10 @@ packages=(
   libeigen3-dev libboost-dev libboost-filesystem-dev libtomlplusplus-dev
   coinor-libipopt-dev libsuitesparse-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libsodium-dev                                # the wire protocol's packet MAC
+  python3 python3-matplotlib                   # furrow plot
+  slurmctld slurmd slurm-client munge          # sweep shards through a batch scheduler
+  clang-14 libclang-rt-14-dev                  # libFuzzer targets and sanitizer builds
 )
 
 missing=()
