@@ -1,4 +1,5 @@
-# tests/unit/runtime: the control loop against test doubles (preparations, watchdogs, stop).
+# tests/unit/runtime: the control loop against test doubles (preparations, watchdogs, stop),
+# its parts alone (tick executor, log table, run metrics, termination) and ManagedPlugin.
 set(RUNTIME_PRIVATE_INCLUDE "${PROJECT_SOURCE_DIR}/core/runtime/src")
 furrow_add_test(control_loop_test
   SOURCES parallel_preparation_test.cpp sensor_timeout_test.cpp sensor_watchdog_test.cpp
@@ -6,8 +7,17 @@ furrow_add_test(control_loop_test
           preparation_worker_test.cpp
   LIBRARIES Furrow::runtime Threads::Threads
   TIMEOUT 120)
+furrow_add_test(control_loop_parts_test
+  SOURCES tick_executor_test.cpp loop_log_test.cpp loop_metrics_test.cpp
+          run_termination_test.cpp
+  LIBRARIES Furrow::runtime Threads::Threads
+  TIMEOUT 60)
+furrow_add_test(managed_plugin_test SOURCES managed_plugin_test.cpp
+  LIBRARIES Furrow::runtime TIMEOUT 60)
 furrow_add_test(control_loop_allocation_test SOURCES control_loop_allocation_test.cpp
   LIBRARIES Furrow::runtime Threads::Threads TIMEOUT 60)
-if(TARGET control_loop_test)
-  target_include_directories(control_loop_test PRIVATE "${RUNTIME_PRIVATE_INCLUDE}")
-endif()
+foreach(target control_loop_test control_loop_parts_test)
+  if(TARGET ${target})
+    target_include_directories(${target} PRIVATE "${RUNTIME_PRIVATE_INCLUDE}")
+  endif()
+endforeach()

@@ -155,7 +155,7 @@ class PreparingEstimator final : public rt::Estimator {
 };
 
 /// Steers against the estimated offset, with a term its prepare() computes for the next time;
-/// HP = 50 %. Can sleep in feedback on chosen ticks.
+/// HP = 50 %. Can sleep in feedback, or fail or return NaN, on chosen ticks.
 class PreparingController final : public rt::Controller {
  public:
   PreparingController() { next_times.reserve(4096); }
@@ -173,7 +173,9 @@ class PreparingController final : public rt::Controller {
     command.input(1) = 0.25 * feedforward_;
     command.input(2) = 50.0;
     command.mode = rt::CommandMode::run;
-    return rt::TickStatus::ok();
+    if (tick < fault_from_tick || tick >= fault_until_tick) return rt::TickStatus::ok();
+    if (fault_nan) command.input(0) = std::numeric_limits<double>::quiet_NaN();
+    return fault_status;
   }
   rt::TickStatus prepare(double next_time_s) noexcept override {
     if (probe != nullptr) {
@@ -192,6 +194,11 @@ class PreparingController final : public rt::Controller {
   /// Feedback calls number slow_from_tick .. slow_until_tick - 1 sleep slow_feedback_s.
   int slow_from_tick = -1, slow_until_tick = -1;
   double slow_feedback_s = 0.0;
+  /// Feedback calls number fault_from_tick .. fault_until_tick - 1 return fault_status, with
+  /// a NaN steering when fault_nan.
+  int fault_from_tick = -1, fault_until_tick = -1;
+  rt::TickStatus fault_status = rt::TickStatus::failed("solver diverged");
+  bool fault_nan = false;
   PreparationProbe* probe = nullptr;
   std::vector<double> next_times;
 

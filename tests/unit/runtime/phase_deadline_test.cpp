@@ -16,16 +16,17 @@ struct SlowRun {
   std::vector<std::vector<std::string>> log;
 };
 
-/// 10 ticks of 0.2 s with a 100 ms deadline (fraction 0.5); controller feedbacks 3, 4 and 5
-/// sleep `sleep_s`.
+/// 10 ticks of 0.4 s with a 100 ms deadline (fraction 0.25); controller feedbacks 3, 4 and 5
+/// sleep `sleep_s`. A 150 ms sleep leaves 250 ms of the period, so a loaded machine does not
+/// turn a late feedback into an overrun.
 void run_slow(SlowRun& run, rt::ClockMode mode, rt::PhaseDeadlineAction action, double sleep_s,
               const std::string& name) {
   run.doubles.controller.slow_from_tick = 3;
   run.doubles.controller.slow_until_tick = 6;
   run.doubles.controller.slow_feedback_s = sleep_s;
-  rt::RunSettings settings = quiet_settings(0.2, 1.8);
+  rt::RunSettings settings = quiet_settings(0.4, 3.6);
   settings.mode = mode;
-  settings.deadline_fraction = 0.5;
+  settings.deadline_fraction = 0.25;
   settings.phase_deadline_action = action;
   rt::ControlLoop loop(settings, run.doubles.participants());
   const std::atomic<bool> stop{false};
@@ -41,7 +42,7 @@ std::string cell(const SlowRun& run, std::size_t tick, const std::string& column
 
 TEST(PhaseDeadline, ALateFeedbackIsReplacedByTheFallbackAndCounted) {
   SlowRun run;
-  // 150 ms: past the 100 ms deadline, inside the 200 ms period.
+  // 150 ms: past the 100 ms deadline, well inside the 400 ms period.
   run_slow(run, rt::ClockMode::realtime, rt::PhaseDeadlineAction::fallback, 0.15, "late_fb");
   const rt::RunReport& report = run.report;
   ASSERT_EQ(report.outcome, rt::RunOutcome::completed) << report.message;
@@ -95,8 +96,8 @@ TEST(PhaseDeadline, FastModeNeverJudgesTheFeedbackPhase) {
 
 TEST(Overrun, ATickLongerThanThePeriodIsCountedAndTheScheduleCatchesUp) {
   SlowRun run;
-  // 300 ms: the whole 200 ms period and more.
-  run_slow(run, rt::ClockMode::realtime, rt::PhaseDeadlineAction::log, 0.3, "overrun");
+  // 500 ms: the whole 400 ms period and more.
+  run_slow(run, rt::ClockMode::realtime, rt::PhaseDeadlineAction::log, 0.5, "overrun");
   const rt::RunReport& report = run.report;
   ASSERT_EQ(report.outcome, rt::RunOutcome::completed) << report.message;
   EXPECT_EQ(report.overruns, 3u);

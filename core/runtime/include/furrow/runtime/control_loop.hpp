@@ -7,6 +7,8 @@
 // non-finite phase, or (realtime) a feedback phase past its deadline, is handled by the
 // fallback (hydrostat to 0, steering held). Stale sensor data beyond the timeout and a stop
 // request end the run with a safe stop written to the hardware. The loop never throws.
+// Its parts live in core/runtime/src: tick_executor (the phases of one tick), loop_log (log.csv
+// from one column table), loop_metrics (summary figures), run_termination (how a run ends).
 
 #include <atomic>
 #include <cstdint>

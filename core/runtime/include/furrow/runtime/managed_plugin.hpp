@@ -20,8 +20,15 @@ class ManagedPlugin {
       : instance_(std::move(instance)),
         instance_name_(std::move(instance_name)),
         type_name_(std::move(type_name)) {}
-  ManagedPlugin(ManagedPlugin&&) noexcept = default;
-  ManagedPlugin& operator=(ManagedPlugin&&) noexcept = default;
+  ManagedPlugin(ManagedPlugin&& other) noexcept { take(other); }
+  /// The instance held before is shut down (deactivated, cleaned up) before it is destroyed.
+  ManagedPlugin& operator=(ManagedPlugin&& other) noexcept {
+    if (this != &other) {
+      shutdown();
+      take(other);
+    }
+    return *this;
+  }
   ~ManagedPlugin() { shutdown(); }
 
   Status configure(const ParameterSet& parameters, const PluginContext& context) {
@@ -71,6 +78,14 @@ class ManagedPlugin {
     } catch (...) {
       return Status::error(label() + ": " + hook_name + " threw an unknown exception");
     }
+  }
+
+  /// Moves `other`'s instance and state here; `other` is left empty (nothing to shut down).
+  void take(ManagedPlugin& other) noexcept {
+    instance_ = std::move(other.instance_);
+    instance_name_ = std::move(other.instance_name_);
+    type_name_ = std::move(other.type_name_);
+    state_ = std::exchange(other.state_, LifecycleState::unconfigured);
   }
 
   Status wrong_state(const char* hook_name) const {
