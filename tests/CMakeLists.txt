@@ -46,6 +46,10 @@ function(furrow_add_benchmark name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bench")
 endfunction()
 
+if(FURROW_BUILD_TESTS)
+  add_subdirectory(support/plugins)
+endif()
+
 foreach(area unit integration bench)
   file(GLOB FURROW_TEST_DIRS LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/${area}/*")
   foreach(dir IN LISTS FURROW_TEST_DIRS)

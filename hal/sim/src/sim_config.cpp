@@ -7,8 +7,12 @@
 #include <string>
 #include <variant>
 
+#include "fault_config.hpp"
+#include "settings_reader.hpp"
+
 namespace furrow::sim {
 
+using detail::SettingsReader;
 using runtime::ParameterSchema;
 using runtime::ParameterSet;
 using runtime::ParameterSpec;
@@ -85,16 +89,7 @@ std::shared_ptr<const ParameterSchema> patch_schema() {
 
 std::shared_ptr<const ParameterSchema> window_schema(bool with_offset) {
   auto schema = std::make_shared<ParameterSchema>();
-  schema->add({.key = "start_s",
-               .type = ParameterType::real,
-               .minimum = 0.0,
-               .unit = "s",
-               .doc = "Start of the window (inclusive)."});
-  schema->add({.key = "duration_s",
-               .type = ParameterType::real,
-               .minimum = 0.0,
-               .unit = "s",
-               .doc = "Length of the window; it ends (exclusive) at start_s + duration_s."});
+  add_window_specs(*schema);
   if (with_offset) {
     schema->add({.key = "offset_m",
                  .type = ParameterType::real,
@@ -134,121 +129,6 @@ void add_actuator_specs(ParameterSchema& schema, const std::string& prefix, cons
   }
 }
 
-/// Reads values by schema, falling back to defaults and collecting every error.
-class SettingsReader {
- public:
-  SettingsReader(const ParameterSet& set, const ParameterSchema& schema, std::string context,
-                 std::vector<std::string>& errors)
-      : set_(set), schema_(schema), context_(std::move(context)), errors_(errors) {}
-
-  double real(const std::string& key) {
-    const ParameterSpec* spec = schema_.find(key);
-    const ParameterValue* value = lookup(key, spec);
-    if (value == nullptr) return 0.0;
-    double number = 0.0;
-    if (const auto* d = std::get_if<double>(value)) {
-      number = *d;
-    } else if (const auto* i = std::get_if<std::int64_t>(value)) {
-      number = static_cast<double>(*i);
-    } else {
-      error(key, "expected a real number");
-      return 0.0;
-    }
-    check_range(key, *spec, number);
-    return number;
-  }
-
-  std::int64_t integer(const std::string& key) {
-    const ParameterSpec* spec = schema_.find(key);
-    const ParameterValue* value = lookup(key, spec);
-    if (value == nullptr) return 0;
-    const auto* i = std::get_if<std::int64_t>(value);
-    if (i == nullptr) {
-      error(key, "expected an integer");
-      return 0;
-    }
-    check_range(key, *spec, static_cast<double>(*i));
-    return *i;
-  }
-
-  std::string string(const std::string& key) {
-    const ParameterSpec* spec = schema_.find(key);
-    const ParameterValue* value = lookup(key, spec);
-    if (value == nullptr) return {};
-    const auto* s = std::get_if<std::string>(value);
-    if (s == nullptr) {
-      error(key, "expected a string");
-      return {};
-    }
-    if (!spec->choices.empty()) {
-      bool allowed = false;
-      for (const std::string& choice : spec->choices) allowed = allowed || choice == *s;
-      if (!allowed) error(key, "\"" + *s + "\" is not one of the allowed values");
-    }
-    return *s;
-  }
-
-  const std::vector<ParameterSet>& tables(const std::string& key) {
-    static const std::vector<ParameterSet> kNone;
-    const ParameterSpec* spec = schema_.find(key);
-    const ParameterValue* value = lookup(key, spec);
-    if (value == nullptr) return kNone;
-    const auto* t = std::get_if<std::vector<ParameterSet>>(value);
-    if (t == nullptr) {
-      error(key, "expected an array of tables");
-      return kNone;
-    }
-    return *t;
-  }
-
-  const ParameterSchema& element_schema(const std::string& key) const {
-    return *schema_.find(key)->element_schema;
-  }
-
-  /// Flags every key of the set that the schema does not declare.
-  void reject_unknown() {
-    for (const auto& [key, value] : set_.values()) {
-      (void)value;
-      if (schema_.find(key) == nullptr) error(key, "unknown parameter of the sim plugin");
-    }
-  }
-
-  void error(const std::string& key, const std::string& message) {
-    errors_.push_back(context_ + key + ": " + message);
-  }
-
- private:
-  const ParameterValue* lookup(const std::string& key, const ParameterSpec* spec) {
-    if (spec == nullptr) {
-      error(key, "not declared in the schema");
-      return nullptr;
-    }
-    const auto it = set_.values().find(key);
-    if (it != set_.values().end()) return &it->second;
-    if (spec->default_value) return &*spec->default_value;
-    error(key, "is required");
-    return nullptr;
-  }
-
-  void check_range(const std::string& key, const ParameterSpec& spec, double number) {
-    std::ostringstream message;
-    if (!std::isfinite(number)) {
-      error(key, "must be finite");
-    } else if (spec.minimum && number < *spec.minimum) {
-      message << number << " is below the minimum " << *spec.minimum;
-      error(key, message.str());
-    } else if (spec.maximum && number > *spec.maximum) {
-      message << number << " is above the maximum " << *spec.maximum;
-      error(key, message.str());
-    }
-  }
-
-  const ParameterSet& set_;
-  const ParameterSchema& schema_;
-  std::string context_;
-  std::vector<std::string>& errors_;
-};
-
 Traction read_traction(SettingsReader& reader) {
   return {reader.real("mu"), reader.real("kappa"), reader.real("eta")};
 }
@@ -257,10 +137,6 @@ ActuatorLimits read_steering(SettingsReader& reader, const std::string& prefix) 
   const double limit = reader.real(prefix + ".limit_rad");
   return {reader.real(prefix + ".time_constant_s"), reader.real(prefix + ".rate_limit_rad_per_s"),
           -limit, limit};
-}
-
-std::string element_context(const std::string& key, std::size_t index) {
-  return key + "[" + std::to_string(index) + "].";
 }
 
 }  // namespace
@@ -386,6 +262,7 @@ ParameterSchema sim_parameter_schema() {
               .unit = "",
               .doc = "Bursts {start_s, duration_s, offset_m} of offset GNSS fixes.",
               .element_schema = window_schema(true)});
+  add_fault_specs(schema);
   return schema;
 }
 
@@ -435,8 +312,7 @@ Status read_sim_settings(const ParameterSet& parameters, SimSettings& settings) 
   traction.steps.clear();
   const auto& steps = reader.tables("traction.steps");
   for (std::size_t k = 0; k < steps.size(); ++k) {
-    SettingsReader element(steps[k], reader.element_schema("traction.steps"),
-                           element_context("traction.steps", k), errors);
+    SettingsReader element = reader.element("traction.steps", steps[k], k);
     element.reject_unknown();
     TractionStep step{element.real("start_s"), read_traction(element)};
     if (!traction.steps.empty() && step.start_s <= traction.steps.back().start_s) {
@@ -448,8 +324,7 @@ Status read_sim_settings(const ParameterSet& parameters, SimSettings& settings) 
   traction.patches.clear();
   const auto& patches = reader.tables("traction.patches");
   for (std::size_t k = 0; k < patches.size(); ++k) {
-    SettingsReader element(patches[k], reader.element_schema("traction.patches"),
-                           element_context("traction.patches", k), errors);
+    SettingsReader element = reader.element("traction.patches", patches[k], k);
     element.reject_unknown();
     TractionPatch patch;
     patch.shape = element.string("shape") == "circle" ? TractionPatch::Shape::circle
@@ -499,25 +374,23 @@ Status read_sim_settings(const ParameterSet& parameters, SimSettings& settings) 
   settings.gnss_dropouts.clear();
   const auto& dropouts = reader.tables("gnss.dropouts");
   for (std::size_t k = 0; k < dropouts.size(); ++k) {
-    SettingsReader element(dropouts[k], reader.element_schema("gnss.dropouts"),
-                           element_context("gnss.dropouts", k), errors);
+    SettingsReader element = reader.element("gnss.dropouts", dropouts[k], k);
     element.reject_unknown();
     settings.gnss_dropouts.push_back({element.real("start_s"), element.real("duration_s")});
   }
   settings.gnss_outliers.clear();
   const auto& outliers = reader.tables("gnss.outliers");
   for (std::size_t k = 0; k < outliers.size(); ++k) {
-    SettingsReader element(outliers[k], reader.element_schema("gnss.outliers"),
-                           element_context("gnss.outliers", k), errors);
+    SettingsReader element = reader.element("gnss.outliers", outliers[k], k);
     element.reject_unknown();
     settings.gnss_outliers.push_back(
         {{element.real("start_s"), element.real("duration_s")}, element.real("offset_m")});
   }
 
+  read_fault_settings(reader, settings.faults);
+
   if (errors.empty()) return Status::ok();
-  std::string message = errors.front();
-  for (std::size_t k = 1; k < errors.size(); ++k) message += "; " + errors[k];
-  return Status::error(message);
+  return Status::error(detail::joined_errors(errors));
 }
 
 }  // namespace furrow::sim

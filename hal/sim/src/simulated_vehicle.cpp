@@ -1,7 +1,11 @@
 #include "furrow/sim/simulated_vehicle.hpp"
 
+#include <time.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -30,6 +34,20 @@ Status check_vehicle(const model::VehicleConstants& vehicle) {
   }
   return Status::ok();
 }
+
+/// Blocks the calling thread for `seconds` of wall-clock time (an injected latency).
+void sleep_for_s(double seconds) noexcept {
+  if (!(seconds > 0.0)) return;
+  timespec remaining{};
+  remaining.tv_sec = static_cast<time_t>(seconds);
+  remaining.tv_nsec = static_cast<long>((seconds - static_cast<double>(remaining.tv_sec)) * 1e9);
+  while (nanosleep(&remaining, &remaining) != 0 && errno == EINTR) {
+  }
+}
+
+double flag(bool value) noexcept {
+  return value ? 1.0 : 0.0;
+}
 }  // namespace
 
 Status SimulatedVehicle::configure(const runtime::ParameterSet& parameters,
@@ -51,6 +69,7 @@ Status SimulatedVehicle::configure(const runtime::ParameterSet& parameters,
   traction_profile_.emplace(settings.traction);
   gnss_.emplace(settings.gnss_dropouts, settings.gnss_outliers);
   noise_.emplace(settings.noise, seed_);
+  faults_.emplace(settings.faults, settings.actuators);
   settings_ = std::move(settings);
   reset();
   return Status::ok();
@@ -73,20 +92,41 @@ void SimulatedVehicle::reset() noexcept {
   gnss_outlier_ = false;
   last_gnss_fix_m_.setZero();
   rejected_commands_ = 0;
+  active_faults_ = {};
+  received_ = {};
+  received_any_ = false;
+  bad_commands_ = 0;
   if (noise_) noise_->reseed(seed_);
+  if (faults_) faults_->reset();
 }
 
 std::vector<std::string> SimulatedVehicle::diagnostic_names() const {
-  return {"gnss_dropout", "gnss_outlier", "mu_true", "kappa_true", "eta_true", "rejected_commands"};
+  return {"gnss_dropout",      "gnss_outlier",   "mu_true",    "kappa_true",  "eta_true",
+          "rejected_commands", "fault_sensor",   "fault_read", "fault_write", "fault_latency",
+          "fault_actuator",    "fault_traction", "rx_delta_t", "rx_delta_i",  "rx_hp",
+          "rx_mode",           "bad_commands"};
 }
 
 void SimulatedVehicle::diagnostics(std::span<double> values) const noexcept {
-  const double all[] = {gnss_dropout_ ? 1.0 : 0.0,
-                        gnss_outlier_ ? 1.0 : 0.0,
+  constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+  const ActiveFaults& active = active_faults_;
+  const double all[] = {flag(gnss_dropout_),
+                        flag(gnss_outlier_),
                         traction_.mu,
                         traction_.kappa,
                         traction_.eta,
-                        static_cast<double>(rejected_commands_)};
+                        static_cast<double>(rejected_commands_),
+                        flag(active.sensor),
+                        flag(active.read_failure),
+                        flag(active.write_failure),
+                        flag(active.latency),
+                        flag(active.actuator),
+                        flag(active.traction),
+                        received_any_ ? received_.input(model::input::delta_t) : kNone,
+                        received_any_ ? received_.input(model::input::delta_i) : kNone,
+                        received_any_ ? received_.input(model::input::hp) : kNone,
+                        received_any_ ? static_cast<double>(received_.mode) : kNone,
+                        static_cast<double>(bad_commands_)};
   for (std::size_t j = 0; j < values.size() && j < std::size(all); ++j) values[j] = all[j];
 }
 
@@ -117,12 +157,15 @@ void SimulatedVehicle::advance_to(double time_s) noexcept {
     for (double k = 0.0; k < steps; k += 1.0) {
       const double t = time_s_ + k * dt_s;
       // Traction is held over one step (zero-order hold), so RK4 sees a smooth right side.
-      const Traction traction = traction_profile_->at(t, state_(plant::xt), state_(plant::yt));
-      plant_->step(state_, targets_, traction, dt_s);
+      const Traction traction =
+          faults_->traction(t, traction_profile_->at(t, state_(plant::xt), state_(plant::yt)));
+      plant_->step(state_, faults_->targets(t, state_, targets_), traction, dt_s);
+      faults_->hold_stuck(t, state_);
     }
   }
   time_s_ = time_s;
-  traction_ = traction_profile_->at(time_s_, state_(plant::xt), state_(plant::yt));
+  traction_ = faults_->traction(
+      time_s_, traction_profile_->at(time_s_, state_(plant::xt), state_(plant::yt)));
 }
 
 TickStatus SimulatedVehicle::read(double time_s, Measurement& measurement) noexcept {
@@ -138,6 +181,8 @@ TickStatus SimulatedVehicle::read(double time_s, Measurement& measurement) noexc
     return TickStatus::failed("read time went backwards");
   }
   advance_to(time_s);
+  active_faults_ = faults_->active(time_s);
+  sleep_for_s(faults_->latency_s(IoCall::read, time_s));
 
   namespace out = model::output;
   const Eigen::Vector2d trailer = plant_->trailer_wheel_m(state_);
@@ -167,6 +212,10 @@ TickStatus SimulatedVehicle::read(double time_s, Measurement& measurement) noexc
     }
   }
 
+  // A failed read delivers nothing; the plant has still moved on to time_s.
+  if (active_faults_.read_failure) return TickStatus::failed("sim fault: injected read failure");
+  faults_->corrupt(time_s, y);
+
   measurement.time_s = time_s;
   measurement.values = y;
   measurement.valid.fill(true);
@@ -174,8 +223,20 @@ TickStatus SimulatedVehicle::read(double time_s, Measurement& measurement) noexc
   return TickStatus::ok();
 }
 
+void SimulatedVehicle::record_received(const Command& command) noexcept {
+  received_ = command;
+  received_any_ = true;
+  if (!plant_->within_range(command.input)) ++bad_commands_;
+}
+
 TickStatus SimulatedVehicle::write(const Command& command) noexcept {
   if (!settings_) return TickStatus::failed("sim not configured");
+  record_received(command);
+  // Write faults are timed by the tick the command belongs to: the last read's time.
+  sleep_for_s(faults_->latency_s(IoCall::write, time_s_));
+  if (faults_->fails(IoCall::write, time_s_)) {
+    return TickStatus::failed("sim fault: injected write failure");
+  }
   if (command.mode == CommandMode::safe_stop) {
     // A safe stop is always honoured; its input values are not used.
     targets_ = initialised_ ? plant_->safe_stop_targets(state_) : ActuatorTargets{};

@@ -80,6 +80,20 @@ ActuatorTargets TractorTrailerPlant::targets_for(const model::InputVector& input
           hydrostat_.saturate(input(model::input::hp))};
 }
 
+bool TractorTrailerPlant::within_range(const model::InputVector& input) const noexcept {
+  constexpr double kTolerance = 1e-9;
+  const LaggedActuator* actuators[] = {&tractor_steering_, &trailer_steering_, &hydrostat_};
+  for (int j = 0; j < model::kInputSize; ++j) {
+    const ActuatorLimits& limits = actuators[j]->limits();
+    const double value = input(j);
+    // Written so that NaN fails both comparisons and counts as out of range.
+    if (!(value >= limits.minimum - kTolerance && value <= limits.maximum + kTolerance)) {
+      return false;
+    }
+  }
+  return true;
+}
+
 ActuatorTargets TractorTrailerPlant::safe_stop_targets(const PlantState& z) const noexcept {
   return {z(plant::delta_t), z(plant::delta_i), hydrostat_.saturate(0.0)};
 }

@@ -19,3 +19,7 @@ furrow_add_test(sim_tick_allocation_test SOURCES sim_tick_allocation_test.cpp
 furrow_add_test(sim_config_file_test SOURCES sim_config_file_test.cpp LIBRARIES furrow_sim_core)
 furrow_add_test(sim_forward_hitch_plant_test SOURCES forward_hitch_plant_test.cpp
   LIBRARIES furrow_sim_plant)
+furrow_add_test(sim_fault_injection_test SOURCES sim_fault_injection_test.cpp
+  LIBRARIES furrow_sim_core)
+furrow_add_test(sim_fault_config_file_test SOURCES sim_fault_config_file_test.cpp
+  LIBRARIES furrow_sim_core)

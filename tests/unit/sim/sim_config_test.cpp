@@ -72,7 +72,12 @@ TEST(SimConfig, SchemaDeclaresEveryParameterWithTypeDefaultRangeAndDoc) {
                                           "noise.hydrostat_pct",
                                           "noise.drawbar_angle_rad",
                                           "gnss.dropouts",
-                                          "gnss.outliers"};
+                                          "gnss.outliers",
+                                          "faults.sensors",
+                                          "faults.io_failures",
+                                          "faults.io_latency",
+                                          "faults.actuators",
+                                          "faults.traction_losses"};
   EXPECT_EQ(keys, expected);
   EXPECT_EQ(schema.find("traction.mode")->choices,
             (std::vector<std::string>{"constant", "steps", "patches"}));

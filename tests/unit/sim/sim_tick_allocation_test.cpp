@@ -1,4 +1,5 @@
-// The sim's tick path (read, write, truth, diagnostics) allocates no memory.
+// The sim's tick path (read, write, truth, diagnostics) allocates no memory, with every
+// fault class injected.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -32,6 +33,22 @@ TEST(SimTickPath, ReadWriteTruthAndDiagnosticsAllocateNothing) {
                                       testing::table({{"start_s", 3.0}, {"duration_s", 2.0}})});
   parameters.set("gnss.outliers", std::vector<runtime::ParameterSet>{testing::table(
                                       {{"start_s", 6.0}, {"duration_s", 2.0}, {"offset_m", 1.0}})});
+  // Every fault class, active for part of the run (docs/sim.md "Faults").
+  auto fault = [](double start_s,
+                  std::initializer_list<std::pair<const char*, runtime::ParameterValue>> rest) {
+    runtime::ParameterSet set = testing::table(rest);
+    set.set("start_s", start_s);
+    set.set("duration_s", 2.0);
+    return std::vector<runtime::ParameterSet>{set};
+  };
+  parameters.set("faults.sensors",
+                 fault(1.0, {{"channel", std::string("all")}, {"mode", std::string("frozen")}}));
+  parameters.set("faults.io_failures", fault(9.0, {{"call", std::string("read")}}));
+  parameters.set("faults.io_latency",
+                 fault(4.0, {{"call", std::string("write")}, {"latency_s", 1e-4}}));
+  parameters.set("faults.actuators", fault(2.0, {{"actuator", std::string("hydrostat")},
+                                                 {"mode", std::string("stuck")}}));
+  parameters.set("faults.traction_losses", fault(5.0, {{"mu", 0.1}}));
   const testing::StraightLineReference reference(0.0, 0.0, 0.0, 1.0);
   SimulatedVehicle vehicle;
   ASSERT_TRUE(vehicle.configure(parameters, testing::make_context(reference)).is_ok());
@@ -56,7 +73,7 @@ TEST(SimTickPath, ReadWriteTruthAndDiagnosticsAllocateNothing) {
   failed_calls += !vehicle.write(stop).usable();
   counting = false;
   EXPECT_EQ(allocations.load(), 0);
-  EXPECT_EQ(failed_calls, 0);
+  EXPECT_EQ(failed_calls, 10);      // The reads in the read-failure window [9, 11) s.
   EXPECT_EQ(diagnostics[5], 60.0);  // The bad commands were seen and refused.
 }
 

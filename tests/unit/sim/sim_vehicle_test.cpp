@@ -288,8 +288,11 @@ TEST(SimulatedVehicle, TractionStepsChangeTheTruthAtTheirStartTimes) {
   SimulatedVehicle vehicle;
   ASSERT_TRUE(vehicle.configure(parameters, make_context(kReference)).is_ok());
   const std::vector<std::string> names = vehicle.diagnostic_names();
-  ASSERT_EQ(names, (std::vector<std::string>{"gnss_dropout", "gnss_outlier", "mu_true",
-                                             "kappa_true", "eta_true", "rejected_commands"}));
+  ASSERT_EQ(names, (std::vector<std::string>{
+                       "gnss_dropout", "gnss_outlier", "mu_true", "kappa_true", "eta_true",
+                       "rejected_commands", "fault_sensor", "fault_read", "fault_write",
+                       "fault_latency", "fault_actuator", "fault_traction", "rx_delta_t",
+                       "rx_delta_i", "rx_hp", "rx_mode", "bad_commands"}));
   const Trace trace = drive(vehicle, 25, 0.2, turn_and_speed);
   for (std::size_t k = 0; k < trace.truths.size(); ++k) {
     const double t = trace.measurements[k].time_s;

@@ -9,6 +9,7 @@
 
 #include "furrow/runtime/parameters.hpp"
 #include "furrow/runtime/status.hpp"
+#include "furrow/sim/fault_settings.hpp"
 #include "furrow/sim/gnss_schedule.hpp"
 #include "furrow/sim/measurement_noise.hpp"
 #include "furrow/sim/traction_profile.hpp"
@@ -27,6 +28,7 @@ struct SimSettings {
   NoiseSigmas noise{};
   std::vector<TimeWindow> gnss_dropouts{};
   std::vector<OutlierBurst> gnss_outliers{};
+  FaultSettings faults{};
 };
 
 runtime::ParameterSchema sim_parameter_schema();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "furrow/runtime/plugin.hpp"
+#include "furrow/sim/fault_injector.hpp"
 #include "furrow/sim/gnss_schedule.hpp"
 #include "furrow/sim/measurement_noise.hpp"
 #include "furrow/sim/sim_config.hpp"
@@ -43,12 +44,14 @@ class SimulatedVehicle final : public runtime::Hardware {
   void reset() noexcept;
   void initialise(double time_s) noexcept;
   void advance_to(double time_s) noexcept;
+  void record_received(const runtime::Command& command) noexcept;
 
   std::optional<SimSettings> settings_;
   std::optional<TractorTrailerPlant> plant_;
   std::optional<TractionProfile> traction_profile_;
   std::optional<GnssSchedule> gnss_;
   std::optional<MeasurementNoise> noise_;
+  std::optional<FaultInjector> faults_;
   const reference::Reference* reference_ = nullptr;
   std::uint64_t seed_ = 0;
 
@@ -62,6 +65,12 @@ class SimulatedVehicle final : public runtime::Hardware {
   bool gnss_outlier_ = false;
   Eigen::Vector4d last_gnss_fix_m_ = Eigen::Vector4d::Zero();
   std::uint64_t rejected_commands_ = 0;
+  ActiveFaults active_faults_{};
+  /// The last command write() was handed, whatever became of it, and how many of all those
+  /// handed over were non-finite or outside the actuators' ranges.
+  runtime::Command received_{};
+  bool received_any_ = false;
+  std::uint64_t bad_commands_ = 0;
 };
 
 }  // namespace furrow::sim

@@ -53,6 +53,9 @@ class TractorTrailerPlant {
 
   /// Saturated targets for u = (delta^t, delta^i, HP).
   ActuatorTargets targets_for(const model::InputVector& input) const noexcept;
+  /// True when u is finite and within every actuator's range (to 1e-9), i.e. when
+  /// saturating it changes nothing.
+  bool within_range(const model::InputVector& input) const noexcept;
   /// Targets that hold both steering angles where they are and bring HP to 0.
   ActuatorTargets safe_stop_targets(const PlantState& z) const noexcept;
 
