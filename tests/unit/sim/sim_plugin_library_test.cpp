@@ -22,7 +22,7 @@ TEST(SimPluginLibrary, ExportsAHardwareDescriptorNamedSimThatCreatesARunnableIns
   EXPECT_STREQ(descriptor->abi_fingerprint, runtime::kAbiFingerprint);
   EXPECT_EQ(descriptor->kind, runtime::PluginKind::hardware);
   EXPECT_STREQ(descriptor->type_name, "sim");
-  EXPECT_EQ(descriptor->schema().specs().size(), 28u);
+  EXPECT_EQ(descriptor->schema().specs().size(), 33u);  // 28 plant and sensor keys, 5 fault arrays.
 
   runtime::Plugin* plugin = descriptor->create();
   auto* hardware = dynamic_cast<runtime::Hardware*>(plugin);
