@@ -158,7 +158,10 @@ class PreparingEstimator final : public rt::Estimator {
 /// HP = 50 %. Can sleep in feedback on chosen ticks.
 class PreparingController final : public rt::Controller {
  public:
-  PreparingController() { next_times.reserve(4096); }
+  PreparingController() {
+    next_times.reserve(4096);
+    measured_xt.reserve(4096);
+  }
 
   rt::Status configure(const rt::ParameterSet&, const rt::PluginContext&) override {
     return rt::Status::ok();
@@ -166,6 +169,11 @@ class PreparingController final : public rt::Controller {
   rt::TickStatus feedback(const rt::ControlRequest& request,
                           rt::Command& command) noexcept override {
     const int tick = feedbacks++;
+    if (measured_xt.size() < measured_xt.capacity()) {
+      measured_xt.push_back(request.measurement != nullptr
+                                ? request.measurement->values(model::output::xt)
+                                : std::numeric_limits<double>::quiet_NaN());
+    }
     if (tick >= slow_from_tick && tick < slow_until_tick) {
       std::this_thread::sleep_for(std::chrono::duration<double>(slow_feedback_s));
     }
@@ -194,6 +202,7 @@ class PreparingController final : public rt::Controller {
   double slow_feedback_s = 0.0;
   PreparationProbe* probe = nullptr;
   std::vector<double> next_times;
+  std::vector<double> measured_xt;  ///< The request's measured x^t per feedback (NaN: none).
 
  private:
   double feedforward_ = 0.0;

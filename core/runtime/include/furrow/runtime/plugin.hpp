@@ -65,6 +65,9 @@ struct ControlRequest {
   const Estimate* estimate = nullptr;
   const reference::Reference* reference = nullptr;
   const Command* previous_command = nullptr;
+  /// y_k, the sample the estimate fuses: controllers read the measured actuator positions
+  /// (delta^t, delta^i, HP) from it, which no estimate carries. Null when a caller has none.
+  const Measurement* measurement = nullptr;
 };
 
 class Controller : public Plugin {
