@@ -65,7 +65,8 @@ void TickExecutor::estimate_phase(TickRecord& tick) noexcept {
 void TickExecutor::control_phase(TickRecord& tick, const Command& previous) noexcept {
   tick.ctl_status = TickStatus::failed("not run: no estimate");
   if (!tick.est_status.usable()) return;
-  const ControlRequest request{tick.time_s, &estimate_, plugins_.reference, &previous};
+  const ControlRequest request{tick.time_s, &estimate_, plugins_.reference, &previous,
+                               &measurement_};
   tick.ctl_status = plugins_.controller->feedback(request, command_);
   if (tick.ctl_status.usable() && !command_.input.allFinite()) {
     tick.ctl_status = TickStatus::failed("non-finite command");
