@@ -272,6 +272,7 @@ std::vector<LogColumn> ControlLoop::log_columns(bool with_truth) const {
 RunReport ControlLoop::run(const std::filesystem::path& log_path,
                            const std::atomic<bool>& stop_requested) {
   RunReport report;
+  report.envelope = EnvelopeMetrics(settings_.envelope);
   Hardware& hardware = *parts_.hardware;
   Estimator& estimator = *parts_.estimator;
   Controller& controller = *parts_.controller;
@@ -469,6 +470,10 @@ RunReport ControlLoop::run(const std::filesystem::path& log_path,
     }
     if (std::isfinite(err_tractor)) report.tractor.add(ref.segment, err_tractor);
     if (std::isfinite(err_trailer)) report.trailer.add(ref.segment, err_trailer);
+    const bool estimated = tick.control_ran && tick.est_status.usable();
+    report.envelope.observe(
+        {time_s, ref.segment, err_tractor, err_trailer, tick.control_ran ? &command.input : nullptr,
+         estimated ? &estimate.parameters : nullptr, has_truth ? &truth.parameters : nullptr});
 
     estimator.diagnostics(est_diag);
     controller.diagnostics(ctl_diag);

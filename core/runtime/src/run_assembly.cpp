@@ -72,6 +72,7 @@ AssemblyResult assemble_run(const std::filesystem::path& config_path,
   if (core_errors == 0) {
     assembled->run = run_settings_from(run_values);
     assembled->vehicle = vehicle_constants_from(vehicle_values);
+    steering_limits_from(vehicle_values, assembled->run.envelope);
     assembled->reference =
         reference_settings_from(reference_values, document.directory_of("reference.path"));
     if (assembled->reference.type == "csv" && assembled->reference.csv_path.empty()) {

@@ -95,6 +95,21 @@ ParameterSchema run_schema() {
               .maximum = 1023.0,
               .doc = "realtime with parallel_prepare: CPU the preparation worker is pinned to; "
                      "-1 does not pin."});
+  const EnvelopeSettings envelope;
+  schema.add({.key = "settle_s",
+              .type = ParameterType::real,
+              .default_value = envelope.settle_s,
+              .minimum = 0.0,
+              .maximum = 86400.0,
+              .unit = "s",
+              .doc = "summary.json's after_start figures count the ticks from this time on."});
+  schema.add({.key = "left_track_m",
+              .type = ParameterType::real,
+              .default_value = envelope.left_track_m,
+              .minimum = 0.001,
+              .maximum = 1000.0,
+              .unit = "m",
+              .doc = "A tractor or trailer error above this after settle_s has left the track."});
   return schema;
 }
 
@@ -144,6 +159,22 @@ ParameterSchema vehicle_schema() {
               .maximum = 1.0,
               .unit = "m/s/%",
               .doc = "K: steady-state speed per % hydrostat."});
+  const EnvelopeSettings envelope;
+  schema.add({.key = "tractor_steer_limit_rad",
+              .type = ParameterType::real,
+              .default_value = envelope.tractor_steer_limit_rad,
+              .minimum = 0.001,
+              .maximum = 1.5,
+              .unit = "rad",
+              .doc = "Tractor steering stop (the sim's default); commands at it are counted in "
+                     "summary.json's steering_at_bound."});
+  schema.add({.key = "trailer_steer_limit_rad",
+              .type = ParameterType::real,
+              .default_value = envelope.trailer_steer_limit_rad,
+              .minimum = 0.001,
+              .maximum = 1.5,
+              .unit = "rad",
+              .doc = "Trailer steering stop (the sim's default); counted likewise."});
   return schema;
 }
 
@@ -240,6 +271,8 @@ RunSettings run_settings_from(const ParameterSet& values) {
   settings.realtime_priority = static_cast<int>(values.integer("realtime_priority"));
   settings.loop_cpu = static_cast<int>(values.integer("loop_cpu"));
   settings.worker_cpu = static_cast<int>(values.integer("worker_cpu"));
+  settings.envelope.settle_s = values.real("settle_s");
+  settings.envelope.left_track_m = values.real("left_track_m");
   return settings;
 }
 
@@ -253,6 +286,11 @@ model::VehicleConstants vehicle_constants_from(const ParameterSet& values) {
   constants.hitch_layout = values.string("hitch_layout") == "drawbar" ? model::HitchLayout::drawbar
                                                                       : model::HitchLayout::forward;
   return constants;
+}
+
+void steering_limits_from(const ParameterSet& vehicle_values, EnvelopeSettings& settings) {
+  settings.tractor_steer_limit_rad = vehicle_values.real("tractor_steer_limit_rad");
+  settings.trailer_steer_limit_rad = vehicle_values.real("trailer_steer_limit_rad");
 }
 
 ReferenceSettings reference_settings_from(const ParameterSet& values,

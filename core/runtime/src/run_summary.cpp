@@ -6,53 +6,12 @@
 #include <iomanip>
 #include <sstream>
 
+#include "envelope_summary.hpp"
+#include "json_text.hpp"
+
 namespace furrow::runtime {
 
 namespace {
-
-std::string json_number(double value) {
-  if (!std::isfinite(value)) return "null";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.9g", value);
-  return buffer;
-}
-
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char escaped[8];
-          std::snprintf(escaped, sizeof escaped, "\\u%04x", c);
-          out += escaped;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
-
-std::string tracking_json(const TrackingError& error) {
-  return "{\"straight_mean_m\": " + json_number(error.straight().mean()) +
-         ", \"curve_mean_m\": " + json_number(error.curve().mean()) +
-         ", \"mean_m\": " + json_number(error.all().mean()) +
-         ", \"max_m\": " + json_number(error.all().max()) +
-         ", \"samples\": " + std::to_string(error.all().count()) + "}";
-}
 
 std::string phase_json(const MeanMax& phase) {
   return "{\"mean\": " + json_number(phase.mean()) + ", \"max\": " + json_number(phase.max()) + "}";
@@ -96,9 +55,10 @@ Status write_summary_json(const std::filesystem::path& path, const RunIdentity& 
        << "    \"source\": " << json_string(report.tracking_from_truth ? "truth" : "measured")
        << ",\n"
        << "    \"tractor\": " << tracking_json(report.tractor) << ",\n"
-       << "    \"trailer\": " << tracking_json(report.trailer) << "\n"
+       << "    \"trailer\": " << tracking_json(report.trailer) << ",\n"
+       << "    \"after_start\": " << after_start_json(report.envelope) << "\n"
        << "  },\n"
-       << "  \"timing_us\": {\n"
+       << envelope_members_json(report.envelope) << "  \"timing_us\": {\n"
        << "    \"hw_read\": " << phase_json(t.hw_read_us) << ",\n"
        << "    \"est_feedback\": " << phase_json(t.est_feedback_us) << ",\n"
        << "    \"ctl_feedback\": " << phase_json(t.ctl_feedback_us) << ",\n"

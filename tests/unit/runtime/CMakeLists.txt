@@ -11,3 +11,5 @@ furrow_add_test(control_loop_allocation_test SOURCES control_loop_allocation_tes
 if(TARGET control_loop_test)
   target_include_directories(control_loop_test PRIVATE "${RUNTIME_PRIVATE_INCLUDE}")
 endif()
+furrow_add_test(envelope_metrics_test SOURCES envelope_metrics_test.cpp
+  LIBRARIES Furrow::runtime TIMEOUT 60)

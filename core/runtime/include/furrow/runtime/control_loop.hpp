@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "furrow/runtime/csv_log_writer.hpp"
+#include "furrow/runtime/envelope_metrics.hpp"
 #include "furrow/runtime/plugin.hpp"
 #include "furrow/runtime/run_metrics.hpp"
 #include "furrow/runtime/run_settings.hpp"
@@ -42,6 +43,7 @@ struct RunReport {
   double simulated_time_s = 0.0;
   bool tracking_from_truth = false;
   TrackingError tractor, trailer;
+  EnvelopeMetrics envelope;  ///< The operating-envelope figures (after the start, limits).
   PhaseTimes timing;
   std::uint64_t deadline_misses = 0;  ///< Ticks whose compute exceeded deadline_fraction.
   std::uint64_t overruns = 0;         ///< Ticks whose compute exceeded the whole period.

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "furrow/model/vehicle_constants.hpp"
+#include "furrow/runtime/envelope_metrics.hpp"
 #include "furrow/runtime/parameters.hpp"
 
 namespace furrow::runtime {
@@ -44,6 +45,8 @@ struct RunSettings {
   /// Realtime mode: CPU to pin the loop thread / the preparation worker to; -1 does not pin.
   int loop_cpu = -1;
   int worker_cpu = -1;
+  /// What the envelope figures of summary.json count (settle time, track limit, steering stops).
+  EnvelopeSettings envelope{};
 };
 
 struct ReferenceSettings {
@@ -66,6 +69,8 @@ ParameterSchema plugins_schema();
 
 RunSettings run_settings_from(const ParameterSet& values);
 model::VehicleConstants vehicle_constants_from(const ParameterSet& values);
+/// The steering stops from [vehicle] into `settings` (the rest of it comes from [run]).
+void steering_limits_from(const ParameterSet& vehicle_values, EnvelopeSettings& settings);
 ReferenceSettings reference_settings_from(const ParameterSet& values,
                                           const std::filesystem::path& base_directory);
 std::vector<std::filesystem::path> plugin_paths_from(const ParameterSet& values,
