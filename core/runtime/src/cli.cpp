@@ -11,6 +11,7 @@
 #include "furrow/runtime/plugin_loader.hpp"
 #include "furrow/runtime/run_assembly.hpp"
 #include "run_command.hpp"
+#include "sweep_command.hpp"
 
 namespace furrow::runtime {
 
@@ -31,6 +32,13 @@ commands:
   bench CONFIG... [--set KEY=VALUE]...
                         run each config in fast mode and print the paper's Table I
                         (preparation and feedback times per estimator and controller)
+  sweep SWEEP [--out DIR] [--jobs N] [--shard I/N] [--check] [--no-progress]
+                        run every cell (strategy x scenario x varied keys) of a sweep file
+                        once per seed, N runs at once (default: the core count); writes
+                        DIR/runs.csv, DIR/summary.json, DIR/summary.md (DIR defaults to
+                        sweeps/<sweep name>); --shard runs the I-th of N shares of the runs
+  sweep merge DIR... --out DIR
+                        join the shards of one sweep into what the whole sweep writes
 
 options:
   --set KEY=VALUE       override a config value, e.g. --set controller.horizon_s=2
@@ -42,7 +50,8 @@ plugins are searched in a config's [plugins] search_paths, then FURROW_PLUGIN_PA
 
 exit codes: 0 ok, 2 usage, 3 config, 4 plugin load, 5 plugin setup, 6 run-time fault,
 7 interrupted (SIGINT/SIGTERM; safe stop sent, logs flushed), 8 sensor timeout
-(no fresh hardware data for run.sensor_timeout_s; safe stop sent, logs flushed)
+(no fresh hardware data for run.sensor_timeout_s; safe stop sent, logs flushed),
+9 sweep finished but some of its runs failed (runs.csv's exit_status)
 )";
 
 int usage_error(const std::string& message) {
@@ -203,6 +212,14 @@ int run_cli(int argc, char** argv) {
   if (command == "--version") {
     std::cout << "furrow " << FURROW_VERSION << " (" << kAbiFingerprint << ")\n";
     return kExitOk;
+  }
+  if (command == "sweep") {
+    try {
+      return sweep_command(argc, argv);
+    } catch (const std::exception& error) {
+      std::cerr << "furrow: internal error: " << error.what() << "\n";
+      return kExitRuntimeFault;
+    }
   }
   const bool is_run = command == "run";
   ParsedArguments arguments = parse_arguments(argc, argv, 2, is_run);

@@ -72,6 +72,10 @@ std::filesystem::path ConfigDocument::directory_of(std::string_view dotted_key) 
   return directory.empty() ? std::filesystem::path(".") : directory;
 }
 
+const ConfigNode& ConfigDocument::tree() const noexcept {
+  return impl_->root;
+}
+
 std::string ConfigDocument::to_toml() const {
   // Provenance as comments; control characters would end a comment line early.
   auto comment_safe = [](std::string text) {

@@ -95,6 +95,10 @@ void write_table(std::ostringstream& out, const ConfigNode& table, const std::st
 
 }  // namespace
 
+std::string render_inline_value(const ConfigNode& node) {
+  return inline_value(node);
+}
+
 std::string render_toml(const ConfigNode& root) {
   std::ostringstream out;
   write_table(out, root, "");

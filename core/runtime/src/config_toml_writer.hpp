@@ -10,5 +10,7 @@ namespace furrow::runtime::config_detail {
 
 /// `root` (a table) as a TOML document that parses back to the same tree.
 std::string render_toml(const ConfigNode& root);
+/// One value as TOML inline text (`1.2`, `"drawbar"`, `[{ mu = 0.7 }]`).
+std::string render_inline_value(const ConfigNode& node);
 
 }  // namespace furrow::runtime::config_detail

@@ -1,7 +1,5 @@
 #include "run_command.hpp"
 
-#include <atomic>
-#include <csignal>
 #include <fstream>
 #include <iostream>
 
@@ -11,38 +9,11 @@
 #include "furrow/runtime/reference_factory.hpp"
 #include "furrow/runtime/run_assembly.hpp"
 #include "furrow/runtime/run_summary.hpp"
+#include "stop_signals.hpp"
 
 namespace furrow::runtime {
 
 namespace {
-
-std::atomic<bool> g_stop_requested{false};
-
-extern "C" void request_stop(int) {
-  g_stop_requested.store(true);
-}
-
-/// SIGINT/SIGTERM end the loop at the next tick boundary: the safe stop is sent, the log
-/// and summary are flushed, and the exit code says so.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_requested.store(false);
-    struct sigaction action {};
-    action.sa_handler = &request_stop;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &previous_int_);
-    sigaction(SIGTERM, &action, &previous_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &previous_int_, nullptr);
-    sigaction(SIGTERM, &previous_term_, nullptr);
-  }
-
- private:
-  struct sigaction previous_int_ {};
-  struct sigaction previous_term_ {};
-};
 
 template <class Interface>
 LoadResult<ManagedPlugin<Interface>> instantiate(const PluginSlot& slot) {
@@ -133,7 +104,7 @@ int run_command(const RunCommandOptions& options, RunRecord* record) {
   {
     StopSignals signals;
     ControlLoop loop(run.run, std::move(participants));
-    report = loop.run(output_directory / "log.csv", g_stop_requested);
+    report = loop.run(output_directory / "log.csv", signals.requested());
   }
 
   const int exit_code = report.outcome == RunOutcome::completed        ? kExitOk

@@ -13,6 +13,7 @@ enum ExitCode : int {
   kExitRuntimeFault = 6,   ///< The run stopped on a fault (plugin fault with no fallback left).
   kExitInterrupted = 7,    ///< SIGINT / SIGTERM: safe stop sent, logs flushed.
   kExitSensorTimeout = 8,  ///< No fresh sensor data for run.sensor_timeout_s: safe stop sent.
+  kExitRunsFailed = 9,     ///< furrow sweep: the sweep finished, some of its runs did not exit 0.
 };
 
 int run_cli(int argc, char** argv);

@@ -33,6 +33,9 @@ struct ConfigError {
 };
 
 class ConfigDocument;
+namespace config_detail {
+struct ConfigNode;
+}
 
 struct ConfigLoadResult {
   std::shared_ptr<const ConfigDocument> document;  ///< Null when errors is non-empty.
@@ -76,6 +79,9 @@ class ConfigDocument {
   /// `scenario`).
   void check_top_level(std::span<const std::string_view> allowed,
                        std::vector<ConfigError>& errors) const;
+
+  /// The merged tree, for the runtime's readers of its own file formats (the sweep file).
+  const config_detail::ConfigNode& tree() const noexcept;
 
   /// The whole merged document as TOML text (written next to each run's log for provenance).
   std::string to_toml() const;
