@@ -184,7 +184,7 @@ ParameterSchema reference_schema() {
   schema.add({.key = "type",
               .type = ParameterType::string,
               .default_value = defaults.type,
-              .choices = {"figure8", "csv"},
+              .choices = {"figure8", "field_rows", "csv"},
               .doc = "Reference trajectory kind."});
   schema.add({.key = "straight_length_m",
               .type = ParameterType::real,
@@ -206,7 +206,7 @@ ParameterSchema reference_schema() {
               .minimum = 0.05,
               .maximum = 2.0,
               .unit = "m/s",
-              .doc = "figure8: reference speed (the vehicle's maximum is 2 m/s)."});
+              .doc = "figure8, field_rows: reference speed (the vehicle's maximum is 2 m/s)."});
   schema.add({.key = "laps",
               .type = ParameterType::integer,
               .default_value = std::int64_t{1},
@@ -217,24 +217,55 @@ ParameterSchema reference_schema() {
               .type = ParameterType::real,
               .default_value = 0.0,
               .unit = "m",
-              .doc = "figure8: x of the tractor at t = 0, the start of the first straight."});
+              .doc = "figure8, field_rows: x of the tractor at t = 0, the start of the first "
+                     "straight or row."});
   schema.add({.key = "start_y_m",
               .type = ParameterType::real,
               .default_value = 0.0,
               .unit = "m",
-              .doc = "figure8: y of the tractor at t = 0, the start of the first straight."});
+              .doc = "figure8, field_rows: y of the tractor at t = 0, the start of the first "
+                     "straight or row."});
   schema.add({.key = "start_heading_rad",
               .type = ParameterType::real,
               .default_value = 0.0,
               .minimum = -2.0 * std::numbers::pi,
               .maximum = 2.0 * std::numbers::pi,
               .unit = "rad",
-              .doc = "figure8: direction of the first straight."});
+              .doc = "figure8, field_rows: direction of the first straight or row."});
   schema.add({.key = "first_turn",
               .type = ParameterType::string,
               .default_value = std::string("left"),
               .choices = {"left", "right"},
-              .doc = "figure8: direction of the first curve; the second turns the other way."});
+              .doc = "figure8, field_rows: direction of the first curve or headland turn; the "
+                     "next turns the other way."});
+  schema.add({.key = "rows",
+              .type = ParameterType::integer,
+              .default_value = std::int64_t{defaults.rows},
+              .minimum = 1.0,
+              .maximum = 1000.0,
+              .doc = "field_rows: number of parallel rows driven."});
+  schema.add({.key = "row_length_m",
+              .type = ParameterType::real,
+              .default_value = defaults.row_length_m,
+              .minimum = 1.0,
+              .maximum = 10000.0,
+              .unit = "m",
+              .doc = "field_rows: length of each row."});
+  schema.add({.key = "row_spacing_m",
+              .type = ParameterType::real,
+              .default_value = defaults.row_spacing_m,
+              .minimum = 0.0,
+              .maximum = 1000.0,
+              .unit = "m",
+              .doc = "field_rows: distance between neighbouring rows; at least 2 turn_radius_m "
+                     "makes the headland turns semicircles, less makes them bulb turns."});
+  schema.add({.key = "turn_radius_m",
+              .type = ParameterType::real,
+              .default_value = defaults.turn_radius_m,
+              .minimum = 0.5,
+              .maximum = 500.0,
+              .unit = "m",
+              .doc = "field_rows: the tightest radius a headland turn may use."});
   schema.add({.key = "path",
               .type = ParameterType::string,
               .default_value = std::string(),
@@ -305,6 +336,10 @@ ReferenceSettings reference_settings_from(const ParameterSet& values,
   settings.start_y_m = values.real("start_y_m");
   settings.start_heading_rad = values.real("start_heading_rad");
   settings.first_turn_left = values.string("first_turn") == "left";
+  settings.rows = static_cast<int>(values.integer("rows"));
+  settings.row_length_m = values.real("row_length_m");
+  settings.row_spacing_m = values.real("row_spacing_m");
+  settings.turn_radius_m = values.real("turn_radius_m");
   if (!values.string("path").empty()) {
     settings.csv_path = resolve(values.string("path"), base_directory);
   }

@@ -50,7 +50,7 @@ struct RunSettings {
 };
 
 struct ReferenceSettings {
-  std::string type = "figure8";  ///< "figure8" or "csv".
+  std::string type = "figure8";  ///< "figure8", "field_rows" or "csv".
   double straight_length_m = 20.0;
   double curve_radius_m = 6.0;
   double speed_mps = 1.0;
@@ -59,6 +59,10 @@ struct ReferenceSettings {
   double start_y_m = 0.0;
   double start_heading_rad = 0.0;
   bool first_turn_left = true;
+  int rows = 4;                    ///< field_rows: rows driven.
+  double row_length_m = 30.0;      ///< field_rows: length of each row.
+  double row_spacing_m = 8.0;      ///< field_rows: between neighbouring rows' centre lines.
+  double turn_radius_m = 4.0;      ///< field_rows: tightest headland turn radius.
   std::filesystem::path csv_path;  ///< Resolved against the defining file's directory.
 };
 
