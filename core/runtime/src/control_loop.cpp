@@ -177,6 +177,7 @@ std::vector<LogColumn> ControlLoop::log_columns(bool with_truth) const {
 RunReport ControlLoop::run(const std::filesystem::path& log_path,
                            const std::atomic<bool>& stop_requested) {
   RunReport report;
+  report.envelope = EnvelopeMetrics(settings_.envelope);
   LoopRun(settings_, parts_, log_path, stop_requested, report).run();
   return report;
 }

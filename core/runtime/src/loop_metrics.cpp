@@ -16,6 +16,7 @@ void LoopMetrics::add(const TickSample& sample) noexcept {
   count_statuses(sample.tick);
   add_timing(sample.tick);
   add_tracking(sample);
+  add_envelope(sample);
 }
 
 void LoopMetrics::count_statuses(const TickRecord& tick) noexcept {
@@ -55,6 +56,16 @@ void LoopMetrics::add_tracking(const TickSample& sample) noexcept {
   if (std::isfinite(sample.error.trailer_m)) {
     report_.trailer.add(sample.ref.segment, sample.error.trailer_m);
   }
+}
+
+void LoopMetrics::add_envelope(const TickSample& sample) noexcept {
+  const TickRecord& tick = sample.tick;
+  const bool estimated = tick.control_ran && tick.est_status.usable();
+  report_.envelope.observe({tick.time_s, sample.ref.segment, sample.error.tractor_m,
+                            sample.error.trailer_m,
+                            tick.control_ran ? &sample.command.input : nullptr,
+                            estimated ? &sample.estimate.parameters : nullptr,
+                            sample.truth != nullptr ? &sample.truth->parameters : nullptr});
 }
 
 }  // namespace furrow::runtime

@@ -1,6 +1,6 @@
 #pragma once
 // The run's figures for summary.json, accumulated tick by tick from finished TickSamples:
-// status counters, phase times and tracking error. Constant time, never allocates.
+// status counters, phase times, tracking error and the operating-envelope figures. Constant time, never allocates.
 
 #include "furrow/runtime/control_loop.hpp"
 #include "tick_record.hpp"
@@ -19,6 +19,8 @@ class LoopMetrics {
   void count_statuses(const TickRecord& tick) noexcept;
   void add_timing(const TickRecord& tick) noexcept;
   void add_tracking(const TickSample& sample) noexcept;
+  /// The operating-envelope figures (envelope_metrics.hpp).
+  void add_envelope(const TickSample& sample) noexcept;
 
   RunReport& report_;
 };

@@ -21,3 +21,5 @@ foreach(target control_loop_test control_loop_parts_test)
     target_include_directories(${target} PRIVATE "${RUNTIME_PRIVATE_INCLUDE}")
   endif()
 endforeach()
+furrow_add_test(envelope_metrics_test SOURCES envelope_metrics_test.cpp
+  LIBRARIES Furrow::runtime TIMEOUT 60)

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "furrow/model/vehicle_constants.hpp"
+#include "furrow/runtime/envelope_metrics.hpp"
 #include "furrow/runtime/parameters.hpp"
 
 namespace furrow::runtime {
@@ -44,10 +45,12 @@ struct RunSettings {
   /// Realtime mode: CPU to pin the loop thread / the preparation worker to; -1 does not pin.
   int loop_cpu = -1;
   int worker_cpu = -1;
+  /// What the envelope figures of summary.json count (settle time, track limit, steering stops).
+  EnvelopeSettings envelope{};
 };
 
 struct ReferenceSettings {
-  std::string type = "figure8";  ///< "figure8" or "csv".
+  std::string type = "figure8";  ///< "figure8", "field_rows" or "csv".
   double straight_length_m = 20.0;
   double curve_radius_m = 6.0;
   double speed_mps = 1.0;
@@ -56,6 +59,10 @@ struct ReferenceSettings {
   double start_y_m = 0.0;
   double start_heading_rad = 0.0;
   bool first_turn_left = true;
+  int rows = 4;                    ///< field_rows: rows driven.
+  double row_length_m = 30.0;      ///< field_rows: length of each row.
+  double row_spacing_m = 8.0;      ///< field_rows: between neighbouring rows' centre lines.
+  double turn_radius_m = 4.0;      ///< field_rows: tightest headland turn radius.
   std::filesystem::path csv_path;  ///< Resolved against the defining file's directory.
 };
 
@@ -66,6 +73,8 @@ ParameterSchema plugins_schema();
 
 RunSettings run_settings_from(const ParameterSet& values);
 model::VehicleConstants vehicle_constants_from(const ParameterSet& values);
+/// The steering stops from [vehicle] into `settings` (the rest of it comes from [run]).
+void steering_limits_from(const ParameterSet& vehicle_values, EnvelopeSettings& settings);
 ReferenceSettings reference_settings_from(const ParameterSet& values,
                                           const std::filesystem::path& base_directory);
 std::vector<std::filesystem::path> plugin_paths_from(const ParameterSet& values,
