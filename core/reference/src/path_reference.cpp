@@ -10,9 +10,6 @@ namespace furrow::reference {
 
 namespace {
 
-// Trailer samples are 16 bytes each; 5e6 of them (80 MB) cover 13.9 h at the default 10 ms step.
-constexpr double kMaxTrailerSamples = 5e6;
-
 std::string number(double value) {
   std::ostringstream out;
   out << value;

@@ -1,14 +1,13 @@
 #pragma once
 // The paper's time-based 8-shaped reference (Sec. V): two straights crossing in the middle, joined
-// tangentially by two circular arcs, driven by the tractor at constant speed. The trailer follows
-// as a towed rigid body, precomputed at construction.
+// tangentially by two circular arcs, driven by the tractor at constant speed: a PathReference of
+// 4 pieces per lap, whose trailer follows as a towed rigid body, precomputed at construction.
 
-#include <array>
 #include <cstdint>
 #include <string>
-#include <vector>
 
 #include "furrow/model/vehicle_constants.hpp"
+#include "furrow/reference/path_reference.hpp"
 #include "furrow/reference/reference.hpp"
 #include "furrow/reference/result.hpp"
 
@@ -51,65 +50,25 @@ class Figure8Reference final : public Reference {
 
   /// State (x^t, y^t, psi^t, x^i, y^i, psi^i, v) at `time_s`; headings are continuous (not
   /// wrapped). Before t = 0: the start point; after duration_s(): the end point with v = 0.
-  /// time_s of the result is the requested time. O(1), allocation-free.
-  ReferencePoint at(double time_s) const noexcept override;
+  /// time_s of the result is the requested time. O(log laps), allocation-free.
+  ReferencePoint at(double time_s) const noexcept override { return path_.at(time_s); }
   /// laps * lap_duration_s.
-  double duration_s() const noexcept override { return duration_s_; }
+  double duration_s() const noexcept override { return path_.duration_s(); }
 
   /// Signed path curvature of the tractor at `time_s`, 1/m (positive turning left); 0 outside
   /// [0, duration_s()].
-  double curvature_at(double time_s) const noexcept;
+  double curvature_at(double time_s) const noexcept { return path_.curvature_at(time_s); }
 
   const Figure8Options& options() const noexcept { return options_; }
   const Figure8Geometry& geometry() const noexcept { return geometry_; }
 
  private:
-  /// One of the four pieces of a lap, in the order straight, arc, straight, arc.
-  struct Piece {
-    Segment segment = Segment::straight;
-    double start_m = 0.0;  ///< Arc length from the start of the lap.
-    double length_m = 0.0;
-    double curvature_per_m = 0.0;
-    double x_m = 0.0;  ///< Tractor pose at the start of the piece.
-    double y_m = 0.0;
-    double heading_rad = 0.0;
-  };
-  /// Trailer samples of one piece of one lap: uniform step, first sample at the piece's start.
-  struct TrailerSpan {
-    std::size_t piece = 0;  ///< Index into pieces_.
-    std::size_t first_sample = 0;
-    std::size_t steps = 0;
-    double start_s = 0.0;
-    double step_s = 0.0;
-    /// Yaw rate at the span's end by its own piece: with a forward hinge the rate jumps with
-    /// the curvature, so the next span's first sample is not this span's end.
-    double end_rate = 0.0;
-  };
-  struct TractorPose {
-    double x_m, y_m, heading_rad, curvature_per_m;
-    Segment segment;
-  };
-
-  Figure8Reference(const Figure8Options& options, const Figure8Geometry& geometry);
-  /// Pose `along_m` into `piece`.
-  static TractorPose pose_in_piece(const Piece& piece, double along_m) noexcept;
-  /// Index into spans_ of the piece at arc length `s_m`, clamped to [0, laps * lap_length].
-  std::size_t span_index(double s_m) const noexcept;
-  /// Pose at arc length `s_m`, clamped to [0, laps * lap_length].
-  TractorPose tractor_pose(double s_m) const noexcept;
-  /// Tractrix rate of the trailer heading when the tractor is `along_m` into `piece`.
-  double trailer_yaw_rate(const Piece& piece, double along_m,
-                          double trailer_heading_rad) const noexcept;
-  void integrate_trailer();
-  ReferencePoint point_at_clamped(double time_s) const noexcept;
+  Figure8Reference(const Figure8Options& options, const Figure8Geometry& geometry,
+                   PathReference path);
 
   Figure8Options options_;
   Figure8Geometry geometry_;
-  double duration_s_ = 0.0;
-  std::array<Piece, 4> pieces_{};
-  std::vector<TrailerSpan> spans_;    ///< laps * 4, in time order.
-  std::vector<double> trailer_yaw_;   ///< psi^i at every sample, rad.
-  std::vector<double> trailer_rate_;  ///< psi^i' at every sample, rad/s (for Hermite).
+  PathReference path_;
 };
 
 }  // namespace furrow::reference

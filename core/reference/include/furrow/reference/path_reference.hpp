@@ -14,6 +14,9 @@
 
 namespace furrow::reference {
 
+/// Trailer samples are 16 bytes each; 5e6 of them (80 MB) cover 13.9 h at the default 10 ms step.
+inline constexpr double kMaxTrailerSamples = 5e6;
+
 /// One piece: its length along the path and its signed curvature (0 straight, > 0 left).
 struct PathPiece {
   Segment segment = Segment::straight;
