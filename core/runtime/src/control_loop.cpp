@@ -363,7 +363,8 @@ RunReport ControlLoop::run(const std::filesystem::path& log_path,
       const Command previous_command = command;
       tick.ctl_status = TickStatus::failed("not run: no estimate");
       if (tick.est_status.usable()) {
-        const ControlRequest request{time_s, &estimate, &reference, &previous_command};
+        const ControlRequest request{time_s, &estimate, &reference, &previous_command,
+                                     &measurement};
         tick.ctl_status = controller.feedback(request, command);
         if (tick.ctl_status.usable() && !command.input.allFinite()) {
           tick.ctl_status = TickStatus::failed("non-finite command");

@@ -24,12 +24,23 @@ runtime::PluginContext context_for(const reference::Reference& reference) {
   return context;
 }
 
-TEST(NmpcSchema, DefaultsAreThePapersEquationNine) {
+TEST(NmpcSchema, DefaultsAreThePapersEquationNineWithTheSimulatedActuators) {
   NmpcSettings settings;
   ASSERT_TRUE(read_settings(defaults_of(NmpcController::schema()), 0.2, settings));
   EXPECT_EQ(settings.state_weight, (std::array<double, 7>{2, 2, 0, 4, 4, 0, 0}));
   EXPECT_EQ(settings.terminal_weight, (std::array<double, 7>{20, 20, 0, 40, 40, 0, 0}));
-  EXPECT_EQ(settings.input_rate_weight, (std::array<double, 3>{7, 7, 7}));
+  // The paper's R with the hydrostat's change per full stroke (7 per (100 %)^2): with 7 per %^2
+  // the default figure-8 ran 2.5 m off, the speed loop too stiff to leave standstill.
+  EXPECT_EQ(settings.input_rate_weight, (std::array<double, 3>{7, 7, 0.0007}));
+  EXPECT_EQ(settings.articulation, ocp::ArticulationSource::link_yaw);
+  // The simulated vehicle's actuators (docs/sim.md).
+  EXPECT_EQ(settings.actuators[0].rate_limit_per_s, 0.5);
+  EXPECT_EQ(settings.actuators[1].rate_limit_per_s, 0.5);
+  EXPECT_EQ(settings.actuators[2].rate_limit_per_s, 50.0);
+  EXPECT_EQ(settings.actuators[0].time_constant_s, 0.3);
+  EXPECT_EQ(settings.actuators[1].time_constant_s, 0.3);
+  EXPECT_EQ(settings.actuators[2].time_constant_s, 0.2);
+  EXPECT_EQ(settings.actuator_start, ActuatorStart::observer);
   EXPECT_DOUBLE_EQ(settings.tractor_steer_max_rad, 35 * kDegree);
   EXPECT_DOUBLE_EQ(settings.trailer_steer_max_rad, 25 * kDegree);
   EXPECT_EQ(settings.hydrostat_min_pct, 0.0);
@@ -133,7 +144,14 @@ TEST(NmpcController, ReportsAnUnknownQpSolverAtConfiguration) {
 
 TEST(NmpcController, IpoptModeSolvesTheSameProblemToConvergence) {
   const CircleReference circle(8.0, 1.0);
+  // The plan is the command here, so that repeated feedbacks on one estimate see one problem
+  // (the observer would move the actuators between them).
   runtime::ParameterSet parameters = defaults_of(NmpcController::schema());
+  parameters.set(keys::kActuatorStart, std::string("command"));
+  // R = 7 per %^2 keeps the NLP well scaled for Ipopt's L-BFGS Hessian (0.0007 per %^2 leaves it
+  // at the iteration limit); the comparison is of the solvers, not of the tuning.
+  parameters.set(keys::kInputRateWeight, std::vector<double>{7.0, 7.0, 7.0});
+  const runtime::ParameterSet rti_parameters = parameters;
   parameters.set(keys::kSolver, std::string("ipopt"));
   NmpcController ipopt;
   ASSERT_TRUE(ipopt.configure(parameters, context_for(circle)));
@@ -151,7 +169,7 @@ TEST(NmpcController, IpoptModeSolvesTheSameProblemToConvergence) {
   // RTI ticks on a frozen estimate and time converge to the same NLP solution: compare the
   // first input. Prepared at the same time (no shift) by re-sending the same request.
   NmpcController rti;
-  ASSERT_TRUE(rti.configure(defaults_of(NmpcController::schema()), context_for(circle)));
+  ASSERT_TRUE(rti.configure(rti_parameters, context_for(circle)));
   runtime::Command from_rti = previous;
   for (int round = 0; round < 30; ++round) {
     ASSERT_TRUE(rti.feedback({0.0, &estimate, &circle, &previous}, from_rti).usable());

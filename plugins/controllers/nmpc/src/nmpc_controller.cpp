@@ -41,6 +41,7 @@ runtime::Status NmpcController::configure(const runtime::ParameterSet& parameter
     settings_ = settings;
     context_ = context;
     shift_intervals_ = static_cast<int>(std::lround(context.period_s / settings.interval_s()));
+    actuators_ = ActuatorObserver(settings, context.period_s);
     ipopt_iterate_ = ocp::ShootingTrajectory(settings.intervals, kAugmentedStateSize, kNu);
     problem_ = std::move(problem);
     rti_ = std::move(rti);
@@ -53,6 +54,7 @@ runtime::Status NmpcController::configure(const runtime::ParameterSet& parameter
 
 runtime::Status NmpcController::activate() {
   guess_valid_ = false;
+  actuators_.reset();
   last_reference_ = context_.reference;
   last_parameters_ = model::full_traction(0.0);
   last_result_ = ocp::OcpSolveResult{};
@@ -137,9 +139,10 @@ TickStatus NmpcController::feedback(const runtime::ControlRequest& request,
     last_result_.termination = ocp::OcpTermination::non_finite;
     return fail("nmpc: non-finite estimate or previous command");
   }
-  // The previous command is what the actuators hold; rates are counted from it.
-  const AugmentedState z0 =
-      NmpcProblem::augment(estimate.state, problem_->clamp_input(previous_input));
+  // Rates are counted from what the actuators hold now, not from the last command.
+  const model::InputVector actuators =
+      problem_->clamp_input(actuators_.update(request.measurement, previous_input));
+  const AugmentedState z0 = problem_->initial_state(estimate.state, estimate.parameters, actuators);
   // Used by the next prepare(): the preparation runs before the next estimate exists.
   last_parameters_ = estimate.parameters;
 
@@ -169,7 +172,7 @@ TickStatus NmpcController::feedback(const runtime::ControlRequest& request,
       guess_valid_ = false;
       return TickStatus::failed("nmpc: the QP failed; the guess is rebuilt next tick");
     }
-    u = rti_->iterate().x[1].tail<kNu>();
+    u = rti_->iterate().x[shift_intervals_].tail<kNu>();
   } else {
     problem_->set_parameters(estimate.parameters);
     problem_->set_reference(*reference, request.time_s);
@@ -179,14 +182,14 @@ TickStatus NmpcController::feedback(const runtime::ControlRequest& request,
       guess_valid_ = false;
       return TickStatus::failed("nmpc: ipopt failed; the guess is rebuilt next tick");
     }
-    u = ipopt_iterate_.x[1].tail<kNu>();
+    u = ipopt_iterate_.x[shift_intervals_].tail<kNu>();
   }
   if (!u.allFinite()) {
     last_result_.termination = ocp::OcpTermination::non_finite;
     return fail("nmpc: non-finite input");
   }
   guess_valid_ = true;
-  command.input = problem_->clamp_input(u);
+  command.input = problem_->clamp_input(actuators_.command_towards(actuators, u));
   command.mode = runtime::CommandMode::run;
   if (last_result_.termination == ocp::OcpTermination::max_iterations) {
     return TickStatus::degraded("nmpc: the solver hit its iteration limit");

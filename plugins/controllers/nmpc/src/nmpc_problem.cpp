@@ -57,6 +57,11 @@ NmpcProblem::NmpcProblem(const NmpcSettings& settings, const model::VehicleConst
     ocp_.x_upper[k].tail<3>() << settings.tractor_steer_max_rad, settings.trailer_steer_max_rad,
         settings.hydrostat_max_pct;
   }
+  // The actuators' rate limits: a box on each stage's input change.
+  for (int k = 0; k < ocp_.horizon(); ++k) {
+    ocp_.u_upper[k] = input_step_bound();
+    ocp_.u_lower[k] = -input_step_bound();
+  }
   for (auto& reference : ocp_.stage_reference) reference.setZero();
   ocp_.terminal_reference.setZero();
   ocp_.parameters = model::full_traction(0.0);
@@ -67,6 +72,25 @@ AugmentedState NmpcProblem::augment(const model::StateVector& x, const model::In
   AugmentedState z;
   z << x, u_prev;
   return z;
+}
+
+AugmentedState NmpcProblem::initial_state(const model::StateVector& x,
+                                          const model::ParameterVector& p,
+                                          const model::InputVector& actuators) const noexcept {
+  AugmentedState z = augment(x, actuators);
+  // The link's yaw from the measured hitch angle: psi^L = psi^t - beta.
+  if (settings_.articulation == ocp::ArticulationSource::link_yaw) {
+    z(model::state::psii) = x(model::state::psit) - p(model::param::beta);
+  }
+  return z;
+}
+
+Eigen::Vector3d NmpcProblem::input_step_bound() const noexcept {
+  Eigen::Vector3d bound;
+  for (int i = 0; i < model::kInputSize; ++i) {
+    bound(i) = settings_.actuators[i].rate_limit_per_s * interval_s_;
+  }
+  return bound;
 }
 
 void NmpcProblem::set_reference(const reference::Reference& reference, double time_s) noexcept {
@@ -116,8 +140,8 @@ void NmpcProblem::feedforward_guess(const reference::Reference& reference, doubl
     u(model::input::delta_i) = 0.0;
     u(model::input::hp) = speed_mps / vehicle_.hydrostat_gain_mps_per_pct;
     u = clamp_input(u);
-    guess.u[k] = u - previous;
-    previous = u;
+    guess.u[k] = (u - previous).cwiseMax(-input_step_bound()).cwiseMin(input_step_bound());
+    previous += guess.u[k];
     dynamics_.simulate(guess.x[k], guess.u[k], ocp_.parameters, guess.x[k + 1]);
   }
 }

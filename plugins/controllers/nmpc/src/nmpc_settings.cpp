@@ -52,6 +52,53 @@ ParameterSpec weights_spec(const char* key, std::vector<double> value, const cha
                        .array_size = size,
                        .doc = doc};
 }
+void add_actuator_specs(runtime::ParameterSchema& schema, const NmpcSettings& d) {
+  const char* lag_doc =
+      "first-order lag of the actuator (the observer's model of what it holds at each tick)";
+  schema.add(real_spec(keys::kTractorSteerRate, d.actuators[0].rate_limit_per_s, 1e-6, 100.0,
+                       "rad/s",
+                       "tractor steering rate limit: |d delta_t| <= rate x interval per stage"));
+  schema.add(
+      real_spec(keys::kTractorSteerLag, d.actuators[0].time_constant_s, 0.0, 60.0, "s", lag_doc));
+  schema.add(real_spec(keys::kTrailerSteerRate, d.actuators[1].rate_limit_per_s, 1e-6, 100.0,
+                       "rad/s",
+                       "trailer steering rate limit: |d delta_i| <= rate x interval per stage"));
+  schema.add(
+      real_spec(keys::kTrailerSteerLag, d.actuators[1].time_constant_s, 0.0, 60.0, "s", lag_doc));
+  schema.add(real_spec(keys::kHydrostatRate, d.actuators[2].rate_limit_per_s, 1e-6, 1e4, "%/s",
+                       "hydrostat rate limit: |d HP| <= rate x interval per stage"));
+  schema.add(
+      real_spec(keys::kHydrostatLag, d.actuators[2].time_constant_s, 0.0, 60.0, "s", lag_doc));
+  schema.add(ParameterSpec{.key = keys::kActuatorStart,
+                           .type = ParameterType::string,
+                           .default_value = std::string("observer"),
+                           .choices = {"observer", "measurement", "command"},
+                           .doc = "the actuator positions each prediction starts from: the lag "
+                                  "and rate model run from the last command and corrected by "
+                                  "the measured positions (observer), the measured positions "
+                                  "(measurement), or the last command (command)"});
+  schema.add(real_spec(keys::kActuatorGain, d.actuator_measurement_gain, 0.0, 1.0, "",
+                       "observer: share of (measured - predicted) position taken per tick"));
+}
+
+void read_actuators(const runtime::ParameterSet& parameters, NmpcSettings& s) {
+  s.actuators[0] = {parameters.real(keys::kTractorSteerLag),
+                    parameters.real(keys::kTractorSteerRate)};
+  s.actuators[1] = {parameters.real(keys::kTrailerSteerLag),
+                    parameters.real(keys::kTrailerSteerRate)};
+  s.actuators[2] = {parameters.real(keys::kHydrostatLag), parameters.real(keys::kHydrostatRate)};
+  const std::string start = parameters.string(keys::kActuatorStart);
+  s.actuator_start = start == "measurement" ? ActuatorStart::measurement
+                     : start == "command"   ? ActuatorStart::command
+                                            : ActuatorStart::observer;
+  s.actuator_measurement_gain = parameters.real(keys::kActuatorGain);
+}
+
+ocp::ArticulationSource articulation_from(const std::string& name) {
+  if (name == "parameter") return ocp::ArticulationSource::parameter;
+  if (name == "state") return ocp::ArticulationSource::state;
+  return ocp::ArticulationSource::link_yaw;
+}
 }  // namespace
 
 runtime::ParameterSchema nmpc_parameter_schema() {
@@ -71,11 +118,14 @@ runtime::ParameterSchema nmpc_parameter_schema() {
                           "cannot see drift (docs/nmpc.md)"));
   schema.add(ParameterSpec{.key = keys::kArticulation,
                            .type = ParameterType::string,
-                           .default_value = std::string("state"),
-                           .choices = {"state", "parameter"},
-                           .doc = "beta in the prediction: psi_t - psi_i - delta_i at every node "
-                                  "(state), or the estimate held over the horizon as in eq. (1) "
-                                  "(parameter; makes delta_i chase beta, docs/nmpc.md)"});
+                           .default_value = std::string("link_yaw"),
+                           .choices = {"link_yaw", "state", "parameter"},
+                           .doc = "the trailer in the prediction: the hitch link's yaw as its "
+                                  "yaw state, beta = psi_t - psi_link, the wheel heading "
+                                  "psi_link - delta_i (link_yaw: delta_i steers the trailer); "
+                                  "beta = psi_t - psi_i - delta_i at every node (state: delta_i "
+                                  "drops out at eta = 1); or the estimate held as in eq. (1) "
+                                  "(parameter; makes delta_i chase beta), docs/nmpc.md"});
   schema.add(real_spec(keys::kTractorSteerMax, d.tractor_steer_max_rad, 0.0, 1.5, "rad",
                        "|delta_t| bound (paper: 35 deg)"));
   schema.add(real_spec(keys::kTrailerSteerMax, d.trailer_steer_max_rad, 0.0, 1.5, "rad",
@@ -84,6 +134,7 @@ runtime::ParameterSchema nmpc_parameter_schema() {
                        "lower bound of the hydrostat position"));
   schema.add(real_spec(keys::kHydrostatMax, d.hydrostat_max_pct, -100.0, 100.0, "%",
                        "upper bound of the hydrostat position"));
+  add_actuator_specs(schema, d);
   schema.add(real_spec(keys::kHorizon, d.horizon_s, 0.01, 60.0, "s", "prediction horizon t_h"));
   schema.add(
       integer_spec(keys::kIntervals, d.intervals, 1, 200, "shooting intervals N over the horizon"));
@@ -131,9 +182,8 @@ runtime::Status read_settings(const runtime::ParameterSet& parameters, double pe
     copy_array(parameters.reals(keys::kTerminalWeight), s.terminal_weight);
     copy_array(parameters.reals(keys::kInputRateWeight), s.input_rate_weight);
     copy_array(parameters.reals(keys::kInputWeight), s.input_weight);
-    s.articulation = parameters.string(keys::kArticulation) == "parameter"
-                         ? ocp::ArticulationSource::parameter
-                         : ocp::ArticulationSource::state;
+    s.articulation = articulation_from(parameters.string(keys::kArticulation));
+    read_actuators(parameters, s);
     for (double w : s.input_rate_weight) {
       if (!(w > 0.0)) {
         return runtime::Status::error(std::string("nmpc: ") + keys::kInputRateWeight +

@@ -65,6 +65,10 @@ struct ControlRequest {
   const Estimate* estimate = nullptr;
   const reference::Reference* reference = nullptr;
   const Command* previous_command = nullptr;
+  /// This tick's measurement (the one the estimate fused), or null. Controllers read the
+  /// measured actuator positions (delta^t, delta^i, HP) from it: what the actuators hold now,
+  /// which a lagged, rate-limited actuator does not take from the last command.
+  const Measurement* measurement = nullptr;
 };
 
 class Controller : public Plugin {

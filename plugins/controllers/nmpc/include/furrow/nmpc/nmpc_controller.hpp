@@ -2,7 +2,8 @@
 // The "nmpc" controller: the paper's NMPC (eq. 9) solved by one Gauss-Newton real-time
 // iteration per tick (or by Ipopt to convergence, for comparison).
 //
-// feedback(t_k): z_0 = (x_hat, previous input); if the estimate jumped far from the predicted
+// feedback(t_k): z_0 = (x_hat, the actuator positions from ActuatorObserver); if the estimate
+// jumped far from the predicted
 //   x_0 (or nothing is prepared yet) the guess is rebuilt by a feed-forward rollout from z_0 and
 //   prepared; then one QP; u_k = u_prev + du_0. A failed or non-finite solve returns
 //   TickStatus::failed and leaves the command untouched; the next tick starts from a fresh
@@ -13,6 +14,7 @@
 #include <memory>
 #include <optional>
 
+#include "furrow/nmpc/actuator_observer.hpp"
 #include "furrow/nmpc/nmpc_problem.hpp"
 #include "furrow/nmpc/nmpc_settings.hpp"
 #include "furrow/ocp/ipopt_ocp_solver.hpp"
@@ -57,6 +59,7 @@ class NmpcController final : public runtime::Controller {
   std::unique_ptr<ocp::IpoptOcpSolver> ipopt_;
   ocp::ShootingTrajectory ipopt_iterate_;
   int shift_intervals_ = 1;
+  ActuatorObserver actuators_;
 
   const reference::Reference* last_reference_ = nullptr;
   model::ParameterVector last_parameters_ = model::full_traction(0.0);

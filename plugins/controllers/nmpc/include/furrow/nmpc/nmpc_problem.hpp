@@ -4,8 +4,9 @@
 //   du = change of (delta^t, delta^i, HP) over one interval                            nu = 3
 //   stage    ||x_k - x_ref(t + k dt)||^2_Q + ||du_k||^2_R                       k = 0..N-1
 //   terminal ||x_N - x_ref(t + N dt)||^2_S
-//   bounds   on the applied input u_k = u_prev_k + du_k, i.e. on the u_prev part of z_{k+1}
-//   x_0 = (x_hat, u applied at the previous tick).
+//   bounds   on the applied input u_k = u_prev_k + du_k, i.e. on the u_prev part of z_{k+1},
+//            and |du_k| <= rate limit x interval (the actuators' rate limits)
+//   x_0 = (x_hat, the actuator positions at t_k: ActuatorObserver).
 // It also builds the feed-forward guess used at a start from standstill and after a jump.
 
 #include "furrow/model/vehicle_constants.hpp"
@@ -35,6 +36,12 @@ class NmpcProblem {
   double interval_s() const noexcept { return interval_s_; }
 
   static AugmentedState augment(const model::StateVector& x, const model::InputVector& u_prev);
+  /// z_0 from the estimate (x, p) and the actuator positions; with the link_yaw articulation the
+  /// trailer-yaw slot holds the hitch link's yaw psi^t - beta.
+  AugmentedState initial_state(const model::StateVector& x, const model::ParameterVector& p,
+                               const model::InputVector& actuators) const noexcept;
+  /// Per-stage bound on |du|: each actuator's rate limit times the shooting interval.
+  Eigen::Vector3d input_step_bound() const noexcept;
 
   /// Stage k tracks reference.at(time_s + k dt), the terminal node reference.at(time_s + N dt).
   void set_reference(const reference::Reference& reference, double time_s) noexcept;

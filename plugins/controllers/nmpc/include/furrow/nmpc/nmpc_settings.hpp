@@ -13,21 +13,43 @@ namespace furrow::nmpc {
 
 enum class NlpSolver { rti, ipopt };
 
+/// Where each prediction takes the actuator positions at t_k from (z_0's u_prev part).
+enum class ActuatorStart {
+  /// The actuator model run from the last command, corrected by the measured positions.
+  observer,
+  /// The measured positions as they are (the last command where a measurement is missing).
+  measurement,
+  /// The last command, as if the actuators followed it at once.
+  command,
+};
+
+/// One actuator as the simulated vehicle's LaggedActuator: a' = clamp((c - a) / T, -R, R).
+struct ActuatorLag {
+  double time_constant_s = 0.3;
+  double rate_limit_per_s = 0.5;  ///< rad/s for the steering, %/s for the hydrostat.
+};
+
 struct NmpcSettings {
   /// Q on (x^t, y^t, psi^t, x^i, y^i, psi^i, v) - reference, per shooting node.
   std::array<double, 7> state_weight{2, 2, 0, 4, 4, 0, 0};
   /// S on the terminal node: 10 Q.
   std::array<double, 7> terminal_weight{20, 20, 0, 40, 40, 0, 0};
   /// R on (d delta^t, d delta^i, d HP) per interval.
-  std::array<double, 3> input_rate_weight{7, 7, 7};
+  std::array<double, 3> input_rate_weight{7, 7, 0.0007};
   /// On (delta^t, delta^i, HP - v_ref / K) per node; not in eq. (9), so 0 by default.
   std::array<double, 3> input_weight{0, 0, 0};
-  /// beta over the horizon: the estimate held (paper) or psi^t - psi^i - delta^i per node.
-  ocp::ArticulationSource articulation = ocp::ArticulationSource::state;
+  /// beta over the horizon: the hitch link's yaw as the trailer-yaw state (link_yaw), the
+  /// estimate held (parameter, the paper) or psi^t - psi^i - delta^i per node (state).
+  ocp::ArticulationSource articulation = ocp::ArticulationSource::link_yaw;
   double tractor_steer_max_rad = 35.0 * 3.14159265358979323846 / 180.0;
   double trailer_steer_max_rad = 25.0 * 3.14159265358979323846 / 180.0;
   double hydrostat_min_pct = 0.0;
   double hydrostat_max_pct = 100.0;
+  /// (tractor steering, trailer steering, hydrostat): the simulated vehicle's actuators.
+  std::array<ActuatorLag, 3> actuators{{{0.3, 0.5}, {0.3, 0.5}, {0.2, 50.0}}};
+  ActuatorStart actuator_start = ActuatorStart::observer;
+  /// Share of the measurement's surprise the observer takes per tick (1: the measurement).
+  double actuator_measurement_gain = 0.5;
   double horizon_s = 3.0;
   int intervals = 15;
   int integrator_steps = 1;
@@ -59,6 +81,14 @@ inline constexpr const char* kTractorSteerMax = "bounds.tractor_steer_max_rad";
 inline constexpr const char* kTrailerSteerMax = "bounds.trailer_steer_max_rad";
 inline constexpr const char* kHydrostatMin = "bounds.hydrostat_min_pct";
 inline constexpr const char* kHydrostatMax = "bounds.hydrostat_max_pct";
+inline constexpr const char* kTractorSteerRate = "actuators.tractor_steering.rate_limit_rad_per_s";
+inline constexpr const char* kTractorSteerLag = "actuators.tractor_steering.time_constant_s";
+inline constexpr const char* kTrailerSteerRate = "actuators.trailer_steering.rate_limit_rad_per_s";
+inline constexpr const char* kTrailerSteerLag = "actuators.trailer_steering.time_constant_s";
+inline constexpr const char* kHydrostatRate = "actuators.hydrostat.rate_limit_pct_per_s";
+inline constexpr const char* kHydrostatLag = "actuators.hydrostat.time_constant_s";
+inline constexpr const char* kActuatorStart = "actuators.start";
+inline constexpr const char* kActuatorGain = "actuators.measurement_gain";
 inline constexpr const char* kHorizon = "horizon_s";
 inline constexpr const char* kIntervals = "intervals";
 inline constexpr const char* kIntegratorSteps = "integrator_steps";

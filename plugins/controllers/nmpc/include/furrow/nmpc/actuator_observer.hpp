@@ -1,0 +1,54 @@
+#pragma once
+// What the actuators hold at t_k, the start of every prediction. A lagged, rate-limited
+// actuator does not hold the last command: the sim's steering needs 0.2 s to cover half a
+// small step and 2.4 s from stop to stop. The observer runs the actuator model
+//   a' = clamp((c - a) / T, -R, R)    (exactly, over one control period, from the last command c)
+// and corrects it by the measured positions: a = a_pred + g (y - a_pred), so the prediction
+// starts from where the actuator is without taking the measurement's noise at full weight.
+
+#include <array>
+
+#include "furrow/model/vehicle_layout.hpp"
+#include "furrow/nmpc/nmpc_settings.hpp"
+#include "furrow/runtime/signals.hpp"
+
+namespace furrow::nmpc {
+
+/// The actuator's position after `elapsed_s` under the target `command` from `position`.
+double advance_actuator(double position, double command, const ActuatorLag& lag,
+                        double elapsed_s) noexcept;
+
+/// The target that moves the actuator from `position` to `goal` in `elapsed_s` (the inverse of
+/// advance_actuator); a goal beyond the rate limit's reach gets the target that reaches
+/// furthest towards it.
+double command_for(double position, double goal, const ActuatorLag& lag, double elapsed_s) noexcept;
+
+class ActuatorObserver {
+ public:
+  ActuatorObserver() = default;
+  ActuatorObserver(const NmpcSettings& settings, double period_s);
+
+  /// Forget the held positions; the next update starts from the measurement (or the command).
+  void reset() noexcept { initialised_ = false; }
+
+  /// The positions at this tick, given this tick's measurement (may be null or lack the
+  /// actuator outputs) and the command written at the previous tick.
+  model::InputVector update(const runtime::Measurement* measurement,
+                            const model::InputVector& previous_command) noexcept;
+
+  /// The command that moves the actuators from `positions` to the planned `goal` within one
+  /// control period (command_for per actuator); the goal itself with ActuatorStart::command,
+  /// where the plan is the command.
+  model::InputVector command_towards(const model::InputVector& positions,
+                                     const model::InputVector& goal) const noexcept;
+
+ private:
+  std::array<ActuatorLag, 3> lags_{};
+  ActuatorStart start_ = ActuatorStart::observer;
+  double gain_ = 1.0;
+  double period_s_ = 0.0;
+  bool initialised_ = false;
+  model::InputVector held_ = model::InputVector::Zero();
+};
+
+}  // namespace furrow::nmpc
