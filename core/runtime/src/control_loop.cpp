@@ -4,12 +4,15 @@
 #include <memory>
 
 #include "furrow/runtime/progress_bar.hpp"
+#include "hook_guard.hpp"
 #include "loop_log.hpp"
 #include "loop_metrics.hpp"
 #include "preparation_worker.hpp"
 #include "realtime_threads.hpp"
 #include "run_termination.hpp"
 #include "sensor_watchdog.hpp"
+#include "status_events.hpp"
+#include "terminate_safe_stop.hpp"
 #include "tick_executor.hpp"
 #include "tick_schedule.hpp"
 
@@ -21,20 +24,52 @@ DiagnosticNames diagnostic_names_of(const LoopParticipants& parts) {
   return {parts.estimator_diagnostics, parts.controller_diagnostics, parts.hardware_diagnostics};
 }
 
-/// Each slot's diagnostic values, sized at setup and refilled after every tick.
-struct DiagnosticValues {
-  explicit DiagnosticValues(const LoopParticipants& parts)
+/// "controller (nmpc)", or the instance name alone when the type is not known.
+std::string label_of(const std::string& instance, const std::string& type) {
+  return type.empty() ? instance : instance + " (" + type + ")";
+}
+
+/// Each slot's instance label, for contained exceptions and events.
+struct SlotLabels {
+  explicit SlotLabels(const LoopParticipants& parts)
+      : hardware(label_of("hardware", parts.hardware_name)),
+        estimator(label_of("estimator", parts.estimator_type)),
+        controller(label_of("controller", parts.controller_type)) {}
+  std::string hardware, estimator, controller;
+};
+
+/// Each slot's diagnostic values, sized at setup and refilled (guarded) after every tick.
+class DiagnosticValues {
+ public:
+  DiagnosticValues(const LoopParticipants& parts, const SlotLabels& labels)
       : estimator(parts.estimator_diagnostics.size(), TickRecord::kNotRun),
         controller(parts.controller_diagnostics.size(), TickRecord::kNotRun),
-        hardware(parts.hardware_diagnostics.size(), TickRecord::kNotRun) {}
+        hardware(parts.hardware_diagnostics.size(), TickRecord::kNotRun),
+        estimator_guard_(labels.estimator, "diagnostics"),
+        controller_guard_(labels.controller, "diagnostics"),
+        hardware_guard_(labels.hardware, "diagnostics") {}
 
-  void collect(const LoopParticipants& parts) noexcept {
-    parts.estimator->diagnostics(estimator);
-    parts.controller->diagnostics(controller);
-    parts.hardware->diagnostics(hardware);
+  void collect(const LoopParticipants& parts, TickRecord& tick) noexcept {
+    tick.est_diagnostics_status = fill(estimator_guard_, *parts.estimator, estimator);
+    tick.ctl_diagnostics_status = fill(controller_guard_, *parts.controller, controller);
+    tick.hw_diagnostics_status = fill(hardware_guard_, *parts.hardware, hardware);
   }
 
   std::vector<double> estimator, controller, hardware;
+
+ private:
+  /// A plugin that throws here leaves no values: its row's cells stay empty.
+  static TickStatus fill(HookGuard& guard, const Plugin& plugin,
+                         std::vector<double>& values) noexcept {
+    const TickStatus status = guard.call([&] {
+      plugin.diagnostics(values);
+      return TickStatus::ok();
+    });
+    if (!status.usable()) std::fill(values.begin(), values.end(), TickRecord::kNotRun);
+    return status;
+  }
+
+  HookGuard estimator_guard_, controller_guard_, hardware_guard_;
 };
 
 /// Ticks at t = 0, period, ..., up to and including the duration.
@@ -47,28 +82,64 @@ std::uint64_t tick_count_of(const RunSettings& settings, const reference::Refere
 /// One run: the pieces a tick needs, created at setup, and the order a tick runs them in.
 class LoopRun {
  public:
-  LoopRun(const RunSettings& settings, const LoopParticipants& parts,
-          const std::filesystem::path& log_path, const std::atomic<bool>& stop_requested,
-          RunReport& report)
+  LoopRun(const RunSettings& settings, const LoopParticipants& parts, const RunFiles& files,
+          const std::atomic<bool>& stop_requested, RunReport& report)
       : settings_(settings),
         parts_(parts),
-        log_path_(log_path),
+        files_(files),
         stop_requested_(stop_requested),
         report_(report),
+        labels_(parts),
         worker_(make_worker(settings, report)),
         realtime_threads_(settings, worker_.get(), report),
-        executor_(settings, {parts.hardware, parts.estimator, parts.controller, parts.reference},
+        executor_(settings,
+                  {parts.hardware, parts.estimator, parts.controller, parts.reference,
+                   labels_.hardware, labels_.estimator, labels_.controller},
                   worker_.get()),
+        last_resort_(*parts.hardware, executor_.command(), labels_.hardware),
         schedule_(settings.mode == ClockMode::realtime, stop_requested),
         watchdog_(settings.sensor_timeout_s, 0.0),
         log_(diagnostic_names_of(parts)),
         metrics_(report),
+        events_(report.events),
         termination_(settings.fault_tolerance_ticks, parts.hardware_name),
-        diagnostics_(parts),
+        diagnostics_(parts, labels_),
+        truth_guard_(labels_.hardware, "truth"),
         tick_count_(tick_count_of(settings, *parts.reference)),
         progress_(settings.progress, tick_count_) {}
 
   void run() {
+    if (open_events()) run_ticks();
+    report_.stale_reads = watchdog_.stale_reads();
+    report_.longest_sensor_gap_s = watchdog_.longest_age_s();
+    const bool stopped_by_tick = report_.safe_stop.sent;
+    termination_.finish(report_, executor_, watchdog_);
+    if (!stopped_by_tick) {
+      (void)events_.record(report_.simulated_time_s, kPlugins.hardware, "safe_stop",
+                           report_.safe_stop.result);
+    }
+  }
+
+ private:
+  static constexpr EventPlugins kPlugins{};
+
+  static std::unique_ptr<PreparationWorker> make_worker(const RunSettings& settings,
+                                                        RunReport& report) {
+    report.parallel_prepare = settings.parallel_prepare;
+    if (!settings.parallel_prepare) return nullptr;
+    return std::make_unique<PreparationWorker>();
+  }
+
+  bool open_events() {
+    report_.events.file = "events.csv";
+    const Status opened = events_.open(files_.events);
+    if (opened) return true;
+    report_.outcome = RunOutcome::fault;
+    report_.message = opened.message();
+    return false;
+  }
+
+  void run_ticks() {
     const LoopClock::time_point start = LoopClock::now();
     executor_.start(start);
     schedule_.start(start);
@@ -76,17 +147,6 @@ class LoopRun {
       if (!tick(k)) break;
     }
     progress_.finish();
-    report_.stale_reads = watchdog_.stale_reads();
-    report_.longest_sensor_gap_s = watchdog_.longest_age_s();
-    termination_.finish(report_, executor_, watchdog_);
-  }
-
- private:
-  static std::unique_ptr<PreparationWorker> make_worker(const RunSettings& settings,
-                                                        RunReport& report) {
-    report.parallel_prepare = settings.parallel_prepare;
-    if (!settings.parallel_prepare) return nullptr;
-    return std::make_unique<PreparationWorker>();
   }
 
   /// Runs tick k; returns false when the run ends with it.
@@ -112,12 +172,23 @@ class LoopRun {
     return !termination_.ends_after(tick, report_);
   }
 
-  /// Counts the tick in the run metrics and writes its log row; false when the log failed.
-  bool record(const TickRecord& tick) {
+  /// Ground truth, guarded: a driver that throws here has none this tick.
+  const TruthSample* read_truth(TickRecord& tick) noexcept {
+    bool has_truth = false;
+    tick.truth_status = truth_guard_.call([&] {
+      has_truth = parts_.hardware->truth(truth_);
+      return TickStatus::ok();
+    });
+    return has_truth && tick.truth_status.usable() ? &truth_ : nullptr;
+  }
+
+  /// Counts the tick in the run metrics, writes its log row and its events; false when a
+  /// file could not be written.
+  bool record(TickRecord& tick) {
     const reference::ReferencePoint ref = parts_.reference->at(tick.time_s);
-    const TruthSample* truth = parts_.hardware->truth(truth_) ? &truth_ : nullptr;
+    const TruthSample* truth = read_truth(tick);
     if (!log_.is_open() && !open_log(truth != nullptr)) return false;
-    diagnostics_.collect(parts_);
+    diagnostics_.collect(parts_, tick);
     const TickSample sample{
         tick,
         ref,
@@ -127,39 +198,44 @@ class LoopRun {
         truth,
         body_errors(report_.tracking_from_truth, truth, tick, executor_.measurement(), ref)};
     metrics_.add(sample);
-    if (log_.write(
-            {sample, diagnostics_.estimator, diagnostics_.controller, diagnostics_.hardware})) {
-      return true;
-    }
+    const bool logged = log_.write(
+        {sample, diagnostics_.estimator, diagnostics_.controller, diagnostics_.hardware});
+    if (!logged) return fail("cannot write " + files_.log.string());
+    if (!events_.record_tick(tick, kPlugins)) return fail("cannot write " + files_.events.string());
+    return true;
+  }
+
+  bool fail(std::string message) {
     report_.outcome = RunOutcome::fault;
-    report_.message = "cannot write " + log_path_.string();
+    report_.message = std::move(message);
     return false;
   }
 
   /// The header is fixed after the first read, when the driver knows whether it has truth.
   bool open_log(bool has_truth) {
     report_.tracking_from_truth = has_truth;
-    const Status opened = log_.open(log_path_, has_truth);
-    if (opened) return true;
-    report_.outcome = RunOutcome::fault;
-    report_.message = opened.message();
-    return false;
+    const Status opened = log_.open(files_.log, has_truth);
+    return opened ? true : fail(opened.message());
   }
 
   const RunSettings& settings_;
   const LoopParticipants& parts_;
-  const std::filesystem::path& log_path_;
+  const RunFiles& files_;
   const std::atomic<bool>& stop_requested_;
   RunReport& report_;
+  const SlotLabels labels_;
   std::unique_ptr<PreparationWorker> worker_;
   const RealtimeThreads realtime_threads_;
   TickExecutor executor_;
+  const TerminateSafeStop last_resort_;
   TickSchedule schedule_;
   SensorWatchdog watchdog_;
   LoopLog log_;
   LoopMetrics metrics_;
+  StatusEvents events_;
   RunTermination termination_;
   DiagnosticValues diagnostics_;
+  HookGuard truth_guard_;
   TruthSample truth_;
   std::uint64_t tick_count_;
   ProgressBar progress_;
@@ -174,12 +250,18 @@ std::vector<LogColumn> ControlLoop::log_columns(bool with_truth) const {
   return loop_log_columns(diagnostic_names_of(parts_), with_truth);
 }
 
-RunReport ControlLoop::run(const std::filesystem::path& log_path,
-                           const std::atomic<bool>& stop_requested) {
+RunReport ControlLoop::run(const RunFiles& files, const std::atomic<bool>& stop_requested) {
   RunReport report;
   report.envelope = EnvelopeMetrics(settings_.envelope);
-  LoopRun(settings_, parts_, log_path, stop_requested, report).run();
+  LoopRun(settings_, parts_, files, stop_requested, report).run();
   return report;
+}
+
+RunReport ControlLoop::run(const std::filesystem::path& log_path,
+                           const std::atomic<bool>& stop_requested) {
+  std::filesystem::path events = log_path;
+  events.replace_filename(log_path.stem().string() + ".events.csv");
+  return run(RunFiles{log_path, events}, stop_requested);
 }
 
 }  // namespace furrow::runtime

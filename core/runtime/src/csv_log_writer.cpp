@@ -15,6 +15,23 @@ namespace {
 // Shortest round-trip text of a double is at most 24 characters; text cells get a fixed cap.
 constexpr std::size_t kNumberWidth = 32;
 constexpr std::size_t kTextWidth = 32;
+constexpr std::size_t kMessageWidth = 240;
+
+std::size_t width_of(ColumnKind kind) noexcept {
+  // A message may double every character and adds two quotes.
+  return kind == ColumnKind::message ? 2 * kMessageWidth + 2 : kNumberWidth;
+}
+
+/// Writes `text` quoted as one CSV field; returns the end.
+char* write_message(char* cursor, std::string_view text) noexcept {
+  *cursor++ = '"';
+  for (const char c : text.substr(0, kMessageWidth)) {
+    if (c == '"') *cursor++ = '"';
+    *cursor++ = (c == '\n' || c == '\r') ? ' ' : c;
+  }
+  *cursor++ = '"';
+  return cursor;
+}
 
 bool write_all(int fd, const char* data, std::size_t size) noexcept {
   while (size > 0) {
@@ -48,7 +65,9 @@ Status CsvLogWriter::open(const std::filesystem::path& path, std::vector<LogColu
   columns_ = std::move(columns);
   values_.assign(columns_.size(), std::numeric_limits<double>::quiet_NaN());
   texts_.assign(columns_.size(), std::string_view{});
-  buffer_.resize(columns_.size() * (kNumberWidth + 1) + 2);
+  std::size_t row_size = 2;
+  for (const auto& column : columns_) row_size += width_of(column.kind) + 1;
+  buffer_.resize(row_size);
 
   std::string header;
   for (std::size_t i = 0; i < columns_.size(); ++i) {
@@ -80,6 +99,9 @@ bool CsvLogWriter::commit() noexcept {
         cursor += size;
         break;
       }
+      case ColumnKind::message:
+        cursor = write_message(cursor, texts_[i]);
+        break;
       case ColumnKind::integer:
         if (std::isfinite(values_[i])) {
           cursor = std::to_chars(cursor, cursor + kNumberWidth,

@@ -1,6 +1,7 @@
 #pragma once
 // The run's figures for summary.json, accumulated tick by tick from finished TickSamples:
-// status counters, phase times, tracking error and the operating-envelope figures. Constant time, never allocates.
+// status counters, phase times, tracking error and the operating-envelope figures. Constant time,
+// never allocates.
 
 #include "furrow/runtime/control_loop.hpp"
 #include "tick_record.hpp"

@@ -96,6 +96,8 @@ int run_command(const RunCommandOptions& options, RunRecord* record) {
   participants.controller = &controller.value().get();
   participants.reference = reference.get();
   participants.hardware_name = run.hardware.type;
+  participants.estimator_type = run.estimator.type;
+  participants.controller_type = run.controller.type;
   participants.hardware_diagnostics = hardware.value().get().diagnostic_names();
   participants.estimator_diagnostics = estimator.value().get().diagnostic_names();
   participants.controller_diagnostics = controller.value().get().diagnostic_names();
@@ -104,7 +106,8 @@ int run_command(const RunCommandOptions& options, RunRecord* record) {
   {
     StopSignals signals;
     ControlLoop loop(run.run, std::move(participants));
-    report = loop.run(output_directory / "log.csv", signals.requested());
+    report = loop.run({output_directory / "log.csv", output_directory / "events.csv"},
+                      signals.requested());
   }
 
   const int exit_code = report.outcome == RunOutcome::completed        ? kExitOk
@@ -129,11 +132,13 @@ int run_command(const RunCommandOptions& options, RunRecord* record) {
               << "\n  summary: " << (output_directory / "summary.json").string() << "\n";
   }
   if (record) *record = {identity, report};
+  print_event_summary(std::cerr, report.events);
   if (exit_code != kExitOk) std::cerr << "furrow: run ended: " << report.message << "\n";
 
-  controller.value().shutdown();
-  estimator.value().shutdown();
-  hardware.value().shutdown();
+  for (const Status& stopped :
+       {controller.value().shutdown(), estimator.value().shutdown(), hardware.value().shutdown()}) {
+    if (!stopped) std::cerr << "furrow: warning: " << stopped.message() << "\n";
+  }
   return written ? exit_code : kExitRuntimeFault;
 }
 

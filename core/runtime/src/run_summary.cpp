@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "envelope_summary.hpp"
+#include "event_summary.hpp"
 #include "json_text.hpp"
 
 namespace furrow::runtime {
@@ -88,7 +89,8 @@ Status write_summary_json(const std::filesystem::path& path, const RunIdentity& 
        << (report.realtime_priority_applied ? "true" : "false") << "},\n"
        << "  \"safe_stop\": {\"sent\": " << (report.safe_stop.sent ? "true" : "false")
        << ", \"result\": " << static_cast<int>(report.safe_stop.result.code)
-       << ", \"message\": " << json_string(std::string(report.safe_stop.result.message)) << "}\n"
+       << ", \"message\": " << json_string(std::string(report.safe_stop.result.message)) << "},\n"
+       << "  \"events\": " << events_json(report.events) << "\n"
        << "}\n";
 
   std::filesystem::path temporary = path;

@@ -40,13 +40,25 @@ TickExecutor::TickExecutor(const RunSettings& settings, TickPlugins plugins,
       deadline_us_(settings.deadline_fraction * settings.period_s * 1e6),
       deadline_action_(settings.phase_deadline_action),
       plugins_(plugins),
-      worker_(worker) {
+      worker_(worker),
+      read_guard_(plugins.hardware_label, "read"),
+      write_guard_(plugins.hardware_label, "write"),
+      est_feedback_guard_(plugins.estimator_label, "feedback"),
+      est_prepare_guard_(plugins.estimator_label, "prepare"),
+      ctl_feedback_guard_(plugins.controller_label, "feedback"),
+      ctl_prepare_guard_(plugins.controller_label, "prepare") {
   controller_preparation_.controller = plugins.controller;
+  controller_preparation_.guard = &ctl_prepare_guard_;
+}
+
+TickStatus TickExecutor::write(const Command& command) noexcept {
+  return write_guard_.call([&] { return plugins_.hardware->write(command); });
 }
 
 void TickExecutor::read(TickRecord& tick) noexcept {
   read_begin_ = LoopClock::now();
-  tick.read_status = plugins_.hardware->read(tick.time_s, measurement_);
+  tick.read_status =
+      read_guard_.call([&] { return plugins_.hardware->read(tick.time_s, measurement_); });
   feedback_begin_ = LoopClock::now();
   tick.read_us = microseconds_between(read_begin_, feedback_begin_);
   tick.read_clock_s =
@@ -56,7 +68,8 @@ void TickExecutor::read(TickRecord& tick) noexcept {
 void TickExecutor::estimate_phase(TickRecord& tick) noexcept {
   tick.est_status = TickStatus::failed("not run: no measurement");
   if (!tick.read_status.usable()) return;
-  tick.est_status = plugins_.estimator->feedback(measurement_, command_, estimate_);
+  tick.est_status = est_feedback_guard_.call(
+      [&] { return plugins_.estimator->feedback(measurement_, command_, estimate_); });
   if (tick.est_status.usable() && !all_finite(estimate_)) {
     tick.est_status = TickStatus::failed("non-finite estimate");
   }
@@ -67,7 +80,8 @@ void TickExecutor::control_phase(TickRecord& tick, const Command& previous) noex
   if (!tick.est_status.usable()) return;
   const ControlRequest request{tick.time_s, &estimate_, plugins_.reference, &previous,
                                &measurement_};
-  tick.ctl_status = plugins_.controller->feedback(request, command_);
+  tick.ctl_status =
+      ctl_feedback_guard_.call([&] { return plugins_.controller->feedback(request, command_); });
   if (tick.ctl_status.usable() && !command_.input.allFinite()) {
     tick.ctl_status = TickStatus::failed("non-finite command");
   }
@@ -90,7 +104,7 @@ void TickExecutor::feedback_half(TickRecord& tick) noexcept {
   if (tick.fell_back) command_ = fallback_command(previous);
 
   const LoopClock::time_point write_begin = LoopClock::now();
-  tick.write_status = plugins_.hardware->write(command_);
+  tick.write_status = write(command_);
   write_end_ = LoopClock::now();
   tick.write_us = microseconds_between(write_begin, write_end_);
   tick.latency_us = microseconds_between(read_begin_, write_end_);
@@ -99,14 +113,15 @@ void TickExecutor::feedback_half(TickRecord& tick) noexcept {
 void TickExecutor::ControllerPreparation::run(void* self) noexcept {
   auto& job = *static_cast<ControllerPreparation*>(self);
   job.begin = LoopClock::now();
-  job.status = job.controller->prepare(job.next_time_s);
+  job.status = job.guard->call([&] { return job.controller->prepare(job.next_time_s); });
   job.end = LoopClock::now();
 }
 
 LoopClock::time_point TickExecutor::prepare_serial(TickRecord& tick) noexcept {
-  tick.est_prepare_status = plugins_.estimator->prepare();
+  tick.est_prepare_status = est_prepare_guard_.call([&] { return plugins_.estimator->prepare(); });
   const LoopClock::time_point estimator_done = LoopClock::now();
-  tick.ctl_prepare_status = plugins_.controller->prepare(tick.time_s + period_s_);
+  tick.ctl_prepare_status = ctl_prepare_guard_.call(
+      [&] { return plugins_.controller->prepare(tick.time_s + period_s_); });
   tick.ctl_prepare_us = microseconds_between(estimator_done, LoopClock::now());
   return estimator_done;
 }
@@ -114,7 +129,7 @@ LoopClock::time_point TickExecutor::prepare_serial(TickRecord& tick) noexcept {
 LoopClock::time_point TickExecutor::prepare_parallel(TickRecord& tick) noexcept {
   controller_preparation_.next_time_s = tick.time_s + period_s_;
   worker_->start({&ControllerPreparation::run, &controller_preparation_});
-  tick.est_prepare_status = plugins_.estimator->prepare();
+  tick.est_prepare_status = est_prepare_guard_.call([&] { return plugins_.estimator->prepare(); });
   const LoopClock::time_point estimator_done = LoopClock::now();
   worker_->wait();
   tick.ctl_prepare_status = controller_preparation_.status;
@@ -139,7 +154,7 @@ void TickExecutor::preparation_half(TickRecord& tick) noexcept {
 void TickExecutor::safe_stop_tick(TickRecord& tick) noexcept {
   command_ = safe_stop_command(command_);
   const LoopClock::time_point write_begin = LoopClock::now();
-  tick.write_status = plugins_.hardware->write(command_);
+  tick.write_status = write(command_);
   const LoopClock::time_point done = LoopClock::now();
   tick.write_us = microseconds_between(write_begin, done);
   tick.latency_us = microseconds_between(read_begin_, done);
@@ -148,7 +163,7 @@ void TickExecutor::safe_stop_tick(TickRecord& tick) noexcept {
 }
 
 TickStatus TickExecutor::send_safe_stop() noexcept {
-  return plugins_.hardware->write(safe_stop_command(command_));
+  return write(safe_stop_command(command_));
 }
 
 }  // namespace furrow::runtime

@@ -10,6 +10,7 @@
 
 #include "furrow/runtime/plugin.hpp"
 #include "furrow/runtime/run_settings.hpp"
+#include "hook_guard.hpp"
 #include "preparation_worker.hpp"
 #include "tick_record.hpp"
 
@@ -27,6 +28,9 @@ struct TickPlugins {
   Estimator* estimator = nullptr;
   Controller* controller = nullptr;
   const reference::Reference* reference = nullptr;
+  /// "hardware (sim)", "estimator (ekf)", "controller (nmpc)": for contained exceptions.
+  std::string_view hardware_label = "hardware", estimator_label = "estimator",
+                   controller_label = "controller";
 };
 
 class TickExecutor {
@@ -60,12 +64,14 @@ class TickExecutor {
   /// The controller's preparation as a worker job; it times itself on the worker's thread.
   struct ControllerPreparation {
     Controller* controller = nullptr;
+    HookGuard* guard = nullptr;
     double next_time_s = 0.0;
     TickStatus status = TickStatus::ok();
     LoopClock::time_point begin{}, end{};
     static void run(void* self) noexcept;
   };
 
+  TickStatus write(const Command& command) noexcept;
   void estimate_phase(TickRecord& tick) noexcept;
   void control_phase(TickRecord& tick, const Command& previous) noexcept;
   /// Returns when the estimator's preparation ended.
@@ -79,6 +85,8 @@ class TickExecutor {
   TickPlugins plugins_;
   PreparationWorker* worker_;
   ControllerPreparation controller_preparation_;
+  HookGuard read_guard_, write_guard_, est_feedback_guard_, est_prepare_guard_, ctl_feedback_guard_,
+      ctl_prepare_guard_;
 
   LoopClock::time_point start_{};
   LoopClock::time_point read_begin_{}, feedback_begin_{}, write_end_{};

@@ -23,6 +23,11 @@ struct TickRecord {
   TickStatus ctl_status = TickStatus::ok();
   TickStatus est_prepare_status = TickStatus::ok();
   TickStatus ctl_prepare_status = TickStatus::ok();
+  /// diagnostics() and truth() of the slots, after the tick (failed only when one threw).
+  TickStatus est_diagnostics_status = TickStatus::ok();
+  TickStatus ctl_diagnostics_status = TickStatus::ok();
+  TickStatus hw_diagnostics_status = TickStatus::ok();
+  TickStatus truth_status = TickStatus::ok();
   bool fell_back = false;
   bool overran = false;
   bool deadline_missed = false;

@@ -12,11 +12,15 @@ furrow_add_test(control_loop_parts_test
           run_termination_test.cpp
   LIBRARIES Furrow::runtime Threads::Threads
   TIMEOUT 60)
+furrow_add_test(plugin_containment_test
+  SOURCES plugin_containment_test.cpp terminate_safe_stop_test.cpp
+  LIBRARIES Furrow::runtime Threads::Threads
+  TIMEOUT 60)
 furrow_add_test(managed_plugin_test SOURCES managed_plugin_test.cpp
   LIBRARIES Furrow::runtime TIMEOUT 60)
 furrow_add_test(control_loop_allocation_test SOURCES control_loop_allocation_test.cpp
   LIBRARIES Furrow::runtime Threads::Threads TIMEOUT 60)
-foreach(target control_loop_test control_loop_parts_test)
+foreach(target control_loop_test control_loop_parts_test plugin_containment_test)
   if(TARGET ${target})
     target_include_directories(${target} PRIVATE "${RUNTIME_PRIVATE_INCLUDE}")
   endif()

@@ -20,8 +20,8 @@ class LifecycleController final : public rt::Controller {
     return hook("configure");
   }
   rt::Status activate() override { return hook("activate"); }
-  void deactivate() noexcept override { journal_->push_back("deactivate"); }
-  void cleanup() noexcept override { journal_->push_back("cleanup"); }
+  void deactivate() override { (void)hook("deactivate"); }
+  void cleanup() override { (void)hook("cleanup"); }
   rt::TickStatus feedback(const rt::ControlRequest&, rt::Command&) noexcept override {
     return rt::TickStatus::ok();
   }

@@ -1,7 +1,8 @@
 #pragma once
 // Hardware, estimator, controller and reference doubles for driving the ControlLoop directly:
-// deterministic, scriptable (stale reads, slow phases, stop requests) and recording what
-// reached the hardware. Their tick hooks allocate nothing once constructed.
+// deterministic, scriptable (stale reads, slow phases, stop requests, failures, NaN and thrown
+// exceptions in chosen hooks) and recording what reached the hardware. Their tick hooks
+// allocate nothing once constructed (unless told to throw).
 
 #include <unistd.h>
 
@@ -12,7 +13,9 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <span>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -50,8 +53,9 @@ class ScriptedHardware final : public rt::Hardware {
   rt::Status configure(const rt::ParameterSet&, const rt::PluginContext&) override {
     return rt::Status::ok();
   }
-  rt::TickStatus read(double time_s, rt::Measurement& measurement) noexcept override {
+  rt::TickStatus read(double time_s, rt::Measurement& measurement) override {
     ++reads;
+    if (reads == throw_on_read) throw std::runtime_error("injected throw in read");
     if (stop_flag != nullptr && reads == stop_on_read) stop_flag->store(true);
     if (on_read != nullptr) on_read(reads);
     const bool fresh = time_s < fresh_until_s || time_s >= fresh_again_from_s;
@@ -64,7 +68,12 @@ class ScriptedHardware final : public rt::Hardware {
     measurement.valid.fill(true);
     return fresh ? rt::TickStatus::ok() : stale_status;
   }
-  rt::TickStatus write(const rt::Command& command) noexcept override {
+  rt::TickStatus write(const rt::Command& command) override {
+    if (on_write != nullptr) on_write(command);
+    if (static_cast<int>(written.size()) + 1 == throw_on_write) {
+      written.push_back(command);
+      throw std::runtime_error("injected throw in write");
+    }
     if (written.size() < written.capacity()) written.push_back(command);
     if (command.mode == rt::CommandMode::safe_stop) ++safe_stops;
     return writes_fail_from < 0 || static_cast<int>(written.size()) <= writes_fail_from
@@ -80,6 +89,9 @@ class ScriptedHardware final : public rt::Hardware {
   std::atomic<bool>* stop_flag = nullptr;
   int stop_on_read = -1;
   void (*on_read)(int read_number) noexcept = nullptr;  ///< Called first in every read().
+  void (*on_write)(const rt::Command& command) noexcept = nullptr;  ///< First in write().
+  int throw_on_read = -1;   ///< This read (1 = the first) throws; -1 never.
+  int throw_on_write = -1;  ///< This write (1 = the first) throws; -1 never.
 
   // Record.
   int reads = 0;
@@ -124,8 +136,8 @@ class PreparingEstimator final : public rt::Estimator {
     return rt::Status::ok();
   }
   rt::TickStatus feedback(const rt::Measurement& measurement, const rt::Command& previous,
-                          rt::Estimate& estimate) noexcept override {
-    ++feedbacks;
+                          rt::Estimate& estimate) override {
+    if (feedbacks++ == throw_in_feedback) throw std::runtime_error("injected throw in feedback");
     estimate.time_s = measurement.time_s;
     estimate.state.setZero();
     estimate.state(model::state::xt) = measurement.values(model::output::xt);
@@ -134,7 +146,8 @@ class PreparingEstimator final : public rt::Estimator {
     estimate.parameters.setOnes();
     return rt::TickStatus::ok();
   }
-  rt::TickStatus prepare() noexcept override {
+  rt::TickStatus prepare() override {
+    if (prepares++ == throw_in_prepare) throw std::runtime_error("injected throw in prepare");
     if (probe != nullptr) {
       probe->estimator_inside.store(true);
       const int arrival = ++probe->estimator_arrivals;
@@ -148,6 +161,9 @@ class PreparingEstimator final : public rt::Estimator {
   }
 
   int feedbacks = 0;
+  int prepares = 0;
+  int throw_in_feedback = -1;  ///< This feedback call (0 = the first) throws; -1 never.
+  int throw_in_prepare = -1;
   PreparationProbe* probe = nullptr;
 
  private:
@@ -166,9 +182,12 @@ class PreparingController final : public rt::Controller {
   rt::Status configure(const rt::ParameterSet&, const rt::PluginContext&) override {
     return rt::Status::ok();
   }
-  rt::TickStatus feedback(const rt::ControlRequest& request,
-                          rt::Command& command) noexcept override {
+  rt::TickStatus feedback(const rt::ControlRequest& request, rt::Command& command) override {
     const int tick = feedbacks++;
+    if (tick == throw_in_feedback) {
+      command.input(0) = std::numeric_limits<double>::quiet_NaN();  // Half-written.
+      throw std::runtime_error("injected throw in feedback");
+    }
     if (measured_xt.size() < measured_xt.capacity()) {
       measured_xt.push_back(request.measurement != nullptr
                                 ? request.measurement->values(model::output::xt)
@@ -185,7 +204,8 @@ class PreparingController final : public rt::Controller {
     if (fault_nan) command.input(0) = std::numeric_limits<double>::quiet_NaN();
     return fault_status;
   }
-  rt::TickStatus prepare(double next_time_s) noexcept override {
+  rt::TickStatus prepare(double next_time_s) override {
+    if (prepares++ == throw_in_prepare) throw 42;  // Not a std::exception.
     if (probe != nullptr) {
       if (probe->estimator_inside.load()) ++probe->overlaps;
       const int arrival = ++probe->controller_arrivals;
@@ -198,7 +218,17 @@ class PreparingController final : public rt::Controller {
     return rt::TickStatus::ok();
   }
 
+  void diagnostics(std::span<double> values) const override {
+    if (feedbacks - 1 == throw_in_diagnostics)
+      throw std::logic_error("injected throw in diagnostics");
+    for (double& value : values) value = static_cast<double>(feedbacks);
+  }
+
   int feedbacks = 0;
+  int prepares = 0;
+  int throw_in_feedback = -1;     ///< This feedback call (0 = the first) throws; -1 never.
+  int throw_in_prepare = -1;      ///< This prepare call throws a non-std exception.
+  int throw_in_diagnostics = -1;  ///< The diagnostics after this feedback call throw.
   /// Feedback calls number slow_from_tick .. slow_until_tick - 1 sleep slow_feedback_s.
   int slow_from_tick = -1, slow_until_tick = -1;
   double slow_feedback_s = 0.0;
@@ -229,6 +259,8 @@ struct LoopDoubles {
     parts.controller = &controller;
     parts.reference = &reference;
     parts.hardware_name = "test_udp";
+    parts.estimator_type = "test_est";
+    parts.controller_type = "test_ctl";
     return parts;
   }
 };
@@ -241,11 +273,19 @@ inline rt::RunSettings quiet_settings(double period_s, double duration_s) {
   return settings;
 }
 
+/// The events file a run with log_path_for(name) writes.
+inline std::filesystem::path events_path_for(const std::string& name);
+
 inline std::filesystem::path log_path_for(const std::string& name) {
   const std::filesystem::path directory =
       std::filesystem::path(FURROW_BINARY_DIR) / "test-output" / "runtime";
   std::filesystem::create_directories(directory);
   return directory / (name + "-" + std::to_string(::getpid()) + ".csv");
+}
+
+inline std::filesystem::path events_path_for(const std::string& name) {
+  std::filesystem::path path = log_path_for(name);
+  return path.replace_filename(path.stem().string() + ".events.csv");
 }
 
 inline std::string read_text(const std::filesystem::path& path) {

@@ -107,5 +107,44 @@ TEST(ManagedPlugin, AMovedFromOwnerHasNothingLeftToShutDown) {
   EXPECT_EQ(journal, (Journal{"configure", "activate", "deactivate", "cleanup"}));
 }
 
+TEST(ManagedPlugin, AThrowingDeactivateIsContainedAndCleanupStillRuns) {
+  Journal journal;
+  LifecycleController controller(&journal);
+  controller.throw_in = "deactivate";
+  auto plugin = managed(controller);
+  ASSERT_TRUE(configure_and_activate(plugin));
+  const rt::Status stopped = plugin.shutdown();
+  EXPECT_EQ(stopped.message(), "controller (recorder): deactivate threw: bad deactivate");
+  EXPECT_EQ(plugin.state(), rt::LifecycleState::finalized);
+  EXPECT_EQ(journal, (Journal{"configure", "activate", "deactivate", "cleanup"}));
+}
+
+TEST(ManagedPlugin, ThrowsInDeactivateAndCleanupAreBothReported) {
+  struct BothThrow final : rt::Controller {
+    rt::Status configure(const rt::ParameterSet&, const rt::PluginContext&) override {
+      return rt::Status::ok();
+    }
+    void deactivate() override { throw std::runtime_error("first"); }
+    void cleanup() override { throw std::runtime_error("second"); }
+    rt::TickStatus feedback(const rt::ControlRequest&, rt::Command&) noexcept override {
+      return rt::TickStatus::ok();
+    }
+  } both;
+  rt::ManagedPlugin<rt::Controller> owner(
+      rt::PluginHandle<rt::Controller>(&both, rt::PluginDeleter{}), "controller", "both");
+  ASSERT_TRUE(configure_and_activate(owner));
+  EXPECT_EQ(owner.shutdown().message(),
+            "controller (both): deactivate threw: first; controller (both): cleanup threw: second");
+  EXPECT_TRUE(owner.shutdown());  // Nothing left to do.
+}
+
+TEST(ManagedPlugin, AShutdownWithoutFaultsIsOk) {
+  Journal journal;
+  LifecycleController controller(&journal);
+  auto plugin = managed(controller);
+  ASSERT_TRUE(configure_and_activate(plugin));
+  EXPECT_TRUE(plugin.shutdown());
+}
+
 }  // namespace
 }  // namespace furrow::testing

@@ -20,6 +20,7 @@
 #include "furrow/runtime/csv_log_writer.hpp"
 #include "furrow/runtime/envelope_metrics.hpp"
 #include "furrow/runtime/plugin.hpp"
+#include "furrow/runtime/run_events.hpp"
 #include "furrow/runtime/run_metrics.hpp"
 #include "furrow/runtime/run_settings.hpp"
 
@@ -63,6 +64,7 @@ struct RunReport {
   int realtime_priority_requested = 0;  ///< 0: none asked for.
   bool realtime_priority_applied = false;
   SafeStopReport safe_stop;
+  EventSummary events;  ///< Non-ok statuses (events.csv), counted by kind.
 };
 
 struct LoopParticipants {
@@ -71,9 +73,16 @@ struct LoopParticipants {
   Controller* controller = nullptr;
   const reference::Reference* reference = nullptr;
   std::string hardware_name = "hardware";          ///< The driver's type, for messages ("udp").
+  std::string estimator_type, controller_type;     ///< For messages ("controller (nmpc)").
   std::vector<std::string> estimator_diagnostics;  ///< Names from diagnostic_names().
   std::vector<std::string> controller_diagnostics;
   std::vector<std::string> hardware_diagnostics;
+};
+
+/// The files a run writes as it goes (docs/outputs.md).
+struct RunFiles {
+  std::filesystem::path log;     ///< log.csv: one row per tick.
+  std::filesystem::path events;  ///< events.csv: one row per non-ok status.
 };
 
 class ControlLoop {
@@ -81,7 +90,10 @@ class ControlLoop {
   ControlLoop(RunSettings settings, LoopParticipants participants);
 
   /// Runs until the duration ends, `stop_requested` becomes true, the sensor data goes stale
-  /// for longer than the timeout, or a fault ends the run. Writes `log_path` row by row.
+  /// for longer than the timeout, or a fault ends the run. Writes the log row by row and each
+  /// non-ok status to the events file as it happens.
+  RunReport run(const RunFiles& files, const std::atomic<bool>& stop_requested);
+  /// As above, with the events beside the log as `<log stem>.events.csv`.
   RunReport run(const std::filesystem::path& log_path, const std::atomic<bool>& stop_requested);
 
   /// Columns of the log for the participants, in order (documented in docs/outputs.md).

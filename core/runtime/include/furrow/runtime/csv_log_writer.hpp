@@ -14,7 +14,9 @@
 
 namespace furrow::runtime {
 
-enum class ColumnKind { real, integer, text };
+/// text: a short name (up to 32 characters, written as is); message: free text up to 240
+/// characters, written quoted with inner quotes doubled and line breaks as spaces.
+enum class ColumnKind { real, integer, text, message };
 
 struct LogColumn {
   std::string name;

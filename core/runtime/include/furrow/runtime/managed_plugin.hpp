@@ -1,6 +1,7 @@
 #pragma once
 // Core-side owner of one plugin instance: drives its lifecycle in order and turns anything a
-// setup hook throws into a Status that names the instance and its type.
+// lifecycle hook (configure, activate, deactivate, cleanup) throws into a Status that names
+// the instance and its type.
 
 #include <exception>
 #include <string>
@@ -24,12 +25,12 @@ class ManagedPlugin {
   /// The instance held before is shut down (deactivated, cleaned up) before it is destroyed.
   ManagedPlugin& operator=(ManagedPlugin&& other) noexcept {
     if (this != &other) {
-      shutdown();
+      shutdown_quietly();
       take(other);
     }
     return *this;
   }
-  ~ManagedPlugin() { shutdown(); }
+  ~ManagedPlugin() { shutdown_quietly(); }
 
   Status configure(const ParameterSet& parameters, const PluginContext& context) {
     if (state_ != LifecycleState::unconfigured) return wrong_state("configure");
@@ -45,17 +46,30 @@ class ManagedPlugin {
     return status;
   }
 
-  /// Deactivates (if active) and cleans up (if configured); safe to call more than once.
-  void shutdown() noexcept {
-    if (!instance_) return;
+  /// Deactivates (if active) and cleans up (if configured); safe to call more than once. A
+  /// hook that throws is contained: the instance still ends finalized, and the returned error
+  /// names the instance, its type, the hook and the exception's text.
+  Status shutdown() {
+    if (!instance_) return Status::ok();
+    Status result = Status::ok();
     if (state_ == LifecycleState::active) {
-      instance_->deactivate();
+      result = guarded("deactivate", [&] {
+        instance_->deactivate();
+        return Status::ok();
+      });
       state_ = LifecycleState::inactive;
     }
     if (state_ == LifecycleState::inactive) {
-      instance_->cleanup();
+      Status cleaned = guarded("cleanup", [&] {
+        instance_->cleanup();
+        return Status::ok();
+      });
       state_ = LifecycleState::finalized;
+      if (!cleaned)
+        result = result ? std::move(cleaned)
+                        : Status::error(result.message() + "; " + cleaned.message());
     }
+    return result;
   }
 
   Interface& get() noexcept { return *instance_; }
@@ -77,6 +91,14 @@ class ManagedPlugin {
       return Status::error(label() + ": " + hook_name + " threw: " + error.what());
     } catch (...) {
       return Status::error(label() + ": " + hook_name + " threw an unknown exception");
+    }
+  }
+
+  /// For the destructor and assignment, which have nowhere to report to.
+  void shutdown_quietly() noexcept {
+    try {
+      (void)shutdown();
+    } catch (...) {  // Only an allocation failure while composing the message can land here.
     }
   }
 

@@ -2,8 +2,12 @@
 // The three plugin interfaces. A plugin implements hooks; the core owns the lifecycle
 //   configure(params, context) -> activate() -> [tick ...] -> deactivate() -> cleanup()
 // Setup hooks may allocate and fail with a message (or throw; the core turns an escaping
-// exception into an error naming the instance). Tick hooks are noexcept, never allocate,
-// and report through TickStatus.
+// exception into an error naming the instance). Tick hooks never allocate and report through
+// TickStatus; they should not throw (declare them noexcept), but the interface does not
+// require it so that a throw from a plugin's tick hook reaches the core, which contains it:
+// the call becomes a failed status naming the instance, the hook and the exception's text.
+// A noexcept hook that throws ends the process through std::terminate; the core's handler
+// then still sends the safe stop through the hardware driver.
 
 #include <cstdint>
 #include <filesystem>
@@ -40,14 +44,14 @@ class Plugin {
 
   virtual Status configure(const ParameterSet& parameters, const PluginContext& context) = 0;
   virtual Status activate() { return Status::ok(); }
-  virtual void deactivate() noexcept {}
-  virtual void cleanup() noexcept {}
+  virtual void deactivate() {}
+  virtual void cleanup() {}
 
   /// Extra per-tick log columns (solver status, iterations, KKT residual, counters...).
   /// Called once after configure; the core prefixes them with the slot ("est_", "ctl_", "hw_").
   virtual std::vector<std::string> diagnostic_names() const { return {}; }
   /// Fills one value per diagnostic name; called after every tick.
-  virtual void diagnostics(std::span<double> values) const noexcept { (void)values; }
+  virtual void diagnostics(std::span<double> values) const { (void)values; }
 };
 
 class Estimator : public Plugin {
@@ -55,9 +59,9 @@ class Estimator : public Plugin {
   /// Fuses the measurement y_k given the previous command u_{k-1} into an estimate of x_k, p_k.
   /// Before the first call the estimator holds no state: it initialises from `measurement`.
   virtual TickStatus feedback(const Measurement& measurement, const Command& previous_command,
-                              Estimate& estimate) noexcept = 0;
+                              Estimate& estimate) = 0;
   /// Work for the next tick that does not need the next measurement.
-  virtual TickStatus prepare() noexcept { return TickStatus::ok(); }
+  virtual TickStatus prepare() { return TickStatus::ok(); }
 };
 
 struct ControlRequest {
@@ -73,9 +77,9 @@ struct ControlRequest {
 class Controller : public Plugin {
  public:
   /// Computes u_k from the estimate at t_k; writes only finite values within actuator bounds.
-  virtual TickStatus feedback(const ControlRequest& request, Command& command) noexcept = 0;
+  virtual TickStatus feedback(const ControlRequest& request, Command& command) = 0;
   /// Work for t_{k+1} = time_s + period that does not need the next estimate.
-  virtual TickStatus prepare(double next_time_s) noexcept {
+  virtual TickStatus prepare(double next_time_s) {
     (void)next_time_s;
     return TickStatus::ok();
   }
@@ -85,10 +89,10 @@ class Hardware : public Plugin {
  public:
   /// Returns the latest measurement at time_s (s since the run started). Simulated hardware
   /// advances its plant to time_s under the last written command.
-  virtual TickStatus read(double time_s, Measurement& measurement) noexcept = 0;
-  virtual TickStatus write(const Command& command) noexcept = 0;
+  virtual TickStatus read(double time_s, Measurement& measurement) = 0;
+  virtual TickStatus write(const Command& command) = 0;
   /// Ground truth, for simulated hardware only; returns false when there is none.
-  virtual bool truth(TruthSample& sample) const noexcept {
+  virtual bool truth(TruthSample& sample) const {
     (void)sample;
     return false;
   }

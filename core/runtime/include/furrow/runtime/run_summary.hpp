@@ -24,6 +24,9 @@ struct RunIdentity {
 Status write_summary_json(const std::filesystem::path& path, const RunIdentity& identity,
                           const RunReport& report, int exit_code);
 
+/// The run's non-ok statuses by kind (nothing when there were none), for stderr.
+void print_event_summary(std::ostream& out, const EventSummary& events);
+
 /// The paper's layout: Euclidean errors per body and segment in cm, then phase times in us.
 void print_result_table(std::ostream& out, const RunIdentity& identity, const RunReport& report);
 

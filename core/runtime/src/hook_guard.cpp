@@ -1,0 +1,35 @@
+#include "hook_guard.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace furrow::runtime {
+
+namespace {
+
+template <std::size_t size>
+void copy_truncated(std::array<char, size>& target, std::string_view text) noexcept {
+  const std::size_t length = std::min(text.size(), size - 1);
+  std::copy_n(text.data(), length, target.data());
+  target[length] = '\0';
+}
+
+}  // namespace
+
+HookGuard::HookGuard(std::string_view label, std::string_view hook) noexcept {
+  copy_truncated(label_, label);
+  copy_truncated(hook_, hook);
+}
+
+TickStatus HookGuard::contain(const char* what) noexcept {
+  if (what != nullptr) {
+    std::snprintf(message_.data(), message_.size(), "%s: %s threw: %s", label_.data(), hook_.data(),
+                  what);
+  } else {
+    std::snprintf(message_.data(), message_.size(), "%s: %s threw an unknown exception",
+                  label_.data(), hook_.data());
+  }
+  return TickStatus::failed(message_.data());
+}
+
+}  // namespace furrow::runtime
