@@ -51,6 +51,7 @@ int bench_command(const std::vector<std::string>& configs,
     options.overrides.push_back("run.mode=\"fast\"");
     options.overrides.push_back("run.progress=false");
     options.quiet = true;
+    options.force = true;  // The bench's own scratch directory, rewritten on every bench.
     RunRecord record;
     const int code = run_command(options, &record);
     if (code != kExitOk) {

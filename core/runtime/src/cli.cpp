@@ -19,9 +19,11 @@ namespace {
 constexpr const char* kUsage = R"(usage: furrow <command> [options]
 
 commands:
-  run CONFIG [--out DIR] [--set KEY=VALUE]... [--quiet]
+  run CONFIG [--out DIR [--force]] [--set KEY=VALUE]... [--quiet]
                         run the control loop; writes DIR/log.csv, DIR/summary.json and
-                        DIR/config.toml (DIR defaults to runs/<config name>)
+                        DIR/config.toml. DIR must be new or empty (--force replaces a
+                        previous run's files); without --out, the first free of
+                        runs/<config name>, runs/<config name>-2, ...
   check CONFIG... [--set KEY=VALUE]...
                         validate configs (core tables, plugins, plugin parameters) and exit
   plugins [--path DIR]...
@@ -40,7 +42,8 @@ options:
 plugins are searched in a config's [plugins] search_paths, then FURROW_PLUGIN_PATH
 (':'-separated), then <furrow>/../lib/furrow/plugins and the install prefix.
 
-exit codes: 0 ok, 2 usage, 3 config, 4 plugin load, 5 plugin setup, 6 run-time fault,
+exit codes: 0 ok, 2 usage (bad command line; --out not empty), 3 config, 4 plugin load,
+5 plugin setup, 6 run-time fault (outputs not writable, not enough disk for the log),
 7 interrupted (SIGINT/SIGTERM; safe stop sent, logs flushed), 8 sensor timeout
 (no fresh hardware data for run.sensor_timeout_s; safe stop sent, logs flushed)
 )";
@@ -57,6 +60,7 @@ struct ParsedArguments {
   std::vector<std::filesystem::path> paths;
   std::filesystem::path output_directory;
   bool quiet = false;
+  bool force = false;
   std::string error;
 };
 
@@ -92,6 +96,9 @@ ParsedArguments parse_arguments(int argc, char** argv, int first, bool allow_run
       }
     } else if (allow_run_options && argument == "--quiet") {
       parsed.quiet = true;
+      continue;
+    } else if (allow_run_options && argument == "--force") {
+      parsed.force = true;
       continue;
     } else if (!argument.empty() && argument[0] == '-') {
       parsed.error = "unknown option " + argument;
@@ -215,6 +222,7 @@ int run_cli(int argc, char** argv) {
       options.output_directory = arguments.output_directory;
       options.overrides = arguments.overrides;
       options.quiet = arguments.quiet;
+      options.force = arguments.force;
       return run_command(options);
     }
     if (command == "check") return check_command(arguments);

@@ -1,6 +1,7 @@
 #include "furrow/runtime/csv_log_writer.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <charconv>
@@ -41,9 +42,17 @@ Status CsvLogWriter::open(const std::filesystem::path& path, std::vector<LogColu
       return Status::error("log column '" + column.name + "' is defined twice");
     }
   }
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // No O_TRUNC: truncating would give back a reservation made for the empty file.
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd_ < 0) {
     return Status::error(path.string() + ": cannot create log file: " + std::strerror(errno));
+  }
+  struct stat info {};
+  if (::fstat(fd_, &info) != 0 || !S_ISREG(info.st_mode)) {
+    return Status::error(path.string() + ": cannot create log file: not a regular file");
+  }
+  if (info.st_size > 0 && ::ftruncate(fd_, 0) != 0) {
+    return Status::error(path.string() + ": cannot empty log file: " + std::strerror(errno));
   }
   columns_ = std::move(columns);
   values_.assign(columns_.size(), std::numeric_limits<double>::quiet_NaN());
@@ -56,8 +65,11 @@ Status CsvLogWriter::open(const std::filesystem::path& path, std::vector<LogColu
   }
   header += '\n';
   if (!write_all(fd_, header.data(), header.size())) {
-    return Status::error(path.string() + ": cannot write log header: " + std::strerror(errno));
+    const int error = errno;
+    (void)::ftruncate(fd_, 0);
+    return Status::error(path.string() + ": cannot write log header: " + std::strerror(error));
   }
+  complete_bytes_ = static_cast<std::int64_t>(header.size());
   return Status::ok();
 }
 
@@ -97,7 +109,14 @@ bool CsvLogWriter::commit() noexcept {
     texts_[i] = {};
   }
   *cursor++ = '\n';
-  return write_all(fd_, buffer_.data(), static_cast<std::size_t>(cursor - buffer_.data()));
+  const auto size = static_cast<std::size_t>(cursor - buffer_.data());
+  if (!write_all(fd_, buffer_.data(), size)) {
+    // Whatever part of the row reached the file is cut off again; the offset goes back with it.
+    if (::ftruncate(fd_, complete_bytes_) == 0) (void)::lseek(fd_, complete_bytes_, SEEK_SET);
+    return false;
+  }
+  complete_bytes_ += static_cast<std::int64_t>(size);
+  return true;
 }
 
 }  // namespace furrow::runtime

@@ -1,9 +1,11 @@
 #include "run_command.hpp"
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <csignal>
-#include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "furrow/runtime/cli.hpp"
 #include "furrow/runtime/control_loop.hpp"
@@ -11,6 +13,7 @@
 #include "furrow/runtime/reference_factory.hpp"
 #include "furrow/runtime/run_assembly.hpp"
 #include "furrow/runtime/run_summary.hpp"
+#include "run_directory.hpp"
 
 namespace furrow::runtime {
 
@@ -22,8 +25,9 @@ extern "C" void request_stop(int) {
   g_stop_requested.store(true);
 }
 
-/// SIGINT/SIGTERM end the loop at the next tick boundary: the safe stop is sent, the log
-/// and summary are flushed, and the exit code says so.
+/// SIGINT/SIGTERM from the moment the command starts: during set-up (a driver's wait for its
+/// first packet included) and during the loop, a signal ends the run with a safe stop, the
+/// log and summary flushed, and the exit code saying so.
 class StopSignals {
  public:
   StopSignals() {
@@ -38,11 +42,20 @@ class StopSignals {
     sigaction(SIGINT, &previous_int_, nullptr);
     sigaction(SIGTERM, &previous_term_, nullptr);
   }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
 
  private:
   struct sigaction previous_int_ {};
   struct sigaction previous_term_ {};
 };
+
+/// Upper bound of one log cell: the shortest round-trip text of a double and its comma.
+constexpr std::uint64_t kLogCellBytes = 25;
+/// Logs up to this size are reserved on disk before the first command; beyond it, only the
+/// free space is checked (a reservation of tens of GB would itself take long).
+constexpr std::uint64_t kMaxReservedLogBytes = 1ull << 30;
+constexpr std::uint64_t kSummaryReserveBytes = 64 * 1024;
 
 template <class Interface>
 LoadResult<ManagedPlugin<Interface>> instantiate(const PluginSlot& slot) {
@@ -51,26 +64,19 @@ LoadResult<ManagedPlugin<Interface>> instantiate(const PluginSlot& slot) {
   return ManagedPlugin<Interface>(std::move(created.value()), slot.instance_name, slot.type);
 }
 
-}  // namespace
+struct RunPlugins {
+  ManagedPlugin<Hardware> hardware;
+  ManagedPlugin<Estimator> estimator;
+  ManagedPlugin<Controller> controller;
 
-int run_command(const RunCommandOptions& options, RunRecord* record) {
-  AssemblyResult assembly = assemble_run(options.config_path, options.overrides);
-  if (!assembly.assembled) {
-    for (const auto& error : assembly.errors) std::cerr << error << "\n";
-    std::cerr << "furrow: " << options.config_path.string() << ": " << assembly.errors.size()
-              << (assembly.errors.size() == 1 ? " error" : " errors") << "\n";
-    return assembly.exit_code;
+  void shutdown() noexcept {
+    controller.shutdown();
+    estimator.shutdown();
+    hardware.shutdown();
   }
-  AssembledRun& run = *assembly.assembled;
+};
 
-  std::string reference_error;
-  std::unique_ptr<reference::Reference> reference =
-      make_reference(run.reference, run.vehicle, reference_error);
-  if (!reference) {
-    std::cerr << "furrow: reference: " << reference_error << "\n";
-    return kExitConfig;
-  }
-
+std::optional<RunPlugins> create_plugins(const AssembledRun& run) {
   auto hardware = instantiate<Hardware>(run.hardware);
   auto estimator = instantiate<Estimator>(run.estimator);
   auto controller = instantiate<Controller>(run.controller);
@@ -79,67 +85,121 @@ int run_command(const RunCommandOptions& options, RunRecord* record) {
         controller ? nullptr : &controller.error()}) {
     if (error) {
       std::cerr << "furrow: " << error->message << "\n";
-      return kExitPluginLoad;
+      return std::nullopt;
     }
   }
+  return RunPlugins{std::move(hardware.value()), std::move(estimator.value()),
+                    std::move(controller.value())};
+}
 
+PluginContext shared_context(const AssembledRun& run, const reference::Reference& reference) {
   PluginContext context;
   context.vehicle = run.vehicle;
   context.period_s = run.run.period_s;
   context.seed = run.run.seed;
-  context.reference = reference.get();
+  context.reference = &reference;
   context.config_directory = run.config_directory;
+  context.stop_requested = &g_stop_requested;
+  return context;
+}
 
-  auto setup = [&](auto& managed, const PluginSlot& slot) -> bool {
-    PluginContext own = context;
+bool configure_plugins(RunPlugins& plugins, const AssembledRun& run, const PluginContext& shared) {
+  auto configure = [&](auto& managed, const PluginSlot& slot) {
+    PluginContext own = shared;
     own.instance_name = slot.instance_name;
-    Status status = managed.configure(slot.parameters, own);
-    if (status) status = managed.activate();
+    const Status status = managed.configure(slot.parameters, own);
     if (!status) std::cerr << "furrow: " << status.message() << "\n";
     return static_cast<bool>(status);
   };
-  if (!setup(hardware.value(), run.hardware) || !setup(estimator.value(), run.estimator) ||
-      !setup(controller.value(), run.controller)) {
-    return kExitPluginSetup;
-  }
+  return configure(plugins.hardware, run.hardware) && configure(plugins.estimator, run.estimator) &&
+         configure(plugins.controller, run.controller);
+}
 
-  const std::filesystem::path output_directory =
-      options.output_directory.empty() ? std::filesystem::path("runs") / options.config_path.stem()
-                                       : options.output_directory;
-  std::error_code error;
-  std::filesystem::create_directories(output_directory, error);
-  if (error) {
-    std::cerr << "furrow: " << output_directory.string()
-              << ": cannot create output directory: " << error.message() << "\n";
-    return kExitUsage;
-  }
-  {
-    std::ofstream config_copy(output_directory / "config.toml", std::ios::trunc);
-    config_copy << "# Merged configuration of this run (scenario, file and --set overrides).\n"
-                << run.document->to_toml();
-  }
+/// In order, stopping at the first that fails (or at a stop request).
+Status activate_plugins(RunPlugins& plugins) {
+  Status status = plugins.hardware.activate();
+  if (status && !g_stop_requested.load()) status = plugins.estimator.activate();
+  if (status && !g_stop_requested.load()) status = plugins.controller.activate();
+  return status;
+}
 
+LoopParticipants participants_of(RunPlugins& plugins, const AssembledRun& run,
+                                 const reference::Reference& reference) {
   LoopParticipants participants;
-  participants.hardware = &hardware.value().get();
-  participants.estimator = &estimator.value().get();
-  participants.controller = &controller.value().get();
-  participants.reference = reference.get();
+  participants.hardware = &plugins.hardware.get();
+  participants.estimator = &plugins.estimator.get();
+  participants.controller = &plugins.controller.get();
+  participants.reference = &reference;
   participants.hardware_name = run.hardware.type;
-  participants.hardware_diagnostics = hardware.value().get().diagnostic_names();
-  participants.estimator_diagnostics = estimator.value().get().diagnostic_names();
-  participants.controller_diagnostics = controller.value().get().diagnostic_names();
+  participants.hardware_diagnostics = plugins.hardware.get().diagnostic_names();
+  participants.estimator_diagnostics = plugins.estimator.get().diagnostic_names();
+  participants.controller_diagnostics = plugins.controller.get().diagnostic_names();
+  return participants;
+}
 
-  RunReport report;
-  {
-    StopSignals signals;
-    ControlLoop loop(run.run, std::move(participants));
-    report = loop.run(output_directory / "log.csv", g_stop_requested);
+/// Ticks at t = 0, period, ..., up to and including the duration (as the loop runs them).
+std::uint64_t planned_ticks(const RunSettings& settings, const reference::Reference& reference) {
+  const double duration_s =
+      settings.duration_s > 0.0 ? settings.duration_s : reference.duration_s();
+  return static_cast<std::uint64_t>(std::floor(duration_s / settings.period_s + 1e-9)) + 1;
+}
+
+/// False (and says why) when the disk cannot take the log; warns about a log of many GB.
+bool log_fits(const RunDirectory& directory, std::uint64_t log_bytes) {
+  const std::optional<std::uint64_t> free = directory.free_bytes();
+  const std::string where = directory.path().string() + ": ";
+  if (free && *free < log_bytes + kSummaryReserveBytes) {
+    std::cerr << "furrow: " << where << "the log of this run may take up to "
+              << byte_count_text(log_bytes) << " (run.duration_s / run.period_s ticks), but only "
+              << byte_count_text(*free) << " is free\n";
+    return false;
   }
+  if (log_bytes > kMaxReservedLogBytes) {
+    std::cerr << "furrow: warning: " << where << "the log of this run may take up to "
+              << byte_count_text(log_bytes) << "\n";
+  }
+  return true;
+}
 
-  const int exit_code = report.outcome == RunOutcome::completed        ? kExitOk
-                        : report.outcome == RunOutcome::interrupted    ? kExitInterrupted
-                        : report.outcome == RunOutcome::sensor_timeout ? kExitSensorTimeout
-                                                                       : kExitRuntimeFault;
+/// The output directory, made, with the log's and the summary's disk space claimed and the
+/// merged configuration written: everything that can fail on the disk fails here, before the
+/// first command. Prints why and returns the exit code when it fails.
+std::optional<RunDirectory> prepare_outputs(const RunCommandOptions& options,
+                                            const AssembledRun& run, std::uint64_t log_bytes,
+                                            int& exit_code) {
+  RunDirectoryRequest request;
+  request.is_default = options.output_directory.empty();
+  request.path = request.is_default ? std::filesystem::path("runs") / options.config_path.stem()
+                                    : options.output_directory;
+  request.force = options.force;
+  RunDirectoryError error;
+  std::optional<RunDirectory> directory = RunDirectory::prepare(request, error);
+  if (!directory) {
+    std::cerr << "furrow: " << error.message << "\n";
+    exit_code = error.exit_code;
+    return std::nullopt;
+  }
+  if (!log_fits(*directory, log_bytes)) {
+    exit_code = kExitRuntimeFault;
+    return std::nullopt;
+  }
+  const std::string config_text =
+      "# Merged configuration of this run (scenario, file and --set overrides).\n" +
+      run.document->to_toml();
+  Status status = write_file_atomically(directory->file("config.toml"), config_text);
+  if (status) {
+    status = directory->create_reserved("log.csv", std::min(log_bytes, kMaxReservedLogBytes));
+  }
+  if (status) status = directory->create_reserved("summary.json.tmp", kSummaryReserveBytes);
+  if (!status) {
+    std::cerr << "furrow: " << status.message() << "\n";
+    exit_code = kExitRuntimeFault;
+    return std::nullopt;
+  }
+  return directory;
+}
+
+RunIdentity identity_of(const RunCommandOptions& options, const AssembledRun& run) {
   RunIdentity identity;
   identity.config_path = options.config_path.string();
   identity.estimator_type = run.estimator.type;
@@ -148,22 +208,105 @@ int run_command(const RunCommandOptions& options, RunRecord* record) {
   identity.period_s = run.run.period_s;
   identity.mode = run.run.mode == ClockMode::realtime ? "realtime" : "fast";
   identity.seed = run.run.seed;
+  return identity;
+}
 
+int exit_code_of(const RunReport& report) {
+  switch (report.outcome) {
+    case RunOutcome::completed:
+      return kExitOk;
+    case RunOutcome::interrupted:
+      return kExitInterrupted;
+    case RunOutcome::sensor_timeout:
+      return kExitSensorTimeout;
+    case RunOutcome::fault:
+      break;
+  }
+  return kExitRuntimeFault;
+}
+
+/// A signal before the first tick (during a driver's wait for the vehicle, say): the vehicle
+/// has had no command from this run; it still gets the safe stop when its driver is set up.
+RunReport interrupted_before_first_tick(RunPlugins& plugins) {
+  RunReport report;
+  report.outcome = RunOutcome::interrupted;
+  std::string stop_text = "no command was sent";
+  const LifecycleState driver = plugins.hardware.state();
+  if (driver == LifecycleState::active || driver == LifecycleState::inactive) {
+    Command stop;
+    stop.mode = CommandMode::safe_stop;
+    report.safe_stop = {true, plugins.hardware.get().write(stop)};
+    stop_text = report.safe_stop.result.usable()
+                    ? std::string("safe stop sent")
+                    : "safe stop failed: " + std::string(report.safe_stop.result.message);
+  }
+  report.message = "interrupted by signal during start-up: " + stop_text;
+  return report;
+}
+
+/// summary.json (last, by rename), the result table, and the exit code.
+int finish_run(const RunCommandOptions& options, const RunDirectory& directory,
+               const RunIdentity& identity, const RunReport& report, RunRecord* record) {
+  const int exit_code = exit_code_of(report);
   const Status written =
-      write_summary_json(output_directory / "summary.json", identity, report, exit_code);
+      write_summary_json(directory.file("summary.json"), identity, report, exit_code);
   if (!written) std::cerr << "furrow: " << written.message() << "\n";
   if (!options.quiet) {
     print_result_table(std::cout, identity, report);
-    std::cout << "\n  log: " << (output_directory / "log.csv").string()
-              << "\n  summary: " << (output_directory / "summary.json").string() << "\n";
+    std::cout << "\n  log: " << directory.file("log.csv").string()
+              << "\n  summary: " << directory.file("summary.json").string() << "\n";
   }
   if (record) *record = {identity, report};
   if (exit_code != kExitOk) std::cerr << "furrow: run ended: " << report.message << "\n";
-
-  controller.value().shutdown();
-  estimator.value().shutdown();
-  hardware.value().shutdown();
   return written ? exit_code : kExitRuntimeFault;
+}
+
+}  // namespace
+
+int run_command(const RunCommandOptions& options, RunRecord* record) {
+  const StopSignals signals;
+  AssemblyResult assembly = assemble_run(options.config_path, options.overrides);
+  if (!assembly.assembled) {
+    for (const auto& error : assembly.errors) std::cerr << error << "\n";
+    std::cerr << "furrow: " << options.config_path.string() << ": " << assembly.errors.size()
+              << (assembly.errors.size() == 1 ? " error" : " errors") << "\n";
+    return assembly.exit_code;
+  }
+  const AssembledRun& run = *assembly.assembled;
+
+  std::string reference_error;
+  std::unique_ptr<reference::Reference> reference =
+      make_reference(run.reference, run.vehicle, reference_error);
+  if (!reference) {
+    std::cerr << "furrow: reference: " << reference_error << "\n";
+    return kExitConfig;
+  }
+  std::optional<RunPlugins> plugins = create_plugins(run);
+  if (!plugins) return kExitPluginLoad;
+  if (!configure_plugins(*plugins, run, shared_context(run, *reference))) return kExitPluginSetup;
+
+  ControlLoop loop(run.run, participants_of(*plugins, run, *reference));
+  const std::uint64_t log_bytes =
+      planned_ticks(run.run, *reference) * loop.log_columns(true).size() * kLogCellBytes;
+  int exit_code = kExitOk;
+  const std::optional<RunDirectory> directory = prepare_outputs(options, run, log_bytes, exit_code);
+  if (!directory) return exit_code;
+  const RunIdentity identity = identity_of(options, run);
+
+  const Status activated = activate_plugins(*plugins);
+  RunReport report;
+  if (g_stop_requested.load()) {
+    report = interrupted_before_first_tick(*plugins);
+  } else if (!activated) {
+    std::cerr << "furrow: " << activated.message() << "\n";
+    directory->discard();
+    return kExitPluginSetup;
+  } else {
+    report = loop.run(directory->file("log.csv"), g_stop_requested);
+  }
+  const int code = finish_run(options, *directory, identity, report, record);
+  plugins->shutdown();
+  return code;
 }
 
 }  // namespace furrow::runtime

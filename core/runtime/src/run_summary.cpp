@@ -2,9 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
+
+#include "run_directory.hpp"
 
 namespace furrow::runtime {
 
@@ -131,18 +132,7 @@ Status write_summary_json(const std::filesystem::path& path, const RunIdentity& 
        << ", \"message\": " << json_string(std::string(report.safe_stop.result.message)) << "}\n"
        << "}\n";
 
-  std::filesystem::path temporary = path;
-  temporary += ".tmp";
-  {
-    std::ofstream file(temporary, std::ios::trunc);
-    file << json.str();
-    file.close();
-    if (!file) return Status::error(temporary.string() + ": cannot write summary");
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) return Status::error(path.string() + ": cannot write summary: " + error.message());
-  return Status::ok();
+  return write_file_atomically(path, json.str());
 }
 
 void print_result_table(std::ostream& out, const RunIdentity& identity, const RunReport& report) {

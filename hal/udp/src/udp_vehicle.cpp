@@ -1,5 +1,6 @@
 #include "furrow/udp/udp_vehicle.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -18,6 +19,7 @@ using runtime::TickStatus;
 namespace {
 /// Bounds one read(): a flood of datagrams cannot keep the tick in the drain loop.
 constexpr int kMaxDatagramsPerDrain = 4096;
+constexpr double kStopPollS = 0.05;
 
 bool fix_at_least(FixQuality fix, FixQuality minimum) noexcept {
   return static_cast<std::uint8_t>(fix) >= static_cast<std::uint8_t>(minimum);
@@ -30,6 +32,7 @@ Status UdpVehicle::configure(const runtime::ParameterSet& parameters,
   socket_.reset();
   instance_name_ = context.instance_name.empty() ? "hardware" : context.instance_name;
   period_s_ = context.period_s;
+  stop_requested_ = context.stop_requested;
   UdpSettings settings;
   if (Status status = read_udp_settings(parameters, instance_name_, settings); !status) {
     return status;
@@ -69,9 +72,16 @@ Status UdpVehicle::activate() {
       }
       return Status::ok();
     }
+    if (stop_requested_ != nullptr && stop_requested_->load()) {
+      return Status::error(instance_name_ +
+                           ": interrupted while waiting for the first sensor "
+                           "packet from " +
+                           settings_->peer.to_string());
+    }
     const std::int64_t left_ns = deadline_ns - monotonic_ns();
     if (left_ns <= 0) break;
-    socket_->wait_readable(static_cast<double>(left_ns) * 1e-9);
+    // A signal interrupts the wait; the cap bounds the reaction if it lands just before it.
+    socket_->wait_readable(std::min(static_cast<double>(left_ns) * 1e-9, kStopPollS));
   }
   auto count = [](std::uint64_t value) { return std::to_string(value); };
   return Status::error(

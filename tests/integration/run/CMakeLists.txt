@@ -14,3 +14,7 @@ if(FURROW_BUILD_TESTS)
     FURROW_RUN_FIXTURE_DIR="${RUN_FIXTURE_DIR}")
   add_dependencies(furrow_realtime_run_test furrow_plugin_fixture_stale_hardware)
 endif()
+
+# Outputs never lost or clobbered: used directories, symlinks, full disk, SIGINT at start-up.
+furrow_add_test(furrow_run_output_safety_test
+  SOURCES furrow_run_output_safety_test.cpp process.cpp TIMEOUT 300)

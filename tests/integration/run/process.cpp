@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,7 +20,7 @@ namespace furrow::testing {
 namespace {
 
 pid_t spawn(const std::vector<std::string>& arguments, const std::string& out_path,
-            const std::string& err_path) {
+            const std::string& err_path, std::uint64_t max_file_bytes = 0) {
   const std::string binary = std::string(FURROW_BINARY_DIR) + "/bin/furrow";
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
@@ -29,6 +30,14 @@ pid_t spawn(const std::vector<std::string>& arguments, const std::string& out_pa
     const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(out, STDOUT_FILENO);
     dup2(err, STDERR_FILENO);
+    if (max_file_bytes > 0) {
+      // write(2) past the limit fails with EFBIG, as on a full disk, instead of raising SIGXFSZ.
+      signal(SIGXFSZ, SIG_IGN);
+      rlimit limit{};
+      getrlimit(RLIMIT_FSIZE, &limit);
+      limit.rlim_cur = static_cast<rlim_t>(max_file_bytes);
+      setrlimit(RLIMIT_FSIZE, &limit);
+    }
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(binary.c_str()));
     for (const auto& argument : arguments) argv.push_back(const_cast<char*>(argument.c_str()));
@@ -92,6 +101,13 @@ ProcessResult run_furrow(const std::vector<std::string>& arguments) {
   const std::string prefix = capture_prefix();
   return collect(spawn(arguments, prefix + ".out", prefix + ".err"), prefix + ".out",
                  prefix + ".err");
+}
+
+ProcessResult run_furrow_with_file_limit(const std::vector<std::string>& arguments,
+                                         std::uint64_t max_file_bytes) {
+  const std::string prefix = capture_prefix();
+  return collect(spawn(arguments, prefix + ".out", prefix + ".err", max_file_bytes),
+                 prefix + ".out", prefix + ".err");
 }
 
 ProcessResult run_furrow_and_signal(const std::vector<std::string>& arguments, double delay_s,

@@ -1,6 +1,7 @@
 #pragma once
 // Runs the furrow binary as a user would and captures what it printed.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,11 @@ struct ProcessResult {
 /// Runs build/bin/furrow with `arguments` from the source directory (so relative config paths
 /// work as in the README) and waits for it.
 ProcessResult run_furrow(const std::vector<std::string>& arguments);
+
+/// Runs furrow with no file allowed to grow beyond `max_file_bytes`: its writes then fail as
+/// on a full disk.
+ProcessResult run_furrow_with_file_limit(const std::vector<std::string>& arguments,
+                                         std::uint64_t max_file_bytes);
 
 /// Starts furrow, sends `signal_number` after `delay_s`, waits, returns what it printed.
 ProcessResult run_furrow_and_signal(const std::vector<std::string>& arguments, double delay_s,

@@ -11,3 +11,9 @@ furrow_add_test(control_loop_allocation_test SOURCES control_loop_allocation_tes
 if(TARGET control_loop_test)
   target_include_directories(control_loop_test PRIVATE "${RUNTIME_PRIVATE_INCLUDE}")
 endif()
+# The run's output files: directory, log rows, atomic summary (core/runtime/src/run_directory).
+furrow_add_test(run_output_files_test SOURCES run_directory_test.cpp csv_log_writer_test.cpp
+  LIBRARIES Furrow::runtime TIMEOUT 60)
+if(TARGET run_output_files_test)
+  target_include_directories(run_output_files_test PRIVATE "${RUNTIME_PRIVATE_INCLUDE}")
+endif()

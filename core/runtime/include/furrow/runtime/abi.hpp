@@ -19,8 +19,8 @@
 #define FURROW_ABI_STRINGIFY_IMPL(x) #x
 #define FURROW_ABI_STRINGIFY(x) FURROW_ABI_STRINGIFY_IMPL(x)
 /// Bumped whenever a public interface header changes incompatibly (2: VehicleConstants gained
-/// the hitch layout).
-#define FURROW_ABI_VERSION 2
+/// the hitch layout; 3: PluginContext gained the stop request).
+#define FURROW_ABI_VERSION 3
 
 namespace furrow::runtime {
 

@@ -1,9 +1,11 @@
 #pragma once
 // One CSV row per tick, written with a single write(2) each, so a run killed at any moment
-// leaves a file whose every complete line is a valid row. Formatting uses a buffer sized at
-// open(); commit() never allocates.
+// leaves a file whose every complete line is a valid row; a row the disk could only take in
+// part is cut off again, so a full disk leaves no partial line either. Formatting uses a
+// buffer sized at open(); commit() never allocates.
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -28,7 +30,9 @@ class CsvLogWriter {
   CsvLogWriter& operator=(const CsvLogWriter&) = delete;
   ~CsvLogWriter();
 
-  /// Creates (truncates) the file and writes the header. Column names must be unique.
+  /// Creates (or empties) the file and writes the header; never follows a symlink at `path`,
+  /// and keeps disk space reserved for an empty file (RunDirectory::create_reserved). Column
+  /// names must be unique.
   Status open(const std::filesystem::path& path, std::vector<LogColumn> columns);
 
   std::size_t column_count() const noexcept { return columns_.size(); }
@@ -41,7 +45,8 @@ class CsvLogWriter {
   /// Text cells must point to storage that lives until commit() (string literals).
   void set_text(std::size_t column, std::string_view text) noexcept { texts_[column] = text; }
 
-  /// Formats and writes the row, then clears it. Returns false if the write failed.
+  /// Formats and writes the row, then clears it. Returns false if the write failed; the file
+  /// then ends with the last complete row.
   bool commit() noexcept;
 
  private:
@@ -50,6 +55,7 @@ class CsvLogWriter {
   std::vector<std::string_view> texts_;
   std::vector<char> buffer_;
   int fd_ = -1;
+  std::int64_t complete_bytes_ = 0;  ///< File size after the last complete row.
 };
 
 }  // namespace furrow::runtime

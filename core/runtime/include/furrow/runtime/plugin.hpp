@@ -5,6 +5,7 @@
 // exception into an error naming the instance). Tick hooks are noexcept, never allocate,
 // and report through TickStatus.
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <span>
@@ -32,6 +33,9 @@ struct PluginContext {
   std::uint64_t seed = 0;                           ///< Run seed, for anything random.
   const reference::Reference* reference = nullptr;  ///< The run's reference; outlives plugins.
   std::filesystem::path config_directory{};         ///< For resolving relative paths.
+  /// Set by SIGINT/SIGTERM; a setup hook that waits (a driver waiting for its vehicle) polls
+  /// it and returns an error when it is set. Null outside `furrow run`.
+  const std::atomic<bool>* stop_requested = nullptr;
 };
 
 class Plugin {

@@ -4,6 +4,7 @@
 // sends the command packet. Neither allocates.
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -68,6 +69,7 @@ class UdpVehicle final : public runtime::Hardware {
   std::optional<UdpSettings> settings_;
   std::string instance_name_;
   double period_s_ = 0.2;
+  const std::atomic<bool>* stop_requested_ = nullptr;
   std::optional<UdpSocket> socket_;
   SensorPacketFilter filter_;
   LinkCounters counters_;
