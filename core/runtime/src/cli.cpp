@@ -42,10 +42,11 @@ options:
 plugins are searched in a config's [plugins] search_paths, then FURROW_PLUGIN_PATH
 (':'-separated), then <furrow>/../lib/furrow/plugins and the install prefix.
 
-exit codes: 0 ok, 2 usage (bad command line; --out not empty), 3 config, 4 plugin load,
-5 plugin setup, 6 run-time fault (outputs not writable, not enough disk for the log),
+exit codes: 0 ok, 2 usage, 3 config, 4 plugin load, 5 plugin setup, 6 run-time fault,
 7 interrupted (SIGINT/SIGTERM; safe stop sent, logs flushed), 8 sensor timeout
-(no fresh hardware data for run.sensor_timeout_s; safe stop sent, logs flushed)
+(no fresh hardware data for run.sensor_timeout_s; safe stop sent, logs flushed).
+A non-empty --out without --force is a usage error; an output that cannot be written, or a
+disk too small for the run's log, is a run-time fault, found before the first command.
 )";
 
 int usage_error(const std::string& message) {

@@ -44,7 +44,7 @@ TEST(FurrowCli, HelpDocumentsEveryCommandAndTheExitCodes) {
 TEST(FurrowCli, VersionPrintsTheVersionAndTheAbiFingerprint) {
   const ProcessResult result = run_furrow({"--version"});
   EXPECT_EQ(result.exit_code, 0);
-  EXPECT_TRUE(contains(result.out, "furrow 0.1.0 (furrow-abi-2;")) << result.out;
+  EXPECT_TRUE(contains(result.out, "furrow 0.1.0 (furrow-abi-3;")) << result.out;
 }
 
 TEST(FurrowCli, CheckAcceptsEveryShippedConfiguration) {

@@ -89,7 +89,7 @@ TEST(FurrowRealtimeRun, ParallelPreparationsGiveTheSerialRunsLogExceptMeasuredTi
 
 TEST(FurrowRealtimeRun, AQuietSensorFeedEndsTheRunWithASafeStopAndExitCode8) {
   const std::string directory = temporary_directory("sensor_timeout");
-  const std::string config = directory + "/stale.toml";
+  const std::string config = temporary_directory("sensor_timeout_config") + "/stale.toml";
   {
     std::ofstream file(config);
     file << "[run]\nperiod_s = 0.2\nduration_s = 10.0\nsensor_timeout_s = 1.0\n"
