@@ -272,6 +272,7 @@ std::vector<LogColumn> ControlLoop::log_columns(bool with_truth) const {
 RunReport ControlLoop::run(const std::filesystem::path& log_path,
                            const std::atomic<bool>& stop_requested) {
   RunReport report;
+  report.envelope = EnvelopeMetrics(settings_.envelope);
   Hardware& hardware = *parts_.hardware;
   Estimator& estimator = *parts_.estimator;
   Controller& controller = *parts_.controller;
@@ -363,7 +364,8 @@ RunReport ControlLoop::run(const std::filesystem::path& log_path,
       const Command previous_command = command;
       tick.ctl_status = TickStatus::failed("not run: no estimate");
       if (tick.est_status.usable()) {
-        const ControlRequest request{time_s, &estimate, &reference, &previous_command};
+        const ControlRequest request{time_s, &estimate, &reference, &previous_command,
+                                     &measurement};
         tick.ctl_status = controller.feedback(request, command);
         if (tick.ctl_status.usable() && !command.input.allFinite()) {
           tick.ctl_status = TickStatus::failed("non-finite command");
@@ -469,6 +471,10 @@ RunReport ControlLoop::run(const std::filesystem::path& log_path,
     }
     if (std::isfinite(err_tractor)) report.tractor.add(ref.segment, err_tractor);
     if (std::isfinite(err_trailer)) report.trailer.add(ref.segment, err_trailer);
+    const bool estimated = tick.control_ran && tick.est_status.usable();
+    report.envelope.observe(
+        {time_s, ref.segment, err_tractor, err_trailer, tick.control_ran ? &command.input : nullptr,
+         estimated ? &estimate.parameters : nullptr, has_truth ? &truth.parameters : nullptr});
 
     estimator.diagnostics(est_diag);
     controller.diagnostics(ctl_diag);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <csignal>
 #include <iostream>
 #include <optional>
 
@@ -14,41 +13,11 @@
 #include "furrow/runtime/run_assembly.hpp"
 #include "furrow/runtime/run_summary.hpp"
 #include "run_directory.hpp"
+#include "stop_signals.hpp"
 
 namespace furrow::runtime {
 
 namespace {
-
-std::atomic<bool> g_stop_requested{false};
-
-extern "C" void request_stop(int) {
-  g_stop_requested.store(true);
-}
-
-/// SIGINT/SIGTERM from the moment the command starts: during set-up (a driver's wait for its
-/// first packet included) and during the loop, a signal ends the run with a safe stop, the
-/// log and summary flushed, and the exit code saying so.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_requested.store(false);
-    struct sigaction action {};
-    action.sa_handler = &request_stop;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &previous_int_);
-    sigaction(SIGTERM, &action, &previous_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &previous_int_, nullptr);
-    sigaction(SIGTERM, &previous_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  struct sigaction previous_int_ {};
-  struct sigaction previous_term_ {};
-};
 
 /// Upper bound of one log cell: the shortest round-trip text of a double and its comma.
 constexpr std::uint64_t kLogCellBytes = 25;
@@ -92,14 +61,15 @@ std::optional<RunPlugins> create_plugins(const AssembledRun& run) {
                     std::move(controller.value())};
 }
 
-PluginContext shared_context(const AssembledRun& run, const reference::Reference& reference) {
+PluginContext shared_context(const AssembledRun& run, const reference::Reference& reference,
+                             const std::atomic<bool>& stop_requested) {
   PluginContext context;
   context.vehicle = run.vehicle;
   context.period_s = run.run.period_s;
   context.seed = run.run.seed;
   context.reference = &reference;
   context.config_directory = run.config_directory;
-  context.stop_requested = &g_stop_requested;
+  context.stop_requested = &stop_requested;
   return context;
 }
 
@@ -116,10 +86,10 @@ bool configure_plugins(RunPlugins& plugins, const AssembledRun& run, const Plugi
 }
 
 /// In order, stopping at the first that fails (or at a stop request).
-Status activate_plugins(RunPlugins& plugins) {
+Status activate_plugins(RunPlugins& plugins, const std::atomic<bool>& stop_requested) {
   Status status = plugins.hardware.activate();
-  if (status && !g_stop_requested.load()) status = plugins.estimator.activate();
-  if (status && !g_stop_requested.load()) status = plugins.controller.activate();
+  if (status && !stop_requested.load()) status = plugins.estimator.activate();
+  if (status && !stop_requested.load()) status = plugins.controller.activate();
   return status;
 }
 
@@ -264,7 +234,10 @@ int finish_run(const RunCommandOptions& options, const RunDirectory& directory,
 }  // namespace
 
 int run_command(const RunCommandOptions& options, RunRecord* record) {
+  // From the command's start: a signal during set-up (a driver's wait for its vehicle, say)
+  // also ends with a safe stop, a summary and exit code 7.
   const StopSignals signals;
+  const std::atomic<bool>& stop_requested = signals.requested();
   AssemblyResult assembly = assemble_run(options.config_path, options.overrides);
   if (!assembly.assembled) {
     for (const auto& error : assembly.errors) std::cerr << error << "\n";
@@ -283,7 +256,8 @@ int run_command(const RunCommandOptions& options, RunRecord* record) {
   }
   std::optional<RunPlugins> plugins = create_plugins(run);
   if (!plugins) return kExitPluginLoad;
-  if (!configure_plugins(*plugins, run, shared_context(run, *reference))) return kExitPluginSetup;
+  if (!configure_plugins(*plugins, run, shared_context(run, *reference, stop_requested)))
+    return kExitPluginSetup;
 
   ControlLoop loop(run.run, participants_of(*plugins, run, *reference));
   const std::uint64_t log_bytes =
@@ -293,16 +267,16 @@ int run_command(const RunCommandOptions& options, RunRecord* record) {
   if (!directory) return exit_code;
   const RunIdentity identity = identity_of(options, run);
 
-  const Status activated = activate_plugins(*plugins);
+  const Status activated = activate_plugins(*plugins, stop_requested);
   RunReport report;
-  if (g_stop_requested.load()) {
+  if (stop_requested.load()) {
     report = interrupted_before_first_tick(*plugins);
   } else if (!activated) {
     std::cerr << "furrow: " << activated.message() << "\n";
     directory->discard();
     return kExitPluginSetup;
   } else {
-    report = loop.run(directory->file("log.csv"), g_stop_requested);
+    report = loop.run(directory->file("log.csv"), stop_requested);
   }
   const int code = finish_run(options, *directory, identity, report, record);
   plugins->shutdown();

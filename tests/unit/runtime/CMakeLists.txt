@@ -3,7 +3,7 @@ set(RUNTIME_PRIVATE_INCLUDE "${PROJECT_SOURCE_DIR}/core/runtime/src")
 furrow_add_test(control_loop_test
   SOURCES parallel_preparation_test.cpp sensor_timeout_test.cpp sensor_watchdog_test.cpp
           phase_deadline_test.cpp stop_request_test.cpp realtime_scheduling_test.cpp
-          preparation_worker_test.cpp
+          preparation_worker_test.cpp control_request_test.cpp
   LIBRARIES Furrow::runtime Threads::Threads
   TIMEOUT 120)
 furrow_add_test(control_loop_allocation_test SOURCES control_loop_allocation_test.cpp
@@ -11,6 +11,8 @@ furrow_add_test(control_loop_allocation_test SOURCES control_loop_allocation_tes
 if(TARGET control_loop_test)
   target_include_directories(control_loop_test PRIVATE "${RUNTIME_PRIVATE_INCLUDE}")
 endif()
+furrow_add_test(envelope_metrics_test SOURCES envelope_metrics_test.cpp
+  LIBRARIES Furrow::runtime TIMEOUT 60)
 # The run's output files: directory, log rows, atomic summary (core/runtime/src/run_directory).
 furrow_add_test(run_output_files_test SOURCES run_directory_test.cpp csv_log_writer_test.cpp
   LIBRARIES Furrow::runtime TIMEOUT 60)
