@@ -11,6 +11,9 @@ double share(std::uint64_t part, std::uint64_t whole) noexcept {
                : std::numeric_limits<double>::quiet_NaN();
 }
 
+/// Smaller changes of the true traction are not a change (a patch's edge ramps over metres).
+constexpr double kTruthChangeTolerance = 1e-6;
+
 bool at_limit(double command_rad, double limit_rad) noexcept {
   return std::abs(command_rad) >= limit_rad - kSteerAtLimitToleranceRad;
 }
@@ -59,12 +62,24 @@ void EnvelopeMetrics::observe_steering(const model::InputVector& command,
 }
 
 void EnvelopeMetrics::observe_estimation(const EnvelopeTick& tick, bool after_start) noexcept {
-  if (tick.estimated == nullptr || tick.truth == nullptr) return;
+  if (tick.truth == nullptr) return;
+  for (const int index : kEstimatedTraction) {
+    // The first truth seen is no change (NaN compares unequal, hence the finiteness test).
+    if (std::isfinite(last_truth_(index)) &&
+        std::abs((*tick.truth)(index)-last_truth_(index)) > kTruthChangeTolerance) {
+      truth_changed_s_ = tick.time_s;
+    }
+  }
+  last_truth_ = *tick.truth;
+  if (tick.estimated == nullptr) return;
+  const bool settled =
+      after_start && tick.time_s - truth_changed_s_ >= settings_.estimation_settle_s;
   for (std::size_t i = 0; i < kEstimatedTraction.size(); ++i) {
     const int index = kEstimatedTraction[i];
     const double error = std::abs((*tick.estimated)(index) - (*tick.truth)(index));
     add_finite(estimation_[i], tick.segment, error);
     if (after_start) add_finite(estimation_after_start_[i], tick.segment, error);
+    if (settled) add_finite(estimation_settled_[i], tick.segment, error);
   }
 }
 

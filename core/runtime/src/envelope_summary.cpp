@@ -27,7 +27,8 @@ std::string estimation_json(const EnvelopeMetrics& metrics) {
     json += i ? ",\n    " : "\n    ";
     json += json_string(model::kParameterNames[kEstimatedTraction[i]]) + ": {" +
             estimation_error_json(metrics.estimation_error(i)) + ", \"after_start\": {" +
-            estimation_error_json(metrics.estimation_error_after_start(i)) + "}}";
+            estimation_error_json(metrics.estimation_error_after_start(i)) + "}, \"settled\": {" +
+            estimation_error_json(metrics.estimation_error_settled(i)) + "}}";
   }
   return json + "\n  }";
 }

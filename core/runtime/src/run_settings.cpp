@@ -110,6 +110,14 @@ ParameterSchema run_schema() {
               .maximum = 1000.0,
               .unit = "m",
               .doc = "A tractor or trailer error above this after settle_s has left the track."});
+  schema.add({.key = "estimation_settle_s",
+              .type = ParameterType::real,
+              .default_value = envelope.estimation_settle_s,
+              .minimum = 0.0,
+              .maximum = 86400.0,
+              .unit = "s",
+              .doc = "summary.json's estimation.*.settled figures count the ticks after settle_s "
+                     "and this long after the simulated traction last changed."});
   return schema;
 }
 
@@ -304,6 +312,7 @@ RunSettings run_settings_from(const ParameterSet& values) {
   settings.worker_cpu = static_cast<int>(values.integer("worker_cpu"));
   settings.envelope.settle_s = values.real("settle_s");
   settings.envelope.left_track_m = values.real("left_track_m");
+  settings.envelope.estimation_settle_s = values.real("estimation_settle_s");
   return settings;
 }
 

@@ -93,8 +93,10 @@ class SpecReader {
     std::set<std::string> names;
     for (std::size_t i = 0; i < found.size(); ++i) {
       const ConfigNode& element = *found[i];
+      // Relative to the file that wrote it (a sweep file can start from another one).
       const std::filesystem::path config =
-          (file_.parent_path() / element.string_value).lexically_normal();
+          (std::filesystem::path(element.value_location.file).parent_path() / element.string_value)
+              .lexically_normal();
       const std::string name = config.stem().string();
       std::error_code error;
       if (!std::filesystem::is_regular_file(config, error)) {

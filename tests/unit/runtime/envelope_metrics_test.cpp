@@ -109,5 +109,27 @@ TEST(EnvelopeMetrics, EstimationErrorIsAgainstTheTruthOnlyWhenBothExist) {
   EXPECT_EQ(metrics.estimation_error_after_start(0).straight().count(), 0u);
 }
 
+TEST(EnvelopeMetrics, SettledEstimationWaitsTheSettleTimeAfterEveryChangeOfTheTruth) {
+  EnvelopeSettings settings;
+  settings.settle_s = 0.0;
+  settings.estimation_settle_s = 10.0;
+  EnvelopeMetrics metrics(settings);
+  const model::ParameterVector dry(1.0, 1.0, 1.0, 0.0);
+  const model::ParameterVector wet(0.7, 0.7, 0.7, 0.0);
+  const model::ParameterVector estimate(0.9, 0.9, 0.9, 0.0);
+  EnvelopeTick tick = tick_at(0.0, Segment::curve, 0.0);
+  tick.estimated = &estimate;
+  for (double t = 0.0; t < 40.0; t += 1.0) {
+    tick.time_s = t;
+    tick.truth = t < 20.0 ? &dry : &wet;  // The traction steps at t = 20 s.
+    metrics.observe(tick);
+  }
+  // Counted: t = 0..19 (no change before) and t = 30..39; not 20..29.
+  const TrackingError& mu = metrics.estimation_error_settled(0);
+  EXPECT_EQ(mu.all().count(), 30u);
+  EXPECT_NEAR(mu.curve().mean(), (20 * 0.1 + 10 * 0.2) / 30.0, 1e-12);
+  EXPECT_EQ(metrics.estimation_error_after_start(0).all().count(), 40u);  // Negative control.
+}
+
 }  // namespace
 }  // namespace furrow::runtime

@@ -24,6 +24,9 @@ struct EnvelopeSettings {
   /// The steering stops a command is judged against (`vehicle.*_steer_limit_rad`).
   double tractor_steer_limit_rad = 35.0 * std::numbers::pi / 180.0;
   double trailer_steer_limit_rad = 25.0 * std::numbers::pi / 180.0;
+  /// Estimation counts as settled this long after the simulated traction last changed
+  /// (`run.estimation_settle_s`).
+  double estimation_settle_s = 10.0;
 };
 
 /// A command within this of its stop counts as at the stop: solvers land on a bound to within
@@ -74,6 +77,11 @@ class EnvelopeMetrics {
   const TrackingError& estimation_error_after_start(std::size_t i) const noexcept {
     return estimation_after_start_[i];
   }
+  /// The same after the start and at least estimation_settle_s after the last change of the
+  /// true traction (the figure the estimation bounds are stated for).
+  const TrackingError& estimation_error_settled(std::size_t i) const noexcept {
+    return estimation_settled_[i];
+  }
 
  private:
   void observe_steering(const model::InputVector& command, bool after_start) noexcept;
@@ -84,7 +92,11 @@ class EnvelopeMetrics {
   SteeringAtLimit steering_, steering_after_start_;
   bool left_track_ = false;
   double left_track_time_s_ = std::numeric_limits<double>::quiet_NaN();
-  std::array<TrackingError, kEstimatedTraction.size()> estimation_{}, estimation_after_start_{};
+  std::array<TrackingError, kEstimatedTraction.size()> estimation_{}, estimation_after_start_{},
+      estimation_settled_{};
+  model::ParameterVector last_truth_ =
+      model::ParameterVector::Constant(std::numeric_limits<double>::quiet_NaN());
+  double truth_changed_s_ = -std::numeric_limits<double>::infinity();
 };
 
 }  // namespace furrow::runtime
