@@ -29,6 +29,22 @@ fr::ParameterSpec weights_spec(std::string key, const std::array<double, N>& val
           .array_size = N,
           .doc = std::move(doc)};
 }
+void add_actuator_specs(fr::ParameterSchema& schema, const std::string& prefix,
+                        const ActuatorModel& d, const std::string& rate_unit, double max_rate,
+                        const std::string& what) {
+  schema
+      .add(real_spec(prefix + ".time_constant_s", d.time_constant_s, 0.0, 10.0, "s",
+                     "Lag of the " + what + " in the prediction (a state of the QP); 0: none"))
+      .add(real_spec(prefix + ".rate_limit_" + rate_unit, d.rate_limit, 1e-3, max_rate,
+                     rate_unit == "pct_per_s" ? "%/s" : "rad/s",
+                     "Fastest the " + what + " moves: no command moves further per period"));
+}
+
+ActuatorModel read_actuator(const fr::ParameterSet& parameters, const std::string& prefix,
+                            const std::string& rate_unit) {
+  return {parameters.real(prefix + ".time_constant_s"),
+          parameters.real(prefix + ".rate_limit_" + rate_unit)};
+}
 }  // namespace
 
 fr::ParameterSchema lmpc_schema() {
@@ -93,7 +109,23 @@ fr::ParameterSchema lmpc_schema() {
             .choices = {"wheel_heading", "yaw_rate"},
             .doc = "delta^i from the trailer's virtual input: turn the wheel's heading at the "
                    "wanted rate (psi^i' = psi^L' - delta^i'), or the paper's inverse of eq. (1)'s "
-                   "yaw rate (drives a towed trailer's steering to its stop)"});
+                   "yaw rate (drives a towed trailer's steering to its stop)"})
+      .add(real_spec("actuators.measurement_gain", d.actuators.measurement_gain, 0.0, 1.0, "",
+                     "Weight of the measured actuator positions against the lag model's "
+                     "prediction (1: the measurement as is)"))
+      .add(real_spec("start_hold_distance_m", d.start_hold_distance_m, 0.0, 100.0, "m",
+                     "Steering held straight from the standing start until the vehicle has "
+                     "driven this far (the heading is unobservable at rest); 0: off"))
+      .add(real_spec("steering_weight_speed_mps", d.steering_weight_speed_mps, 0.0, 10.0, "m/s",
+                     "Ground speed at which input_change_weights[1] (across the tractor) holds; at "
+                     "speed w it is scaled by (this / w)^4, the same weight on a change of "
+                     "steering angle at every speed; 0: not scheduled"));
+  add_actuator_specs(schema, "actuators.tractor_steering", d.actuators.tractor_steering,
+                     "rad_per_s", 100.0, "tractor steering");
+  add_actuator_specs(schema, "actuators.trailer_steering", d.actuators.trailer_steering,
+                     "rad_per_s", 100.0, "trailer steering");
+  add_actuator_specs(schema, "actuators.hydrostat", d.actuators.hydrostat, "pct_per_s", 1e4,
+                     "hydrostat");
   return schema;
 }
 
@@ -124,6 +156,14 @@ fr::Status read_lmpc_settings(const fr::ParameterSet& parameters, LmpcSettings& 
   s.trailer_steering = parameters.string("trailer_steering") == "yaw_rate"
                            ? TrailerSteering::yaw_rate
                            : TrailerSteering::wheel_heading;
+  s.actuators.tractor_steering =
+      read_actuator(parameters, "actuators.tractor_steering", "rad_per_s");
+  s.actuators.trailer_steering =
+      read_actuator(parameters, "actuators.trailer_steering", "rad_per_s");
+  s.actuators.hydrostat = read_actuator(parameters, "actuators.hydrostat", "pct_per_s");
+  s.actuators.measurement_gain = parameters.real("actuators.measurement_gain");
+  s.start_hold_distance_m = parameters.real("start_hold_distance_m");
+  s.steering_weight_speed_mps = parameters.real("steering_weight_speed_mps");
   return fr::Status::ok();
 }
 

@@ -159,6 +159,16 @@ ocp::QpSolveReport SplitCondensedQp::solve(const Eigen::VectorXd& parameters,
   return total;
 }
 
+void SplitCondensedQp::set_bounds(const Eigen::VectorXd& lower,
+                                  const Eigen::VectorXd& upper) noexcept {
+  for (Block& b : blocks_) {
+    for (std::size_t i = 0; i < b.rows.size(); ++i) {
+      b.lower(static_cast<Eigen::Index>(i)) = lower(b.rows[i]);
+      b.upper(static_cast<Eigen::Index>(i)) = upper(b.rows[i]);
+    }
+  }
+}
+
 void SplitCondensedQp::shift_working_sets(int row_shift) noexcept {
   for (std::size_t index = 0; index < blocks_.size(); ++index) {
     Block& b = blocks_[index];

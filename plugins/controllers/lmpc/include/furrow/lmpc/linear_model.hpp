@@ -42,4 +42,17 @@ ContinuousLinearModel continuous_linear_model(double tau_s);
 ///   A_d = [1, tau (1 - e); 0, e],  B_d = [tau h - tau^2 (1 - e); tau (1 - e)],  e = exp(-h/tau).
 DiscreteLinearModel discretise_exactly(double tau_s, double period_s);
 
+/// One axis of the linear model with its actuator's lag: position p, velocity s and the virtual
+/// input a the actuator realises, driven by the commanded virtual input c held over a period:
+///   p' = s,  s' = -s/tau + a,  a' = (c - a) / T.
+/// With T = 0 the actuator realises the command at once (a = c): the axis of discretise_exactly.
+struct LaggedAxisModel {
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();  ///< On (p, s, a).
+  Eigen::Vector3d B = Eigen::Vector3d::Zero();  ///< On c.
+};
+
+/// Exact zero-order-hold discretisation (matrix exponential) of the lagged axis; tau_s > 0,
+/// lag_s >= 0, period_s > 0.
+LaggedAxisModel discretise_lagged_axis(double tau_s, double lag_s, double period_s);
+
 }  // namespace furrow::lmpc

@@ -20,6 +20,22 @@ enum class TrailerSteering {
   yaw_rate,
 };
 
+/// One actuator as the controller models it, the simulated vehicle's model (docs/sim.md): its
+/// position follows the target with a first-order lag whose speed is capped by the rate limit.
+struct ActuatorModel {
+  double time_constant_s = 0.3;  ///< Lag; 0: the prediction takes the command as applied.
+  double rate_limit = 0.5;       ///< rad/s for the steering, %/s for the hydrostat.
+};
+
+/// The three actuators' models (defaults: the simulated vehicle's).
+struct ActuatorModels {
+  ActuatorModel tractor_steering{0.3, 0.5};
+  ActuatorModel trailer_steering{0.3, 0.5};
+  ActuatorModel hydrostat{0.2, 50.0};
+  /// Weight of the measured actuator positions against the lag model's prediction, per tick.
+  double measurement_gain = 0.3;
+};
+
 struct LmpcSettings {
   double horizon_s = 3.0;  ///< t_h; N = round(horizon_s / period_s) intervals.
   /// Q on (z - z_r), z = (x^t, y^t, w cos psi^t, w sin psi^t, x^i, y^i, w cos psi^i, w sin psi^i).
@@ -46,6 +62,14 @@ struct LmpcSettings {
   /// last commanded delta^i through the hitch geometry, or the estimator's trailer states.
   TrailerPose trailer_pose = TrailerPose::hitch_geometry;
   TrailerSteering trailer_steering = TrailerSteering::wheel_heading;
+  ActuatorModels actuators{};
+  /// From the standing start the steering is held straight until the vehicle has driven this
+  /// far: at rest the heading is unobservable and needs a stretch of track to be found.
+  double start_hold_distance_m = 1.0;
+  /// The tractor's across-track weight input_change_weights[1] holds at this ground speed; at w
+  /// it is scaled by (this / w)^4, so it weighs the same change of steering angle at every speed
+  /// (the across-track virtual input is w^2 tan(kappa delta^t) / L^t). 0: not scheduled.
+  double steering_weight_speed_mps = 1.0;
 };
 
 runtime::ParameterSchema lmpc_schema();

@@ -28,6 +28,10 @@ class SplitCondensedQp {
 
   int blocks() const noexcept { return static_cast<int>(blocks_.size()); }
 
+  /// Replaces the fixed parts of the row bounds (whole-QP row order, sizes as at setup) for the
+  /// solves that follow: the LMPC's input bounds move with the speed. Sizes are not checked.
+  void set_bounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) noexcept;
+
   /// Solves every block for `parameters` (p). The report: the first block's failure, or
   /// converged; iterations summed, KKT residual the largest, objective the sum. With
   /// `working_set` each block starts from its working set (see shift_working_sets).
