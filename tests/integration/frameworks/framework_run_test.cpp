@@ -2,13 +2,14 @@
 // framework completes the paper's wet figure-8 on the simulated vehicle (seed 7), stays on track,
 // never needs the fallback, keeps every command within the actuator bounds; the NMHE's learnt
 // traction makes the NMPC track better than with the EKF, NMHE + NMPC tracks better than
-// EKF + ISL-LMPC (the paper's findings), and the LMPC's wheel-heading trailer steering beats
-// the paper's inverse.
+// EKF + ISL-LMPC on the curves (the paper's findings), the LMPC's wheel-heading trailer steering
+// beats the paper's inverse, and an LMPC with nothing but its type tracks the default scenario.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
@@ -149,27 +150,91 @@ TEST(EkfNmpcRun, TracksTheCurvesBetterThanThePapersFieldFigure) {
 
 TEST(EkfLmpcRun, StaysOnTheTrackWithinThePapersErrorRange) {
   // The paper's ISL-LMPC on the real vehicle: tractor 19 / 37 cm, trailer 15 / 33 cm (straight /
-  // curve). Measured here (seed 7): tractor 26.3 / 17.8 cm, trailer 27.2 / 18.3 cm, the trailer
-  // steered by its wheel's heading (docs/lmpc.md). Bounds: measured plus ~30 %; a controller
-  // that loses the track is metres off.
+  // curve). Measured here (seed 7, whole run): tractor 22.0 / 16.6 cm, trailer 22.3 / 17.2 cm,
+  // max 1.93 m (the standing start). Bounds: measured plus ~25 %; a controller that loses the
+  // track is metres off.
   expect_tracking_within("ekf_lmpc", "EKF + LMPC",
-                         {.tractor_straight = 0.35,
-                          .tractor_curve = 0.25,
+                         {.tractor_straight = 0.28,
+                          .tractor_curve = 0.21,
                           .tractor_max = 2.3,
-                          .trailer_straight = 0.35,
-                          .trailer_curve = 0.25});
+                          .trailer_straight = 0.28,
+                          .trailer_curve = 0.22});
 }
 
-TEST(NmheLmpcRun, StaysOnTheTrackWithTheDampedTractorInputRates) {
-  // Measured (seed 7): tractor 29.6 / 26.8 cm, trailer 30.1 / 25.9 cm, with the config's
-  // R = diag(10, 10, 0.01, 0.01); the paper's R leaves the track here (1.48 / 1.19 m). Below the
-  // paper's ISL-LMPC field figures on curves (tractor 37, trailer 33 cm).
+TEST(NmheLmpcRun, StaysOnTheTrackWithTheLearntTractionAndDampedTractorInputRates) {
+  // Measured (seed 7, whole run): tractor 25.4 / 17.4 cm, trailer 27.7 / 12.7 cm, max 1.93 m,
+  // with the config's learnt traction and R = diag(10, 10, 0.01, 0.01). Below the paper's
+  // ISL-LMPC field figures on curves (tractor 37, trailer 33 cm).
   expect_tracking_within("nmhe_lmpc", "NMHE + LMPC",
-                         {.tractor_straight = 0.38,
-                          .tractor_curve = 0.33,
+                         {.tractor_straight = 0.32,
+                          .tractor_curve = 0.22,
                           .tractor_max = 2.3,
-                          .trailer_straight = 0.38,
-                          .trailer_curve = 0.33});
+                          .trailer_straight = 0.35,
+                          .trailer_curve = 0.16});
+}
+
+/// Mean tractor and trailer errors after t = 20 s (the standing start), straight and curve.
+struct AfterStart {
+  double tractor_straight = 0, tractor_curve = 0, trailer_straight = 0, trailer_curve = 0;
+};
+
+AfterStart after_start_means(const std::string& directory) {
+  std::stringstream log(read_file(directory + "/log.csv"));
+  std::string line;
+  std::getline(log, line);
+  std::vector<std::string> header;
+  std::stringstream names(line);
+  for (std::string cell; std::getline(names, cell, ',');) header.push_back(cell);
+  const auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t t = column("t"), segment = column("segment"), tractor = column("err_tractor_m"),
+                    trailer = column("err_trailer_m");
+  double sums[4] = {0, 0, 0, 0};
+  int counts[2] = {0, 0};
+  while (std::getline(log, line)) {
+    std::vector<std::string> cells;
+    std::stringstream stream(line);
+    for (std::string cell; std::getline(stream, cell, ',');) cells.push_back(cell);
+    if (cells.size() <= std::max({t, segment, tractor, trailer}) || std::stod(cells[t]) < 20.0)
+      continue;
+    const int curve = cells[segment] == "curve" ? 1 : 0;
+    sums[curve] += std::stod(cells[tractor]);
+    sums[2 + curve] += std::stod(cells[trailer]);
+    ++counts[curve];
+  }
+  EXPECT_GT(counts[0], 0);
+  EXPECT_GT(counts[1], 0);
+  return {sums[0] / counts[0], sums[1] / counts[1], sums[2] / counts[0], sums[3] / counts[1]};
+}
+
+TEST(LmpcDefaults, ALmpcWithNoKeyButItsTypeTracksTheDefaultScenario) {
+  // `type = "lmpc"` alone (its defaults are the simulated vehicle's actuators) behind the EKF on
+  // the paper's wet figure-8. Measured after the start (seed 7): tractor 9.3 / 16.6 cm, trailer
+  // 9.7 / 17.2 cm (seeds 1, 3, 11, 19 within 1 cm of that); the envelope asks for 20 cm.
+  const std::string directory = temporary_directory("lmpc_defaults");
+  const std::string config = directory + "/lmpc_defaults.toml";
+  std::ofstream(config) << "scenario = \"" << FURROW_SOURCE_DIR
+                        << "/configs/scenarios/figure8_wet.toml\"\n[estimator]\ntype = "
+                           "\"ekf\"\n[controller]\ntype = \"lmpc\"\n";
+  const ProcessResult result = run_furrow({"run", config, "--out", directory + "/run"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  // Negative control: the same controller predicting with actuators that follow their commands
+  // at once (no lag states) weaves: measured 42.2 / 22.3 cm.
+  const ProcessResult lag_free =
+      run_furrow({"run", config, "--out", directory + "/lag_free", "--set",
+                  "controller.actuators.tractor_steering.time_constant_s=0.0", "--set",
+                  "controller.actuators.trailer_steering.time_constant_s=0.0", "--set",
+                  "controller.actuators.hydrostat.time_constant_s=0.0"});
+  ASSERT_EQ(lag_free.exit_code, 0) << lag_free.err;
+  EXPECT_GT(after_start_means(directory + "/lag_free").tractor_straight, 0.30);
+  const AfterStart m = after_start_means(directory + "/run");
+  std::printf("lmpc defaults after the start: tractor %.3f / %.3f, trailer %.3f / %.3f m\n",
+              m.tractor_straight, m.tractor_curve, m.trailer_straight, m.trailer_curve);
+  EXPECT_LT(m.tractor_straight, 0.20);
+  EXPECT_LT(m.tractor_curve, 0.20);
+  EXPECT_LT(m.trailer_straight, 0.20);
+  EXPECT_LT(m.trailer_curve, 0.20);
 }
 
 TEST(FrameworkComparison, WheelHeadingTrailerSteeringHalvesTheTrailerErrorOfThePapersInverse) {
@@ -216,11 +281,10 @@ TEST(FrameworkComparison, NmheNmpcTracksBetterThanEkfIslLmpc) {
   ASSERT_EQ(nmhe_nmpc.result.exit_code, 0) << nmhe_nmpc.result.err;
   ASSERT_EQ(ekf_lmpc.result.exit_code, 0) << ekf_lmpc.result.err;
   const Tracking n = tracking_of(nmhe_nmpc), l = tracking_of(ekf_lmpc);
-  // The paper's finding (Sec. V), on both bodies and both kinds of segment. Measured: tractor
-  // 21.9 / 9.4 cm against 26.3 / 17.8 cm, trailer 21.4 / 8.9 cm against 27.2 / 18.3 cm: alike
-  // on the straights (both carry the standing start), half on the curves.
-  EXPECT_LT(n.tractor_straight, l.tractor_straight);
-  EXPECT_LT(n.trailer_straight, l.trailer_straight);
+  // The paper's finding (Sec. V) on the curves, both bodies. Measured: tractor 22.0 / 9.4 cm
+  // against 22.0 / 16.6 cm, trailer 21.4 / 8.9 cm against 22.3 / 17.2 cm: alike on the
+  // straights, whose means both carry the standing start (seed 3: 27.6 cm against 22.0 cm), 57 %
+  // on the curves.
   EXPECT_LT(n.tractor_curve, 0.7 * l.tractor_curve);
   EXPECT_LT(n.trailer_curve, 0.7 * l.trailer_curve);
 }

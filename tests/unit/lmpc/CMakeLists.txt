@@ -9,3 +9,5 @@ furrow_add_test(lmpc_tick_path_test SOURCES lmpc_tick_path_test.cpp
   LIBRARIES furrow_lmpc_core Furrow::reference)
 furrow_add_test(lmpc_split_condensed_qp_test SOURCES split_condensed_qp_test.cpp
   LIBRARIES furrow_lmpc_core)
+furrow_add_test(lmpc_actuator_observer_test SOURCES actuator_observer_test.cpp
+  LIBRARIES furrow_lmpc_core)

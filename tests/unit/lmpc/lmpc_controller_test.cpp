@@ -51,6 +51,8 @@ fm::StateVector step_plant(const fm::StateVector& x, const fm::InputVector& u, d
 }
 
 struct ClosedLoopResult {
+  /// Largest change of each command from one tick to the next (delta^t, delta^i rad, HP %).
+  fm::InputVector largest_step = fm::InputVector::Zero();
   double tractor_mean_m = 0.0;
   double tractor_max_m = 0.0;
   double final_speed_mps = 0.0;
@@ -60,7 +62,9 @@ struct ClosedLoopResult {
   int held_ticks_at_start = 0;
 };
 
-ClosedLoopResult run_closed_loop(const fr::ParameterSet& parameters, double extra_time_s) {
+/// The closed loop from standstill (or `start_offset_m` left of the path and at 1 m/s).
+ClosedLoopResult run_closed_loop(const fr::ParameterSet& parameters, double extra_time_s,
+                                 double start_offset_m = 0.0) {
   const fm::VehicleConstants vehicle{};
   reference::Figure8Options options;
   const reference::Figure8Reference figure8(options, vehicle);
@@ -73,7 +77,9 @@ ClosedLoopResult run_closed_loop(const fr::ParameterSet& parameters, double extr
   EXPECT_TRUE(controller.activate());
 
   fm::StateVector x = figure8.at(0.0).state;
-  x(fm::state::v) = 0.0;  // Standstill.
+  x(fm::state::v) = start_offset_m > 0.0 ? 1.0 : 0.0;  // Standstill unless started off the path.
+  x(fm::state::yt) += start_offset_m;
+  x(fm::state::yi) += start_offset_m;
   fr::Command command;
   fr::Estimate estimate;
   ClosedLoopResult result;
@@ -92,6 +98,7 @@ ClosedLoopResult run_closed_loop(const fr::ParameterSet& parameters, double extr
     if (starting && controller.last_steering_held()) ++result.held_ticks_at_start;
     if (!controller.last_steering_held()) starting = false;
     const fm::InputVector& u = command.input;
+    result.largest_step = result.largest_step.cwiseMax((u - previous.input).cwiseAbs());
     if (!u.allFinite() || std::abs(u(0)) > 35.0 * M_PI / 180.0 + 1e-12 ||
         std::abs(u(1)) > 25.0 * M_PI / 180.0 + 1e-12 || u(2) < 0.0 || u(2) > 100.0) {
       result.inputs_in_bounds = false;
@@ -117,24 +124,25 @@ TEST(LmpcController, FollowsTheFigureEightFromStandstillAndStopsAtItsEnd) {
   const ClosedLoopResult r = run_closed_loop(defaults_of(LmpcController::schema()), 20.0);
   EXPECT_TRUE(r.all_ok);
   EXPECT_TRUE(r.inputs_in_bounds);
-  // Starting at v = 0 the steering is held at 0 until v reaches 0.3 m/s; the hydrostat opens
-  // at once (HP 100 %: v' = K 100 / tau = 0.78 m/s^2), so that takes ~0.4 s, 2-3 ticks.
-  EXPECT_GE(r.held_ticks_at_start, 1);
-  EXPECT_LE(r.held_ticks_at_start, 4);
+  // From v = 0 the steering is held straight until the vehicle has driven 1 m (the heading is
+  // unobservable at rest); the hydrostat opens at its 50 %/s, so that takes 13 ticks (2.6 s).
+  EXPECT_GE(r.held_ticks_at_start, 11);
+  EXPECT_LE(r.held_ticks_at_start, 15);
   std::printf("steering held for %d ticks at the start\n", r.held_ticks_at_start);
   // Perfect estimate, no noise, no slip: the tractor lags the time-based reference while it
-  // accelerates (tau = 2.05 s) and on the 6 m arcs; the paper's real vehicle had 19-37 cm.
+  // accelerates (tau = 2.05 s, the hydrostat at its rate limit): measured mean 11.3 cm, max
+  // 1.70 m at the start; the paper's real vehicle had 19-37 cm.
   std::printf("tractor mean %.3f max %.3f m, final v %.4f m/s, %.3f m past the end\n",
               r.tractor_mean_m, r.tractor_max_m, r.final_speed_mps, r.final_distance_to_end_m);
-  EXPECT_LT(r.tractor_mean_m, 0.25);
-  EXPECT_LT(r.tractor_max_m, 1.0);
+  EXPECT_LT(r.tractor_mean_m, 0.15);
+  EXPECT_LT(r.tractor_max_m, 2.0);
   // No assertion on the trailer here: eq. (1) integrates the trailer's position on its own
   // (no hitch constraint), so this plant's trailer drifts metres from any towed trailer over a
   // lap whatever the controller does. The trailer is checked on the simulated vehicle
   // (tests/integration/lmpc).
   // The reference stops at its end: HP to 0, the wheel speed decays with tau, steering held.
   // Coasting from 1 m/s with HP = 0 covers v tau = 2.05 m; the LMPC sees the stop 3 s ahead
-  // and brakes early, so the vehicle overshoots the end by about half of that (1.09 m).
+  // and brakes early, so the vehicle overshoots the end by less than half of that (0.58 m).
   EXPECT_LT(r.final_speed_mps, 0.01);
   EXPECT_LT(r.final_distance_to_end_m, 1.5);
 }
@@ -151,7 +159,7 @@ TEST(LmpcController, ActiveSetBandedAndSparseBackendsGiveTheSameClosedLoop) {
   const ClosedLoopResult sparse = run_closed_loop(parameters, 0.0);
   EXPECT_TRUE(active_set.all_ok);
   EXPECT_TRUE(banded.all_ok);
-  EXPECT_LT(banded.tractor_mean_m, 0.1);
+  EXPECT_LT(banded.tractor_mean_m, 0.15);  // Measured 0.113 m (the standing start).
   EXPECT_TRUE(sparse.all_ok);
   // All converge to 1e-8 KKT residual on the same QPs; closed loops agree to ~1e-6 m.
   EXPECT_NEAR(sparse.tractor_mean_m, banded.tractor_mean_m, 1e-4);
@@ -204,11 +212,14 @@ TEST(LmpcController, CountsClampsInItsDiagnostics) {
   fr::PluginContext context;
   context.reference = &figure8;
   LmpcController controller;
-  ASSERT_TRUE(controller.configure(defaults_of(LmpcController::schema()), context));
+  fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  parameters.set("start_hold_distance_m", 0.0);  // A single tick in mid-run.
+  ASSERT_TRUE(controller.configure(parameters, context));
   ASSERT_TRUE(controller.activate());
   const std::vector<std::string> names = controller.diagnostic_names();
-  ASSERT_EQ(names.size(), 7u);
+  ASSERT_EQ(names.size(), 9u);
   EXPECT_EQ(names[3], "clamped_delta_t");
+  EXPECT_EQ(names[7], "rate_limited");
   // 5 m left of the reference, at speed, heading along it: the LMPC asks for a hard left turn.
   fr::Estimate estimate;
   estimate.state = figure8.at(10.0).state;
@@ -223,8 +234,81 @@ TEST(LmpcController, CountsClampsInItsDiagnostics) {
   EXPECT_EQ(values[2], 0.0);  // qp_status converged.
   EXPECT_GT(values[0], 0.0);
   EXPECT_LT(values[1], 1e-8);
-  EXPECT_EQ(values[3], 1.0);  // One tick, one tractor steering clamp.
-  EXPECT_DOUBLE_EQ(command.input(fm::input::delta_t), -35.0 * M_PI / 180.0);
+  // The QP knows the steering's range and rate: it asks for exactly the 0.1 rad one period at
+  // 0.5 rad/s allows (its stage-0 bound), so neither the range clamp nor the final rate limit
+  // acts.
+  EXPECT_NEAR(command.input(fm::input::delta_t), -0.1, 1e-9);
+  EXPECT_EQ(values[3], 0.0);
+  EXPECT_EQ(values[7], 0.0);
+}
+
+TEST(LmpcController, NoTickMovesACommandFurtherThanItsActuatorsRateLimitAllows) {
+  // From standstill and from 3 m off the path at speed (the large disturbance that used to lock
+  // the loop into a weave between the stops): every tick's change within rate x period.
+  const fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  for (const double offset_m : {0.0, 3.0}) {
+    SCOPED_TRACE(offset_m);
+    const ClosedLoopResult r = run_closed_loop(parameters, 0.0, offset_m);
+    EXPECT_TRUE(r.all_ok);
+    std::printf("offset %.0f m: largest steps %.4f rad, %.4f rad, %.2f %%\n", offset_m,
+                r.largest_step(0), r.largest_step(1), r.largest_step(2));
+    EXPECT_LE(r.largest_step(fm::input::delta_t), 0.5 * 0.2 + 1e-12);
+    EXPECT_LE(r.largest_step(fm::input::delta_i), 0.5 * 0.2 + 1e-12);
+    EXPECT_LE(r.largest_step(fm::input::hp), 50.0 * 0.2 + 1e-9);
+    EXPECT_LT(r.tractor_mean_m, 0.25);  // Measured 11.3 cm from standstill, 15.5 cm from 3 m.
+  }
+  // Negative control: with the rate limits lifted the same disturbance makes the commands
+  // jump by more than the real actuators follow in a period.
+  fr::ParameterSet fast = parameters;
+  fast.set("actuators.tractor_steering.rate_limit_rad_per_s", 100.0);
+  fast.set("actuators.hydrostat.rate_limit_pct_per_s", 1e4);
+  const ClosedLoopResult r = run_closed_loop(fast, 0.0, 3.0);
+  EXPECT_GT(r.largest_step(fm::input::delta_t), 0.2);
+  EXPECT_GT(r.largest_step(fm::input::hp), 20.0);
+}
+
+TEST(LmpcController, PredictsFromTheMeasuredSteeringNotFromTheLastCommand) {
+  // The steering lags its command (rate limit, lag): the prediction starts where the measured
+  // angle is. Same estimate and previous command, the measurement says the steering is still
+  // at 0 or already at the commanded 0.1 rad: the commands differ, and the controller's actuator
+  // state is the measurement (gain 1).
+  const fm::VehicleConstants vehicle{};
+  const reference::Figure8Reference figure8(reference::Figure8Options{}, vehicle);
+  fr::PluginContext context;
+  context.reference = &figure8;
+  fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  parameters.set("actuators.measurement_gain", 1.0);
+  parameters.set("start_hold_distance_m", 0.0);  // A single tick in mid-run.
+  // No rate bound binding, so the command shows what the prediction asks for.
+  parameters.set("actuators.tractor_steering.rate_limit_rad_per_s", 100.0);
+  fr::Estimate estimate;
+  estimate.state = figure8.at(10.0).state;
+  estimate.state(fm::state::yt) += 0.05;
+  estimate.parameters = fm::full_traction(0.0);
+  fr::Command previous;
+  previous.input << 0.1, 0.0, 62.0;
+  double commanded[2];
+  for (int i = 0; i < 2; ++i) {
+    LmpcController controller;
+    ASSERT_TRUE(controller.configure(parameters, context));
+    ASSERT_TRUE(controller.activate());
+    fr::Measurement measurement;
+    measurement.valid.fill(true);
+    measurement.values(fm::output::delta_t) = i == 0 ? 0.0 : 0.1;
+    measurement.values(fm::output::hp) = 62.0;
+    fr::Command command;
+    const fr::ControlRequest request{10.0, &estimate, &figure8, &previous, &measurement};
+    ASSERT_TRUE(controller.feedback(request, command).usable());
+    EXPECT_EQ(controller.actuator_positions()(fm::input::delta_t),
+              measurement.values(fm::output::delta_t));
+    commanded[i] = command.input(fm::input::delta_t);
+  }
+  std::printf("steering measured at 0: %.4f rad; at 0.1: %.4f rad\n", commanded[0],
+              commanded[1]);
+  // 5 cm left of the path, the last command a left turn. With the steering already at 0.1 rad
+  // the vehicle yaws left now and the LMPC counters harder (measured -0.0205 rad) than when the
+  // measured angle says the turn has not started (-0.0005 rad).
+  EXPECT_LT(commanded[1], commanded[0] - 0.01);
 }
 
 }  // namespace
@@ -242,6 +326,10 @@ double tractor_virtual_input_miss(bool use_traction_estimates, const Traction& p
   context.reference = &figure8;
   fr::ParameterSet parameters = defaults_of(LmpcController::schema());
   parameters.set("use_traction_estimates", use_traction_estimates);
+  parameters.set("start_hold_distance_m", 0.0);  // A single tick in mid-run.
+  // Actuators fast enough that no rate limit acts: this is about the traction in the maps.
+  parameters.set("actuators.tractor_steering.rate_limit_rad_per_s", 100.0);
+  parameters.set("actuators.hydrostat.rate_limit_pct_per_s", 1e4);
   LmpcController controller;
   EXPECT_TRUE(controller.configure(parameters, context));
   EXPECT_TRUE(controller.activate());
@@ -328,15 +416,23 @@ TEST(LmpcQp, InteriorPointSolverRunsWhenASpeedBoundBinds) {
   EXPECT_FALSE(fast.last_solve_was_unconstrained());
 }
 
-/// Signed multiplier of each speed bound from the interior point solution, in the condensed
-/// solver's row order ((k - 1) 4 + j for speed j at stage k).
+/// Signed multiplier of each row from the interior point solution, in the condensed solver's
+/// row order (kRowsPerStage per stage k = 0..N-1: the speeds at k + 1, the tractor's input
+/// changes du_k, its commands c_k).
 Eigen::VectorXd banded_bound_multipliers(const LmpcQp& qp) {
   constexpr int kBounded[] = {z::vxt, z::vyt, z::vxi, z::vyi};
-  Eigen::VectorXd y(4 * qp.horizon());
-  for (int k = 1; k <= qp.horizon(); ++k) {
-    for (int j = 0; j < 4; ++j) {
-      y((k - 1) * 4 + j) =
-          qp.solution().lam_x_upper[k](kBounded[j]) - qp.solution().lam_x_lower[k](kBounded[j]);
+  constexpr int kCommand = kLinearStateSize + kVirtualInputSize;  // c in xi.
+  const ocp::OcpQpSolution& x = qp.solution();
+  Eigen::VectorXd y(kRowsPerStage * qp.horizon());
+  for (int k = 0; k < qp.horizon(); ++k) {
+    const int first = k * kRowsPerStage;
+    for (int j = 0; j < 4; ++j)
+      y(first + row::speed + j) =
+          x.lam_x_upper[k + 1](kBounded[j]) - x.lam_x_lower[k + 1](kBounded[j]);
+    for (int j = 0; j < 2; ++j) {
+      y(first + row::rate + j) = x.lam_u_upper[k](j) - x.lam_u_lower[k](j);
+      y(first + row::level + j) =
+          x.lam_x_upper[k + 1](kCommand + j) - x.lam_x_lower[k + 1](kCommand + j);
     }
   }
   return y;

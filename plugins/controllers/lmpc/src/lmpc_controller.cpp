@@ -105,13 +105,15 @@ fr::Status LmpcController::configure(const fr::ParameterSet& parameters,
       LmpcSettings scheduled = s;
       if (w > 0.0)
         scheduled.input_change_weights[1] *= std::pow(s.steering_weight_speed_mps / w, 4);
-      bank_.push_back(std::make_unique<LmpcQp>(axes, static_cast<int>(horizon), scheduled));
+      bank_.push_back(
+          std::make_unique<LmpcQp>(axes, static_cast<int>(horizon), context.period_s, scheduled));
     }
   } catch (const std::exception& error) {
     bank_.clear();
     return fr::Status::error(std::string("lmpc QP setup: ") + error.what());
   }
   qp_ = bank_.front().get();
+  drift_.configure(axes, s.drift_gain, context.period_s);
   settings_ = s;
   vehicle_ = v;
   period_s_ = context.period_s;
@@ -127,6 +129,7 @@ fr::Status LmpcController::activate() {
   last_steering_held_ = false;
   last_report_ = {};
   observer_.reset();
+  drift_.reset();
   travelled_m_ = 0.0;
   clamped_delta_t_ = clamped_delta_i_ = clamped_hp_ = steering_held_ticks_ = 0;
   rate_limited_ = speed_bounds_dropped_ = 0;
@@ -196,6 +199,7 @@ Traction LmpcController::traction_of(const fr::Estimate& estimate) const noexcep
 
 bool LmpcController::solve_in_heading_frame(const fm::StateVector& x, const VirtualInput& realised,
                                             const VirtualInput& commanded,
+                                            const VirtualInput& drift,
                                             const TractorBoundInputs& bounds,
                                             VirtualInput& u_z) noexcept {
   qp_ = qp_for_speed(bounds.ground_speed_mps);
@@ -207,18 +211,20 @@ bool LmpcController::solve_in_heading_frame(const fm::StateVector& x, const Virt
   VirtualInput previous = commanded;
   into_frame(a(0), a(1), c, s);
   into_frame(previous(0), previous(1), c, s);
+  VirtualInput d = drift;
+  into_frame(d(0), d(1), c, s);
   for (int j = 0; j <= qp_->horizon(); ++j) {
     LinearState r = reference_window_.col(j);
     tractor_into_frame(r, c, s);
     qp_->set_reference(j, r);
   }
   set_tractor_input_bounds(*qp_, bounds, settings_.actuators, bounds_, vehicle_, period_s_);
-  last_report_ = qp_->solve(state, a, previous);
+  last_report_ = qp_->solve(state, a, previous, d);
   if (!last_report_.solution_usable) {
     // Only a speed bound can make the QP infeasible (the input bounds always admit du = 0):
     // an estimate far above v_max. The actuators' bounds are the ones that must hold.
     qp_->enforce_speed_bounds(false);
-    last_report_ = qp_->solve(state, a, previous);
+    last_report_ = qp_->solve(state, a, previous, d);
     qp_->enforce_speed_bounds(true);
     ++speed_bounds_dropped_;
   }
@@ -305,10 +311,12 @@ fr::TickStatus LmpcController::feedback(const fr::ControlRequest& request,
   bounds.previous_steering_rad = previous(fm::input::delta_t);
   bounds.previous_hydrostat_pct = previous(fm::input::hp);
   bounds.traction = traction;
+  const LinearState z_now = to_linear_state<double>(x, traction.mu);
+  const VirtualInput& drift = drift_.update(z_now);
+  const VirtualInput realised = virtual_input(x, actual, beta_rad, traction, vehicle_);
   VirtualInput u_z;
-  if (!solve_in_heading_frame(x, virtual_input(x, actual, beta_rad, traction, vehicle_),
-                              virtual_input(x, previous, beta_rad, traction, vehicle_), bounds,
-                              u_z)) {
+  if (!solve_in_heading_frame(x, realised, virtual_input(x, previous, beta_rad, traction, vehicle_),
+                              drift, bounds, u_z)) {
     write_hold(request, command);
     return fr::TickStatus::failed("lmpc: QP solution not usable");
   }
@@ -322,6 +330,8 @@ fr::TickStatus LmpcController::feedback(const fr::ControlRequest& request,
   clamped_delta_i_ += actuator.clamped_delta_i ? 1 : 0;
   clamped_hp_ += actuator.clamped_hp ? 1 : 0;
   steering_held_ticks_ += actuator.steering_held ? 1 : 0;
+  drift_.remember(z_now, realised, virtual_input(x, actuator.input, beta_rad, traction, vehicle_),
+                  x(fm::state::psit));
   last_virtual_input_ = u_z;
   last_steering_held_ = actuator.steering_held;
   command.input = actuator.input;

@@ -9,8 +9,8 @@ namespace furrow::lmpc {
 namespace {
 constexpr int kNx = kAugmentedStateSize;
 constexpr int kNu = kVirtualInputSize;
-/// (position, velocity) of each axis in z; the axis's realised input is kLinearStateSize + axis
-/// and its last command kLinearStateSize + kNu + axis in xi.
+/// (position, velocity) of each axis in z; its realised input, last command and drift follow
+/// z in xi, one block of kNu each.
 constexpr int kAxes[kNu][2] = {{z::xt, z::vxt}, {z::yt, z::vyt}, {z::xi, z::vxi}, {z::yi, z::vyi}};
 constexpr int realised(int axis) {
   return kLinearStateSize + axis;
@@ -18,13 +18,17 @@ constexpr int realised(int axis) {
 constexpr int command(int axis) {
   return kLinearStateSize + kNu + axis;
 }
+constexpr int drift(int axis) {
+  return kLinearStateSize + 2 * kNu + axis;
+}
 constexpr const char* kActiveSetSolver = "condensed_active_set";
 /// An interior point's multipliers never reach 0; at its 1e-8 residual an inactive bound's
 /// multiplier is ~1e-8 / slack, an active one of the LMPC's ~1e-2 or more.
 constexpr double kIpmActiveMultiplier = 1e-6;
 
 /// xi_{k+1} = a xi_k + b du_k for the lagged axes (lmpc_qp.hpp).
-void stage_dynamics(const AxisModels& axes, Eigen::MatrixXd& a, Eigen::MatrixXd& b) {
+void stage_dynamics(const AxisModels& axes, double period_s, Eigen::MatrixXd& a,
+                    Eigen::MatrixXd& b) {
   a.setZero(kNx, kNx);
   b.setZero(kNx, kNu);
   for (int j = 0; j < kNu; ++j) {
@@ -37,6 +41,9 @@ void stage_dynamics(const AxisModels& axes, Eigen::MatrixXd& a, Eigen::MatrixXd&
     }
     a(command(j), command(j)) = 1.0;
     b(command(j), j) = 1.0;
+    // p' = s + d with the drift d constant over the horizon.
+    a(kAxes[j][0], drift(j)) = period_s;
+    a(drift(j), drift(j)) = 1.0;
   }
 }
 }  // namespace
@@ -53,7 +60,7 @@ AxisModels without_lag(const DiscreteLinearModel& model) {
   return axes;
 }
 
-LmpcQp::LmpcQp(const AxisModels& axes, int horizon, const LmpcSettings& settings)
+LmpcQp::LmpcQp(const AxisModels& axes, int horizon, double period_s, const LmpcSettings& settings)
     : qp_(ocp::OcpQpDimensions{horizon, kNx, kNu}),
       solution_(ocp::OcpQpDimensions{horizon, kNx, kNu}) {
   if (settings.qp_solver != kActiveSetSolver) {
@@ -64,7 +71,7 @@ LmpcQp::LmpcQp(const AxisModels& axes, int horizon, const LmpcSettings& settings
   unconstrained_first_ = settings.unconstrained_first;
   warm_start_ = settings.warm_start;
   max_velocity_mps_ = settings.max_velocity_mps;
-  build_stages(axes, settings);
+  build_stages(axes, period_s, settings);
   condense();
   row_lower_.setConstant(kRowsPerStage * horizon, -ocp::kInfinity);
   row_upper_.setConstant(kRowsPerStage * horizon, ocp::kInfinity);
@@ -91,12 +98,12 @@ LmpcQp::LmpcQp(const AxisModels& axes, int horizon, const LmpcSettings& settings
   }
 }
 
-void LmpcQp::build_stages(const AxisModels& axes, const LmpcSettings& settings) {
+void LmpcQp::build_stages(const AxisModels& axes, double period_s, const LmpcSettings& settings) {
   stage_weight_ = LinearStateMatrix::Zero();
   for (int i = 0; i < kLinearStateSize; ++i) stage_weight_(i, i) = settings.state_weights[i];
   terminal_weight_ = settings.terminal_weight_factor * stage_weight_;
   Eigen::MatrixXd a, b;
-  stage_dynamics(axes, a, b);
+  stage_dynamics(axes, period_s, a, b);
   Eigen::MatrixXd r = Eigen::MatrixXd::Zero(kNu, kNu);
   for (int i = 0; i < kNu; ++i) r(i, i) = settings.input_change_weights[i];
   const int horizon = qp_.dims.horizon;
@@ -288,10 +295,12 @@ int LmpcQp::active_bound_count() const noexcept {
 }
 
 ocp::QpSolveReport LmpcQp::solve(const LinearState& state, const VirtualInput& realised_input,
-                                 const VirtualInput& previous_command) noexcept {
+                                 const VirtualInput& previous_command,
+                                 const VirtualInput& drift_mps) noexcept {
   qp_.initial_state.head<kLinearStateSize>() = state;
-  qp_.initial_state.segment<kNu>(kLinearStateSize) = realised_input;
-  qp_.initial_state.tail<kNu>() = previous_command;
+  qp_.initial_state.segment<kNu>(realised(0)) = realised_input;
+  qp_.initial_state.segment<kNu>(command(0)) = previous_command;
+  qp_.initial_state.segment<kNu>(drift(0)) = drift_mps;
   apply_bounds();
   if (active_set_) {
     last_unconstrained_ = false;
@@ -318,7 +327,7 @@ ocp::QpSolveReport LmpcQp::solve(const LinearState& state, const VirtualInput& r
 }
 
 VirtualInput LmpcQp::first_input() const noexcept {
-  return qp_.initial_state.tail<kNu>() + inputs_.head<kNu>();
+  return qp_.initial_state.segment<kNu>(command(0)) + inputs_.head<kNu>();
 }
 
 }  // namespace furrow::lmpc

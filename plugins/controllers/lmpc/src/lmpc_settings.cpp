@@ -119,7 +119,11 @@ fr::ParameterSchema lmpc_schema() {
       .add(real_spec("steering_weight_speed_mps", d.steering_weight_speed_mps, 0.0, 10.0, "m/s",
                      "Ground speed at which input_change_weights[1] (across the tractor) holds; at "
                      "speed w it is scaled by (this / w)^4, the same weight on a change of "
-                     "steering angle at every speed; 0: not scheduled"));
+                     "steering angle at every speed; 0: not scheduled"))
+      .add(real_spec("drift_gain", d.drift_gain, 0.0, 1.0, "",
+                     "Share of each tick's position residual (estimate minus the linear model's "
+                     "prediction) the drift d of the prediction takes: offset-free tracking; "
+                     "0: no drift"));
   add_actuator_specs(schema, "actuators.tractor_steering", d.actuators.tractor_steering,
                      "rad_per_s", 100.0, "tractor steering");
   add_actuator_specs(schema, "actuators.trailer_steering", d.actuators.trailer_steering,
@@ -164,6 +168,7 @@ fr::Status read_lmpc_settings(const fr::ParameterSet& parameters, LmpcSettings& 
   s.actuators.measurement_gain = parameters.real("actuators.measurement_gain");
   s.start_hold_distance_m = parameters.real("start_hold_distance_m");
   s.steering_weight_speed_mps = parameters.real("steering_weight_speed_mps");
+  s.drift_gain = parameters.real("drift_gain");
   return fr::Status::ok();
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "furrow/lmpc/actuator_observer.hpp"
+#include "furrow/lmpc/drift_observer.hpp"
 #include "furrow/lmpc/input_transform.hpp"
 #include "furrow/lmpc/linear_model.hpp"
 #include "furrow/lmpc/lmpc_qp.hpp"
@@ -52,8 +53,8 @@ class LmpcController final : public runtime::Controller {
   model::InputVector previous_input(const runtime::ControlRequest& request) const noexcept;
   /// Solves in the tractor's heading frame; on success u_z (world frame) in `u_z`.
   bool solve_in_heading_frame(const model::StateVector& x, const VirtualInput& realised,
-                              const VirtualInput& commanded, const TractorBoundInputs& bounds,
-                              VirtualInput& u_z) noexcept;
+                              const VirtualInput& commanded, const VirtualInput& drift,
+                              const TractorBoundInputs& bounds, VirtualInput& u_z) noexcept;
   /// The inverse map, the trailer's steering and the rate limits: the command to write.
   ActuatorInput map_to_actuators(const VirtualInput& u_z, const model::StateVector& x,
                                  double beta_rad, const Traction& traction,
@@ -70,6 +71,7 @@ class LmpcController final : public runtime::Controller {
   std::vector<double> bank_speeds_mps_;
   LmpcQp* qp_ = nullptr;
   ActuatorObserver observer_;
+  DriftObserver drift_;
   /// z_r at the window's stages (world frame), 8 x (N + 1).
   Eigen::Matrix<double, kLinearStateSize, Eigen::Dynamic> reference_window_;
   double travelled_m_ = 0.0;  ///< Ground distance since activation, for the start hold.

@@ -1,9 +1,11 @@
 #pragma once
 // Eq. (13) as a banded OCP QP, with the actuators the controller knows. The cost is on the
 // change of the commanded u_z, and each axis's actuator lags its command, so the stage state is
-//   xi_k = (z_k, a_k, c_k-1)   (nx = 16): z, the realised virtual input a, the last command c,
-// the decision du_k = c_k - c_k-1 (nu = 4), and per axis (LaggedAxisModel, exact ZOH)
-//   (p, s, a)_{k+1} = A_l (p, s, a)_k + B_l c_k,   c_k = c_k-1 + du_k;
+//   xi_k = (z_k, a_k, c_k-1, d)   (nx = 20): z, the realised virtual input a, the last command
+// c and the drift d, a constant velocity error of the positions the controller's observer
+// learns (offset-free tracking, docs/lmpc.md); the decision du_k = c_k - c_k-1 (nu = 4); per
+// axis (LaggedAxisModel, exact ZOH)
+//   (p, s, a)_{k+1} = A_l (p, s, a)_k + B_l c_k + (h d, 0, 0),   c_k = c_k-1 + du_k;
 //   min sum_{k<N} 0.5 |z_k - z_r,k|^2_Q + 0.5 |du_k|^2_R + 0.5 |z_N - z_r,N|^2_S
 // subject to, per stage k = 0..N-1 (kRowsPerStage rows, stage-major):
 //   - |z3|, |z4|, |z7|, |z8| <= v_max at k + 1 (k = 0 is the fixed estimate),
@@ -42,7 +44,7 @@
 
 namespace furrow::lmpc {
 
-inline constexpr int kAugmentedStateSize = kLinearStateSize + 2 * kVirtualInputSize;
+inline constexpr int kAugmentedStateSize = kLinearStateSize + 3 * kVirtualInputSize;
 /// Rows per stage: four speeds, the tractor's two input changes, its two commands.
 inline constexpr int kRowsPerStage = 8;
 
@@ -61,10 +63,10 @@ class LmpcQp {
  public:
   /// Builds the QP for `horizon` intervals; throws std::invalid_argument on bad sizes or
   /// an unknown solver name.
-  LmpcQp(const AxisModels& axes, int horizon, const LmpcSettings& settings);
-  /// Without actuator lags; the input bounds start unbounded.
+  LmpcQp(const AxisModels& axes, int horizon, double period_s, const LmpcSettings& settings);
+  /// Without actuator lags (at the paper's 0.2 s); the input bounds start unbounded.
   LmpcQp(const DiscreteLinearModel& model, int horizon, const LmpcSettings& settings)
-      : LmpcQp(without_lag(model), horizon, settings) {}
+      : LmpcQp(without_lag(model), horizon, 0.2, settings) {}
 
   int horizon() const noexcept { return qp_.dims.horizon; }
   /// Sets z_r at stage k (0..N).
@@ -76,10 +78,11 @@ class LmpcQp {
                         double level_lower, double level_upper) noexcept;
   /// Drops (false) or restores (true) the speed bounds for the solves that follow.
   void enforce_speed_bounds(bool enforce) noexcept;
-  /// Solves from z_0 = `state`, the realised virtual input a_0 = `realised_input` and the last
-  /// command c_-1 = `previous_command`.
+  /// Solves from z_0 = `state`, the realised virtual input a_0 = `realised_input`, the last
+  /// command c_-1 = `previous_command` and the drift d = `drift_mps` (per axis).
   ocp::QpSolveReport solve(const LinearState& state, const VirtualInput& realised_input,
-                           const VirtualInput& previous_command) noexcept;
+                           const VirtualInput& previous_command,
+                           const VirtualInput& drift_mps = VirtualInput::Zero()) noexcept;
   /// Actuators at their commands (a_0 = c_-1 = `previous_input`).
   ocp::QpSolveReport solve(const LinearState& state, const VirtualInput& previous_input) noexcept {
     return solve(state, previous_input, previous_input);
@@ -105,7 +108,7 @@ class LmpcQp {
   const SplitCondensedQp* active_set() const noexcept { return active_set_.get(); }
 
  private:
-  void build_stages(const AxisModels& axes, const LmpcSettings& settings);
+  void build_stages(const AxisModels& axes, double period_s, const LmpcSettings& settings);
   void condense();
   void apply_bounds() noexcept;
   bool solve_unconstrained() noexcept;

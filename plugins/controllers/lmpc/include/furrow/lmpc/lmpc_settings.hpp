@@ -70,6 +70,8 @@ struct LmpcSettings {
   /// it is scaled by (this / w)^4, so it weighs the same change of steering angle at every speed
   /// (the across-track virtual input is w^2 tan(kappa delta^t) / L^t). 0: not scheduled.
   double steering_weight_speed_mps = 1.0;
+  /// Share of each tick's position residual the drift d takes (offset-free tracking); 0: off.
+  double drift_gain = 0.05;
 };
 
 runtime::ParameterSchema lmpc_schema();
