@@ -7,6 +7,8 @@
 // non-finite phase, or (realtime) a feedback phase past its deadline, is handled by the
 // fallback (hydrostat to 0, steering held). Stale sensor data beyond the timeout and a stop
 // request end the run with a safe stop written to the hardware. The loop never throws.
+// Its parts live in core/runtime/src: tick_executor (the phases of one tick), loop_log (log.csv
+// from one column table), loop_metrics (summary figures), run_termination (how a run ends).
 
 #include <atomic>
 #include <cstdint>
@@ -16,6 +18,7 @@
 #include <vector>
 
 #include "furrow/runtime/csv_log_writer.hpp"
+#include "furrow/runtime/envelope_metrics.hpp"
 #include "furrow/runtime/plugin.hpp"
 #include "furrow/runtime/run_metrics.hpp"
 #include "furrow/runtime/run_settings.hpp"
@@ -42,6 +45,7 @@ struct RunReport {
   double simulated_time_s = 0.0;
   bool tracking_from_truth = false;
   TrackingError tractor, trailer;
+  EnvelopeMetrics envelope;  ///< The operating-envelope figures (after the start, limits).
   PhaseTimes timing;
   std::uint64_t deadline_misses = 0;  ///< Ticks whose compute exceeded deadline_fraction.
   std::uint64_t overruns = 0;         ///< Ticks whose compute exceeded the whole period.
