@@ -303,8 +303,7 @@ TEST(LmpcController, PredictsFromTheMeasuredSteeringNotFromTheLastCommand) {
               measurement.values(fm::output::delta_t));
     commanded[i] = command.input(fm::input::delta_t);
   }
-  std::printf("steering measured at 0: %.4f rad; at 0.1: %.4f rad\n", commanded[0],
-              commanded[1]);
+  std::printf("steering measured at 0: %.4f rad; at 0.1: %.4f rad\n", commanded[0], commanded[1]);
   // 5 cm left of the path, the last command a left turn. With the steering already at 0.1 rad
   // the vehicle yaws left now and the LMPC counters harder (measured -0.0205 rad) than when the
   // measured angle says the turn has not started (-0.0005 rad).
