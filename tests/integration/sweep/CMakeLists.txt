@@ -11,3 +11,10 @@ if(FURROW_BUILD_TESTS)
     FURROW_SWEEP_FIXTURE_DIR="${SWEEP_FIXTURE_DIR}")
   add_dependencies(furrow_sweep_test furrow_plugin_fixture_crashing_hardware)
 endif()
+
+# The envelope's bounds (3 of its 10 seeds, 216 runs, about a minute on 2 cores): ctest -L envelope.
+furrow_add_test(envelope_bounds_test SOURCES envelope_bounds_test.cpp sweep_files.cpp
+  ../run/process.cpp TIMEOUT 900 LABELS envelope)
+if(TARGET envelope_bounds_test)
+  target_include_directories(envelope_bounds_test PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../run")
+endif()
