@@ -18,3 +18,10 @@ furrow_add_test(envelope_bounds_test SOURCES envelope_bounds_test.cpp sweep_file
 if(TARGET envelope_bounds_test)
   target_include_directories(envelope_bounds_test PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../run")
 endif()
+
+# The sweep through a real single-node Slurm (skipped unless root).
+furrow_add_test(slurm_sweep_test SOURCES slurm_sweep_test.cpp sweep_files.cpp ../run/process.cpp
+  TIMEOUT 300)
+if(TARGET slurm_sweep_test)
+  target_include_directories(slurm_sweep_test PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../run")
+endif()
