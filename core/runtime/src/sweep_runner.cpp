@@ -66,6 +66,7 @@ std::vector<std::string> run_arguments(const SweepCell& cell, const SweepRun& ru
                                         cell.config.string(),
                                         "--out",
                                         directory.string(),
+                                        "--force",  // Its output.txt is already there.
                                         "--quiet"};
   for (const SweepOverride& o : cell.overrides) {
     arguments.push_back("--set");
