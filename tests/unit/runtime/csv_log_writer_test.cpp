@@ -14,33 +14,21 @@
 #include <string>
 
 #include "run_directory.hpp"
+#include "scratch_directory.hpp"
 
 namespace furrow::runtime {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path fresh_directory(const std::string& name) {
-  const fs::path path =
-      fs::temp_directory_path() / ("furrow-csv-log-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(path);
-  fs::create_directories(path);
-  return path;
-}
-
-std::string text_of(const fs::path& path) {
-  std::ifstream file(path);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using furrow::testing::fresh_directory;
+using furrow::testing::text_of;
 
 std::vector<LogColumn> two_columns() {
   return {{"t", ColumnKind::real}, {"segment", ColumnKind::text}};
 }
 
 TEST(CsvLogWriter, WritesTheHeaderThenOneLinePerCommitWithNaNAsAnEmptyCell) {
-  const fs::path path = fresh_directory("rows") / "log.csv";
+  const fs::path path = fresh_directory("csv-log-rows") / "log.csv";
   CsvLogWriter log;
   ASSERT_TRUE(log.open(path, two_columns()));
   log.set(0, 0.25);
@@ -51,7 +39,7 @@ TEST(CsvLogWriter, WritesTheHeaderThenOneLinePerCommitWithNaNAsAnEmptyCell) {
 }
 
 TEST(CsvLogWriter, RefusesASymlinkAtItsPathAndLeavesTheTargetAlone) {
-  const fs::path directory = fresh_directory("symlink");
+  const fs::path directory = fresh_directory("csv-log-symlink");
   std::ofstream(directory / "victim") << "precious";
   fs::create_symlink(directory / "victim", directory / "log.csv");
   CsvLogWriter log;
@@ -62,7 +50,7 @@ TEST(CsvLogWriter, RefusesASymlinkAtItsPathAndLeavesTheTargetAlone) {
 }
 
 TEST(CsvLogWriter, EmptiesAnOldFileItIsGiven) {
-  const fs::path path = fresh_directory("old") / "log.csv";
+  const fs::path path = fresh_directory("csv-log-old") / "log.csv";
   std::ofstream(path) << "old,contents\nmore\n";
   CsvLogWriter log;
   ASSERT_TRUE(log.open(path, two_columns()));
@@ -90,7 +78,7 @@ class FileSizeLimit {
 };
 
 TEST(CsvLogWriter, ARowTheDiskTakesOnlyInPartIsCutOffAgain) {
-  const fs::path path = fresh_directory("full") / "log.csv";
+  const fs::path path = fresh_directory("csv-log-full") / "log.csv";
   CsvLogWriter log;
   ASSERT_TRUE(log.open(path, two_columns()));  // "t,segment\n": 10 bytes.
   std::size_t committed = 0;
@@ -109,7 +97,7 @@ TEST(CsvLogWriter, ARowTheDiskTakesOnlyInPartIsCutOffAgain) {
 }
 
 TEST(CsvLogWriter, KeepsTheDiskSpaceReservedForItsEmptyFile) {
-  const fs::path directory = fresh_directory("reserve");
+  const fs::path directory = fresh_directory("csv-log-reserve");
   RunDirectoryError error;
   const auto run = RunDirectory::prepare({directory / "run", false, false}, error);
   ASSERT_TRUE(run);

@@ -12,33 +12,21 @@
 #include <string>
 
 #include "furrow/runtime/cli.hpp"
+#include "scratch_directory.hpp"
 
 namespace furrow::runtime {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path fresh_directory(const std::string& name) {
-  const fs::path path = fs::temp_directory_path() /
-                        ("furrow-run-directory-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(path);
-  fs::create_directories(path);
-  return path;
-}
-
-std::string text_of(const fs::path& path) {
-  std::ifstream file(path);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using furrow::testing::fresh_directory;
+using furrow::testing::text_of;
 
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream(path) << text;
 }
 
 TEST(RunDirectory, AnEmptyOrAbsentDirectoryIsTakenAsIs) {
-  const fs::path root = fresh_directory("absent");
+  const fs::path root = fresh_directory("run-directory-absent");
   RunDirectoryError error;
   const auto made = RunDirectory::prepare({root / "a" / "b", false, false}, error);
   ASSERT_TRUE(made) << error.message;
@@ -47,7 +35,7 @@ TEST(RunDirectory, AnEmptyOrAbsentDirectoryIsTakenAsIs) {
 }
 
 TEST(RunDirectory, ANonEmptyDirectoryIsRefusedWithoutForce) {
-  const fs::path root = fresh_directory("used");
+  const fs::path root = fresh_directory("run-directory-used");
   write_text(root / "summary.json", "{\"outcome\": \"completed\"}");
   RunDirectoryError error;
   EXPECT_FALSE(RunDirectory::prepare({root, false, false}, error));
@@ -59,7 +47,7 @@ TEST(RunDirectory, ANonEmptyDirectoryIsRefusedWithoutForce) {
 }
 
 TEST(RunDirectory, ForceRemovesThePreviousRunsFilesAndNothingElse) {
-  const fs::path root = fresh_directory("force");
+  const fs::path root = fresh_directory("run-directory-force");
   for (const char* name : {"summary.json", "log.csv", "config.toml", "notes.txt"}) {
     write_text(root / name, "old");
   }
@@ -72,7 +60,7 @@ TEST(RunDirectory, ForceRemovesThePreviousRunsFilesAndNothingElse) {
 }
 
 TEST(RunDirectory, ADefaultDirectoryInUseGivesWayToTheFirstFreeSibling) {
-  const fs::path root = fresh_directory("default");
+  const fs::path root = fresh_directory("run-directory-default");
   fs::create_directories(root / "run");
   write_text(root / "run" / "log.csv", "old");
   fs::create_directories(root / "run-2");
@@ -85,7 +73,7 @@ TEST(RunDirectory, ADefaultDirectoryInUseGivesWayToTheFirstFreeSibling) {
 }
 
 TEST(RunDirectory, ASymlinkAsTheDirectoryIsRefused) {
-  const fs::path root = fresh_directory("link_dir");
+  const fs::path root = fresh_directory("run-directory-link_dir");
   fs::create_directories(root / "target");
   fs::create_directory_symlink(root / "target", root / "link");
   RunDirectoryError error;
@@ -95,7 +83,7 @@ TEST(RunDirectory, ASymlinkAsTheDirectoryIsRefused) {
 }
 
 TEST(RunDirectory, ADirectoryThatCannotBeMadeIsARuntimeFault) {
-  const fs::path root = fresh_directory("unmakeable");
+  const fs::path root = fresh_directory("run-directory-unmakeable");
   write_text(root / "file", "x");
   RunDirectoryError error;
   EXPECT_FALSE(RunDirectory::prepare({root / "file" / "sub", false, false}, error));
@@ -105,7 +93,7 @@ TEST(RunDirectory, ADirectoryThatCannotBeMadeIsARuntimeFault) {
 }
 
 TEST(RunDirectory, AFilePlantedAsASymlinkIsNeverFollowed) {
-  const fs::path root = fresh_directory("planted");
+  const fs::path root = fresh_directory("run-directory-planted");
   RunDirectoryError error;
   const auto made = RunDirectory::prepare({root / "run", false, false}, error);
   ASSERT_TRUE(made);
@@ -119,7 +107,7 @@ TEST(RunDirectory, AFilePlantedAsASymlinkIsNeverFollowed) {
 }
 
 TEST(RunDirectory, AReservedFileStaysEmptyAndAnAtomicWriteReplacesItWhole) {
-  const fs::path root = fresh_directory("reserved");
+  const fs::path root = fresh_directory("run-directory-reserved");
   RunDirectoryError error;
   const auto made = RunDirectory::prepare({root / "run", false, false}, error);
   ASSERT_TRUE(made);
