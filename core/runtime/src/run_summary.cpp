@@ -2,13 +2,13 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 
 #include "envelope_summary.hpp"
 #include "event_summary.hpp"
 #include "json_text.hpp"
+#include "run_directory.hpp"
 
 namespace furrow::runtime {
 
@@ -93,18 +93,7 @@ Status write_summary_json(const std::filesystem::path& path, const RunIdentity& 
        << "  \"events\": " << events_json(report.events) << "\n"
        << "}\n";
 
-  std::filesystem::path temporary = path;
-  temporary += ".tmp";
-  {
-    std::ofstream file(temporary, std::ios::trunc);
-    file << json.str();
-    file.close();
-    if (!file) return Status::error(temporary.string() + ": cannot write summary");
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) return Status::error(path.string() + ": cannot write summary: " + error.message());
-  return Status::ok();
+  return write_file_atomically(path, json.str());
 }
 
 void print_result_table(std::ostream& out, const RunIdentity& identity, const RunReport& report) {

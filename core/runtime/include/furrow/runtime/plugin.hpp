@@ -9,6 +9,7 @@
 // A noexcept hook that throws ends the process through std::terminate; the core's handler
 // then still sends the safe stop through the hardware driver.
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <span>
@@ -36,6 +37,9 @@ struct PluginContext {
   std::uint64_t seed = 0;                           ///< Run seed, for anything random.
   const reference::Reference* reference = nullptr;  ///< The run's reference; outlives plugins.
   std::filesystem::path config_directory{};         ///< For resolving relative paths.
+  /// Set by SIGINT/SIGTERM; a setup hook that waits (a driver waiting for its vehicle) polls
+  /// it and returns an error when it is set. Null outside `furrow run`.
+  const std::atomic<bool>* stop_requested = nullptr;
 };
 
 class Plugin {
