@@ -65,6 +65,36 @@ void MheArrivalCost::reset(const Eigen::Ref<const Eigen::VectorXd>& state,
   }
 }
 
+void MheArrivalCost::set_process_noise_variance(
+    const Eigen::Ref<const Eigen::VectorXd>& variance) noexcept {
+  options_.process_noise_covariance.setZero();
+  options_.process_noise_covariance.diagonal() = variance.cwiseMax(0.0);
+}
+
+void MheArrivalCost::anchor(int index, double value, double variance) noexcept {
+  if (index < 0 || index >= nz_ || !(variance > 0.0) || !std::isfinite(variance) ||
+      !std::isfinite(value)) {
+    return;
+  }
+  // The other components' marginal information is the Schur complement W_rr - W_ri W_ir / W_ii.
+  const double pivot = weight_(index, index);
+  if (pivot > 0.0) {
+    for (int j = 0; j < nz_; ++j) {
+      if (j == index) continue;
+      for (int k = 0; k < nz_; ++k) {
+        if (k != index) weight_(j, k) -= weight_(j, index) * weight_(index, k) / pivot;
+      }
+    }
+  }
+  weight_.row(index).setZero();
+  weight_.col(index).setZero();
+  weight_(index, index) = 1.0 / variance;
+  covariance_.row(index).setZero();
+  covariance_.col(index).setZero();
+  covariance_(index, index) = variance;
+  state_(index) = value;
+}
+
 double MheArrivalCost::value(const Eigen::Ref<const Eigen::VectorXd>& z) const noexcept {
   double total = 0.0;
   for (int i = 0; i < nz_; ++i) {

@@ -236,6 +236,8 @@ class Kernel final : public MheRecursiveQp {
 
   MheRecursiveResult prepare(const OcpQp& qp) noexcept override {
     prepared_ = false;
+    newest_predicted_ = false;
+    newest_factored_ = false;
     const int N = dims_.horizon;
     for (int k = 0; k < N; ++k) {
       if (!qp.S[k].isZero(0.0)) return {MheRecursiveStatus::not_applicable, "S_k is not zero"};
@@ -281,16 +283,35 @@ class Kernel final : public MheRecursiveQp {
     return {MheRecursiveStatus::solved, {}};
   }
 
+  MheRecursiveResult predict_newest(const OcpQp& qp, Eigen::Ref<Eigen::VectorXd> mean,
+                                    Eigen::Ref<Eigen::MatrixXd> covariance) noexcept override {
+    if (!prepared_) return {MheRecursiveStatus::not_applicable, "predict without prepare"};
+    newest_predicted_ = false;
+    const MheRecursiveResult finished = finish_newest_interval(qp);
+    if (!finished.solved()) return finished;
+    mean = mean_[dims_.horizon - 1];
+    covariance = prediction_;
+    newest_predicted_ = true;
+    return finished;
+  }
+
+  bool newest_covariance(Eigen::Ref<Eigen::MatrixXd> covariance) const noexcept override {
+    if (!newest_factored_) return false;
+    covariance.noalias() = factor_inverse_.transpose().lazyProduct(factor_inverse_);
+    return true;
+  }
+
   MheRecursiveResult solve(const OcpQp& qp, OcpQpSolution& solution,
                            double feasibility_tolerance) noexcept override {
     if (!prepared_) return {MheRecursiveStatus::not_applicable, "solve without prepare"};
     const int N = dims_.horizon;
-    // Interval N-1 with its newest terms, then node N.
-    prediction_ = last_prediction_partial_;
-    mean_[N - 1] = last_mean_partial_;
-    if (!finish_interval(N - 1, qp)) {
-      return {MheRecursiveStatus::not_applicable, "prediction covariance not positive definite"};
+    newest_factored_ = false;
+    // Interval N-1 with its newest terms (unless predict_newest() finished it), then node N.
+    if (!newest_predicted_) {
+      const MheRecursiveResult finished = finish_newest_interval(qp);
+      if (!finished.solved()) return finished;
     }
+    newest_predicted_ = false;
     info_ = prediction_inverse_;
     info_ += map_z(qp.Q[N]);
     info_vector_.noalias() = -prediction_inverse_ * mean_[N - 1];
@@ -299,6 +320,7 @@ class Kernel final : public MheRecursiveQp {
       return {MheRecursiveStatus::not_applicable, "node N cost not positive definite"};
     }
     lower_inverse(factor_, factor_inverse_);
+    newest_factored_ = true;
     innovation_.noalias() = factor_inverse_ * info_vector_;
     unconstrained_.noalias() = -factor_inverse_.transpose() * innovation_;
     step_ = unconstrained_;
@@ -364,6 +386,17 @@ class Kernel final : public MheRecursiveQp {
       if (!(v(i) >= lower(i) - tolerance && v(i) <= upper(i) + tolerance)) return false;
     }
     return true;
+  }
+
+  /// Interval N-1 from prepare()'s partial prediction and the newest input terms.
+  MheRecursiveResult finish_newest_interval(const OcpQp& qp) noexcept {
+    const int N = dims_.horizon;
+    prediction_ = last_prediction_partial_;
+    mean_[N - 1] = last_mean_partial_;
+    if (!finish_interval(N - 1, qp)) {
+      return {MheRecursiveStatus::not_applicable, "prediction covariance not positive definite"};
+    }
+    return {MheRecursiveStatus::solved, {}};
   }
 
   /// With prediction_ = A P^-1 A' and mean_[k] = A dhat + b: adds the input's part of interval
@@ -451,6 +484,8 @@ class Kernel final : public MheRecursiveQp {
   int nz_;
   int nw_;
   bool prepared_ = false;
+  bool newest_predicted_ = false;  ///< predict_newest() finished interval N-1 for solve().
+  bool newest_factored_ = false;   ///< factor_inverse_ holds node N's factor (newest_covariance).
 
   // Per interval k: minimisers of V_k and of the input cost, the predicted mean m_k, and what
   // the smoother needs: P_k^-1 A_k' = L_k^-T W_k, the inverse Cholesky factor of M_k,

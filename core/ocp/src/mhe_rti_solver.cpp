@@ -58,8 +58,7 @@ MheRtiSolver::MheRtiSolver(DiscreteDynamics& dynamics, int horizon, Eigen::Matri
   qp_.initial_state_fixed = false;
   qp_solution_ = OcpQpSolution(dims);
   qp_tolerance_ = qp_options.tolerance;
-  if (options_.prepared_recursion && nz_ <= MheRecursiveQp::kMaxStates &&
-      nw_ <= MheRecursiveQp::kMaxStates) {
+  if (nz_ <= MheRecursiveQp::kMaxStates && nw_ <= MheRecursiveQp::kMaxStates) {
     recursion_ = make_mhe_recursive_qp(dims);
   }
   iterate_ = ShootingTrajectory(horizon_, nz_, nw_);
@@ -79,6 +78,10 @@ MheRtiSolver::MheRtiSolver(DiscreteDynamics& dynamics, int horizon, Eigen::Matri
   shift_A_ = Eigen::MatrixXd::Zero(nz_, nz_);
   shift_B_ = Eigen::MatrixXd::Zero(nz_, nw_);
   last_interval_next_ = Eigen::VectorXd::Zero(nz_);
+  predicted_state_ = Eigen::VectorXd::Zero(nz_);
+  predicted_step_ = Eigen::VectorXd::Zero(nz_);
+  predicted_covariance_ = Eigen::MatrixXd::Zero(nz_, nz_);
+  newest_covariance_ = Eigen::MatrixXd::Zero(nz_, nz_);
   output_row_start_.assign(ny_ + 1, 0);
   for (int r = 0; r < ny_; ++r) {
     for (int i = 0; i < nz_; ++i) {
@@ -110,7 +113,9 @@ void MheRtiSolver::initialize(const Eigen::Ref<const Eigen::VectorXd>& state_gue
   first_measured_ = horizon_;
   prepared_ = false;
   recursion_prepared_ = false;
+  predicted_ = false;
   last_interval_linearized_ = false;
+  newest_covariance_.setZero();
 }
 
 void MheRtiSolver::assemble_node_cost(int node) noexcept {
@@ -182,6 +187,7 @@ PrepareResult MheRtiSolver::prepare() noexcept {
   const auto start = std::chrono::steady_clock::now();
   PrepareResult result;
   recursion_prepared_ = false;
+  predicted_ = false;
   for (int k = 0; k < horizon_; ++k) {
     linearize_interval(k);
     assemble_node_cost(k);
@@ -228,6 +234,20 @@ void MheRtiSolver::set_newest_interval(const Eigen::Ref<const Eigen::VectorXd>& 
   input_weight_[horizon_ - 1] = weight;
 }
 
+bool MheRtiSolver::predict_newest() noexcept {
+  predicted_ = false;
+  if (!prepared_ || !recursion_prepared_) return false;
+  assemble_interval_cost(horizon_ - 1);
+  if (!recursion_->predict_newest(qp_, predicted_step_, predicted_covariance_).solved()) {
+    return false;
+  }
+  predicted_state_ = iterate_.x[horizon_];
+  predicted_state_ += predicted_step_;
+  predicted_covariance_ *= 2.0;
+  predicted_ = true;
+  return true;
+}
+
 OcpSolveResult MheRtiSolver::feedback() noexcept {
   const auto start = std::chrono::steady_clock::now();
   OcpSolveResult result;
@@ -244,6 +264,11 @@ OcpSolveResult MheRtiSolver::feedback() noexcept {
   if (last_used_backend_) {
     ++backend_solves_;
     last_report_ = qp_solver_->solve(qp_, qp_solution_);
+  }
+  if (!recursion_ || !recursion_->newest_covariance(newest_covariance_)) {
+    if (predicted_) newest_covariance_ = predicted_covariance_;
+  } else {
+    newest_covariance_ *= 2.0;
   }
   result.iterations = last_report_.iterations;
   result.kkt_residual = last_report_.kkt_residual;
@@ -289,6 +314,7 @@ OcpSolveResult MheRtiSolver::feedback() noexcept {
 bool MheRtiSolver::solve_by_recursion() noexcept {
   if (!recursion_prepared_) return false;
   recursion_prepared_ = false;
+  if (!options_.prepared_recursion) return false;
   if (!recursion_->solve(qp_, qp_solution_, qp_tolerance_).solved()) return false;
   // The backend's acceptance test, so that both paths deliver the same accuracy.
   const double residual = kkt_residual(qp_, qp_solution_);

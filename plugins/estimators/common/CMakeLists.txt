@@ -1,5 +1,6 @@
-# plugins/estimators/common: parameter-declaration and -reading helpers shared by the estimator plugins (not a plugin).
-add_library(furrow_estimator_common STATIC src/parameter_helpers.cpp)
+# plugins/estimators/common: helpers shared by the estimator plugins (not a plugin): parameter
+# declaration and reading, the chi-square innovation gate.
+add_library(furrow_estimator_common STATIC src/parameter_helpers.cpp src/chi_square_gate.cpp)
 target_include_directories(furrow_estimator_common PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
-target_link_libraries(furrow_estimator_common PUBLIC Furrow::runtime)
+target_link_libraries(furrow_estimator_common PUBLIC Furrow::runtime Boost::headers)
 target_compile_features(furrow_estimator_common PUBLIC cxx_std_20)

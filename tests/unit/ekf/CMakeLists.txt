@@ -1,6 +1,5 @@
 # tests/unit/ekf: the ISL-LMPC extended Kalman filter, driven directly and through its plugin class.
 foreach(contract
-    chi_square_gate
     discrete_model
     consistency
     rejects_outliers

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -95,9 +96,9 @@ TEST(EkfEstimatorPlugin, FeedbackPublishesTheCommonEstimateWithFullTractionAndMe
   ASSERT_TRUE(estimator.configure(defaults_of(EkfEstimator::schema()), context()).is_ok());
   ASSERT_TRUE(estimator.activate().is_ok());
   const std::vector<std::string> names = estimator.diagnostic_names();
-  ASSERT_EQ(names,
-            (std::vector<std::string>{"rejected_gnss", "rejected_speed", "nis", "nis_speed",
-                                      "gnss_used", "speed_used", "resets", "reinitialisations"}));
+  ASSERT_EQ(names, (std::vector<std::string>{"rejected_gnss", "rejected_speed", "nis", "nis_speed",
+                                             "gnss_used", "speed_used", "resets",
+                                             "reinitialisations", "heading_std_rad"}));
 
   testing::SyntheticVehicle vehicle(testing::SyntheticVehicleOptions{.seed = 71});
   runtime::Measurement no_fix = vehicle.measurement();
@@ -131,6 +132,12 @@ TEST(EkfEstimatorPlugin, FeedbackPublishesTheCommonEstimateWithFullTractionAndMe
   EXPECT_EQ(values[5], 1.0);
   EXPECT_EQ(values[6], 0.0);
   EXPECT_EQ(values[7], 0.0);
+  // After 12 s of driving the heading is known to a few hundredths of a radian (0.5 at the
+  // first fix, where the 0.2 m antenna baseline says little).
+  EXPECT_DOUBLE_EQ(values[8], std::sqrt(estimator.filter()->covariance()(model::state::psit,
+                                                                         model::state::psit)));
+  EXPECT_GT(values[8], 0.0);
+  EXPECT_LT(values[8], 0.1);
 
   // activate() starts over: the next fix initialises again.
   ASSERT_TRUE(estimator.activate().is_ok());

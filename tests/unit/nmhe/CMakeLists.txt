@@ -22,7 +22,9 @@ foreach(contract
     learns_traction
     tick_path
     estimator_plugin
-    survives_gnss_faults)
+    survives_gnss_faults
+    gates_gnss_outliers
+    holds_traction_on_straights)
   furrow_add_test(nmhe_${contract}_test
     SOURCES nmhe_${contract}_test.cpp
     LIBRARIES furrow_nmhe_core furrow_sim_core

@@ -37,7 +37,7 @@ std::vector<runtime::Measurement> slalom_measurements(int ticks) {
   return out;
 }
 
-TEST(NmheEstimatorPlugin, DeclaresThePapersDefaults) {
+TEST(NmheEstimatorPlugin, DeclaresThePapersSigmasAndTheTractionRandomWalkThatHolds) {
   const runtime::ParameterSchema schema = NmheEstimator::schema();
   const auto real_default = [&](const char* key) {
     const runtime::ParameterSpec* spec = schema.find(key);
@@ -54,8 +54,15 @@ TEST(NmheEstimatorPlugin, DeclaresThePapersDefaults) {
   EXPECT_NEAR(real_default(keys::kDrawbarLimit), 20.0 * M_PI / 180.0, 1e-12);
   const runtime::ParameterSpec* d = schema.find(keys::kDUpdate);
   ASSERT_NE(d, nullptr);
+  // The paper's D_update except the traction: 0.25 per period (the paper) lets kappa and eta
+  // wander over their whole range within one window (docs/nmhe.md, "Arrival cost").
   EXPECT_EQ(std::get<std::vector<double>>(*d->default_value),
-            (std::vector<double>{10, 10, 0.1, 10, 10, 0.1, 0.25, 0.25, 0.25, 1, 1}));
+            (std::vector<double>{10, 10, 0.1, 10, 10, 0.1, 0.01, 1e-4, 1e-4, 1, 1}));
+  EXPECT_DOUBLE_EQ(real_default(keys::kGatingProbability), 0.999);
+  EXPECT_DOUBLE_EQ(real_default(keys::kGatingModelError), 0.1);
+  const runtime::ParameterSpec* gating = schema.find(keys::kGatingEnabled);
+  ASSERT_NE(gating, nullptr);
+  EXPECT_TRUE(std::get<bool>(*gating->default_value));
 }
 
 TEST(NmheEstimatorPlugin, DefaultWindowIsFifteenIntervalsAtTheFivehertzPeriod) {
@@ -119,6 +126,14 @@ TEST(NmheEstimatorPlugin, WaitsForTheFirstGnssFixThenPublishesALearntTractionEst
   EXPECT_EQ(diagnostics[5], 16.0);  // full window
   ASSERT_EQ(estimator.diagnostic_names()[8], "backend_qp_solves");
   EXPECT_LE(diagnostics[8], 30.0);  // At most one per tick.
+  ASSERT_EQ(estimator.diagnostic_names().size(), 14u);
+  EXPECT_EQ(estimator.diagnostic_names()[9], "rejected_gnss");
+  EXPECT_EQ(estimator.diagnostic_names()[11], "gnss_used");
+  EXPECT_EQ(estimator.diagnostic_names()[13], "heading_std_rad");
+  EXPECT_EQ(diagnostics[9], 0.0);   // No fix refused.
+  EXPECT_EQ(diagnostics[11], 1.0);  // This tick's fix fused.
+  EXPECT_GT(diagnostics[13], 0.0);  // The heading's standard deviation, finite and positive.
+  EXPECT_LT(diagnostics[13], 1.0);
 }
 
 TEST(NmheEstimatorPlugin, WindowConstantDrawbarModelEstimatesBetaAsAnAugmentedState) {

@@ -100,10 +100,11 @@ TEST(NmheLearnsTraction, ConvergesToWetGroundWithinTenSecondsOfTheStep) {
   // The yaw angles are not measured; they follow from the GNSS tracks, the measured hitch
   // angle (beta = psi^t - link yaw) and the model: measured worst 0.100 rad.
   EXPECT_LT(wet.worst_yaw_rad, 0.15);
-  // eta: the trailer steers on every slalom half-period, measured mean error 0.079 and worst
-  // 0.236 after settling. kappa is seen only through the tractor's yaw rate, which the sim's
-  // lagged steering and eq. (1)'s tan(kappa delta^t) share with mu: mean 0.166, and it swings
-  // towards its bound at the slalom's turning points (worst 0.70), see docs/nmhe.md.
+  // eta: the trailer steers on every slalom half-period, measured mean error 0.050 and worst
+  // 0.134 after settling. kappa is seen only through the tractor's yaw rate, which the sim's
+  // lagged steering and eq. (1)'s tan(kappa delta^t) share with mu, and its random walk is
+  // slow (1e-4 per period) and held while the window's mean steering passes through zero:
+  // mean 0.233, it moves from 1 towards 0.7 over the 40 s (docs/nmhe.md).
   EXPECT_LT(wet.mean_eta, 0.12);
   EXPECT_LT(wet.worst_eta, 0.35);
   EXPECT_LT(wet.mean_kappa, 0.25);
@@ -135,7 +136,7 @@ TEST(NmheLearnsTraction, PreparedRecursionGivesTheInteriorPointsEstimates) {
   print("interior point, wet 30-60 s", errors_between(b, kWetFromS + 10.0, 60.0));
   // The interior point stops at a KKT residual of 1e-7; in the weakly observable directions
   // (kappa, eta) that leaves primal errors far above 1e-7, which the next windows carry on.
-  // Measured gaps 7.4e-6 (state) and 2.6e-4 (traction); the bounds allow about 10x that and
+  // Measured gaps 2.2e-6 (state) and 7.6e-5 (traction); the bounds allow over 10x that and
   // stay two orders below the accuracy bounds of the test above.
   EXPECT_LT(state_gap, 1e-4);
   EXPECT_LT(parameter_gap, 3e-3);

@@ -72,9 +72,11 @@ inline runtime::PluginContext drive_context(const reference::Reference& referenc
   return context;
 }
 
-/// Runs `ticks` periods of 0.2 s; every record is the tick's feedback result.
-inline std::vector<DriveRecord> drive(Nmhe& nmhe, const runtime::ParameterSet& sim_parameters,
-                                      int ticks, std::uint64_t seed = 3) {
+/// Runs `ticks` periods of 0.2 s under command(t); every record is the tick's feedback result.
+template <class CommandOfTime>
+std::vector<DriveRecord> drive_with(Nmhe& nmhe, const runtime::ParameterSet& sim_parameters,
+                                    int ticks, CommandOfTime command_of_time,
+                                    std::uint64_t seed = 3) {
   static const StartPose start;
   sim::SimulatedVehicle vehicle;
   const runtime::Status configured = vehicle.configure(sim_parameters, drive_context(start, seed));
@@ -92,11 +94,17 @@ inline std::vector<DriveRecord> drive(Nmhe& nmhe, const runtime::ParameterSet& s
     record.gnss_valid = measurement.gnss_valid();
     record.status = nmhe.feedback(measurement, estimate);
     record.estimate = estimate;
-    (void)vehicle.write(slalom_command(record.time_s));
+    (void)vehicle.write(command_of_time(record.time_s));
     (void)nmhe.prepare();
     records.push_back(record);
   }
   return records;
+}
+
+/// drive_with() under the slalom.
+inline std::vector<DriveRecord> drive(Nmhe& nmhe, const runtime::ParameterSet& sim_parameters,
+                                      int ticks, std::uint64_t seed = 3) {
+  return drive_with(nmhe, sim_parameters, ticks, slalom_command, seed);
 }
 
 inline bool within_bounds(const runtime::Estimate& e, double drawbar_limit_rad) {

@@ -1,7 +1,7 @@
 // A 5 s GNSS dropout (the GNSS residuals drop out of the cost through zero weights) and a 1 s
-// burst of 1 m outliers do not make the NMHE diverge: every estimate stays finite and within
-// its bounds, the position error stays bounded through the dropout, and the estimate comes
-// back to the truth once the faults end.
+// burst of 1 m outliers (refused by the innovation gate) do not make the NMHE diverge: every
+// estimate stays finite and within its bounds, the position error stays bounded through the
+// dropout, and the estimate comes back to the truth once the faults end.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -59,15 +59,16 @@ TEST(NmheSurvivesGnssFaults, FiveSecondDropoutAndOutlierBurstStayBoundedAndRecov
       "worst position error: before %.3f, dropout %.3f, after %.3f, outliers %.3f, "
       "after %.3f m\n",
       before, dropout, after_dropout, outliers, after_outliers);
-  // Measured: 0.064 / 0.89 / 0.052 / 1.29 / 0.062 m. During the dropout the positions are
-  // dead-reckoned on the model with unmeasured yaw (errors up to ~0.15 rad at 1 m/s for 5 s:
-  // ~0.75 m); 3 s after the fix returns the error is back at the GNSS-noise level. The NMHE
-  // has no outlier gate (the paper's has none): during the burst it follows the 1 m offset
-  // (and the model's extrapolation of it), and recovers once the burst ends.
+  // Measured: 0.060 / 0.46 / 0.073 / 0.030 / 0.063 m. During the dropout the positions are
+  // dead-reckoned on the model with the heading and traction the arrival cost holds (it stops
+  // forgetting once fewer than half the window's nodes hold a fix); 3 s after the fix returns
+  // the error is back at the GNSS-noise level. The innovation gate refuses the burst's five
+  // fixes, so the estimate does not follow the 1 m offset.
   EXPECT_LT(before, 0.12);
-  EXPECT_LT(dropout, 1.2);
+  EXPECT_LT(dropout, 0.6);
   EXPECT_LT(after_dropout, 0.12);
-  EXPECT_LT(outliers, 2.0);
+  EXPECT_LT(outliers, 0.12);
+  EXPECT_EQ(nmhe.counters().rejected_gnss, 5);
   EXPECT_LT(after_outliers, 0.12);
 }
 

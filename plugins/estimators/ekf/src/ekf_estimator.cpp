@@ -1,5 +1,7 @@
 #include "furrow/ekf/ekf_estimator.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 
 #include "furrow/ekf/ekf_parameters.hpp"
@@ -7,9 +9,9 @@
 namespace furrow::ekf {
 
 namespace {
-constexpr const char* kDiagnosticNames[] = {"rejected_gnss", "rejected_speed",   "nis",
-                                            "nis_speed",     "gnss_used",        "speed_used",
-                                            "resets",        "reinitialisations"};
+constexpr const char* kDiagnosticNames[] = {
+    "rejected_gnss",     "rejected_speed", "nis", "nis_speed", "gnss_used", "speed_used", "resets",
+    "reinitialisations", "heading_std_rad"};
 constexpr std::size_t kDiagnosticCount = std::size(kDiagnosticNames);
 }  // namespace
 
@@ -48,6 +50,15 @@ std::vector<std::string> EkfEstimator::diagnostic_names() const {
   return {std::begin(kDiagnosticNames), std::end(kDiagnosticNames)};
 }
 
+double EkfEstimator::heading_std_rad() const noexcept {
+  // At rest the heading is unobservable: the two antennas are 0.2 m apart in the forward
+  // layout (0.2 rad of noise) and the track does not move, so this stays near its initial
+  // 0.5 rad until the vehicle drives; 0 before the first fix.
+  if (!filter_ || !filter_->initialised()) return 0.0;
+  const double variance = filter_->covariance()(model::state::psit, model::state::psit);
+  return std::sqrt(std::max(0.0, variance));
+}
+
 void EkfEstimator::diagnostics(std::span<double> values) const noexcept {
   const EkfCounters counters = filter_ ? filter_->counters() : EkfCounters{};
   const double all[kDiagnosticCount] = {static_cast<double>(counters.rejected_gnss),
@@ -57,7 +68,8 @@ void EkfEstimator::diagnostics(std::span<double> values) const noexcept {
                                         counters.gnss_used ? 1.0 : 0.0,
                                         counters.speed_used ? 1.0 : 0.0,
                                         static_cast<double>(counters.resets),
-                                        static_cast<double>(counters.reinitialisations)};
+                                        static_cast<double>(counters.reinitialisations),
+                                        heading_std_rad()};
   for (std::size_t i = 0; i < values.size() && i < kDiagnosticCount; ++i) values[i] = all[i];
 }
 

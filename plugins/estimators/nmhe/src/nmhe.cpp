@@ -113,6 +113,15 @@ Nmhe::Nmhe(const NmheOptions& options, const model::VehicleConstants& constants,
         options_.d_update[kPaperIndexOfParameter[constant[i]]];
   }
   initial_weight_ = process_noise_variance.cwiseInverse();
+  Eigen::VectorXd hold_variance = process_noise_variance;
+  for (int i = 0; i < nx; ++i) {
+    hold_variance(i) = std::min(hold_variance(i), options_.d_hold[kPaperIndexOfState[i]]);
+  }
+  for (std::size_t i = 0; i < constant.size(); ++i) {
+    const int z = nx + static_cast<int>(i);
+    hold_variance(z) =
+        std::min(hold_variance(z), options_.d_hold[kPaperIndexOfParameter[constant[i]]]);
+  }
 
   ocp::MheArrivalCostOptions arrival;
   arrival.process_noise_covariance = process_noise_variance.asDiagonal();
@@ -141,6 +150,15 @@ Nmhe::Nmhe(const NmheOptions& options, const model::VehicleConstants& constants,
     solver_->state_upper(nx + par::beta) = options_.drawbar_limit_rad;
   }
 
+  forgetting_ = std::make_unique<ArrivalForgetting>(
+      options_, constants_, process_noise_variance, hold_variance,
+      state_index_of_parameter(par::mu), state_index_of_parameter(par::kappa),
+      state_index_of_parameter(par::eta));
+  process_noise_ = process_noise_variance;
+  if (options_.gating_enabled) {
+    gate_ =
+        GnssGate(options_.gate_probability, options_.sigma_position_m, options_.gate_model_error_m);
+  }
   node_measurement_ = Eigen::VectorXd::Zero(ny);
   node_weight_ = Eigen::VectorXd::Zero(ny);
   interval_measurement_ = Eigen::VectorXd::Zero(nw);
@@ -162,11 +180,12 @@ int Nmhe::state_index_of_parameter(int parameter) const noexcept {
 void Nmhe::reset() noexcept {
   started_ = false;
   prepare_pending_ = false;
+  consecutive_rejections_ = 0;
   counters_ = NmheCounters{};
   last_good_ = runtime::Estimate{};
 }
 
-void Nmhe::start(const runtime::Measurement& m) noexcept {
+void Nmhe::start(const runtime::Measurement& m, const runtime::Estimate* keep) noexcept {
   const Eigen::Vector2d tractor(m.values(out::xt), m.values(out::yt));
   const Eigen::Vector2d trailer(m.values(out::xi), m.values(out::yi));
   const double beta =
@@ -175,22 +194,27 @@ void Nmhe::start(const runtime::Measurement& m) noexcept {
           : 0.0;
   const double delta_i = usable(m, out::delta_i) ? m.values(out::delta_i) : 0.0;
   // Heading from the two antennas (exact when drawbar and trailer are aligned), then
-  // psi^t - psi^i = beta + delta^i.
+  // psi^t - psi^i = beta + delta^i. A restart keeps the last estimate's headings instead: the
+  // antennas are only 0.2 m apart in the forward layout (0.2 rad of noise), and the yaw stays
+  // continuous over laps.
   const Eigen::Vector2d towing = tractor - trailer;
-  const double psi_i = std::atan2(towing.y(), towing.x());
+  const double psi_i = keep ? keep->state(st::psii) : std::atan2(towing.y(), towing.x());
+  const double traction[3] = {keep ? keep->parameters(par::mu) : options_.initial_traction,
+                              keep ? keep->parameters(par::kappa) : options_.initial_traction,
+                              keep ? keep->parameters(par::eta) : options_.initial_traction};
   state_guess_.setZero();
   state_guess_(st::xt) = tractor.x();
   state_guess_(st::yt) = tractor.y();
-  state_guess_(st::psit) = psi_i + beta + delta_i;
+  state_guess_(st::psit) = keep ? keep->state(st::psit) : psi_i + beta + delta_i;
   state_guess_(st::xi) = trailer.x();
   state_guess_(st::yi) = trailer.y();
   // The link's yaw psi^L = psi^i + delta^i when the state carries it.
   state_guess_(st::psii) =
       options_.drawbar_model == DrawbarModel::link_yaw ? psi_i + delta_i : psi_i;
-  state_guess_(st::v) = usable(m, out::v) ? std::max(0.0, m.values(out::v)) : 0.0;
-  for (int parameter : {par::mu, par::kappa, par::eta}) {
-    state_guess_(state_index_of_parameter(parameter)) = options_.initial_traction;
-  }
+  const double measured_speed = usable(m, out::v) ? std::max(0.0, m.values(out::v)) : 0.0;
+  state_guess_(st::v) = keep ? keep->state(st::v) : measured_speed;
+  const int parameters[3] = {par::mu, par::kappa, par::eta};
+  for (int i = 0; i < 3; ++i) state_guess_(state_index_of_parameter(parameters[i])) = traction[i];
   const int beta_state = state_index_of_parameter(par::beta);
   if (beta_state >= 0) state_guess_(beta_state) = beta;
   input_guess_.setZero();
@@ -207,12 +231,88 @@ void Nmhe::start(const runtime::Measurement& m) noexcept {
   previous_measurement_ = m;
   started_ = true;
   prepare_pending_ = false;
+  consecutive_rejections_ = 0;
+  for (bool& held : held_) held = false;
   last_good_.time_s = m.time_s;
   last_good_.state = state_guess_.head(model::kStateSize);
   last_good_.state(st::psii) = psi_i;
-  last_good_.parameters << options_.initial_traction, options_.initial_traction,
-      options_.initial_traction, beta;
+  last_good_.parameters << traction[0], traction[1], traction[2], beta;
   last_good_.traction_estimated = true;
+}
+
+Nmhe::FixVerdict Nmhe::gate_fix() noexcept {
+  counters_.nis = 0.0;
+  // Node rows 0..3 are the GNSS coordinates (constructor); a fix needs all four.
+  for (int r = 0; r < 4; ++r) {
+    if (!(node_weight_(r) > 0.0)) return FixVerdict::none;
+  }
+  if (!options_.gating_enabled || !solver_->predict_newest()) return FixVerdict::used;
+  counters_.nis = gate_.nis(node_measurement_.head<4>(), solver_->predicted_state(),
+                            solver_->predicted_covariance());
+  if (gate_.accepts(counters_.nis)) return FixVerdict::used;
+  ++counters_.rejected_gnss;
+  ++consecutive_rejections_;
+  // With no fix left in the window (a fix returning after a dropout) the prediction is dead
+  // reckoning through ground the window never saw, and a traction change there is no
+  // outlier: the window restarts from the fix at once.
+  bool dead_reckoned = true;
+  for (int k = 0; k < solver_->horizon() && dead_reckoned; ++k) {
+    dead_reckoned = !(solver_->node_weight(k)(0) > 0.0);
+  }
+  if (options_.gate_restart_after_rejections > 0 &&
+      (dead_reckoned || consecutive_rejections_ >= options_.gate_restart_after_rejections)) {
+    return FixVerdict::restart;
+  }
+  node_weight_.head<4>().setZero();
+  return FixVerdict::rejected;
+}
+
+Excitation Nmhe::set_forgetting() noexcept {
+  if (!options_.hold_unexcited || !solver_->window_full()) return Excitation{};
+  // Nodes 1..N stay in the window after the shift. The window re-learns the positions,
+  // headings and traction by itself only while at least half of them hold a fix; from there
+  // on the arrival cost must keep them (a GNSS dropout), so it stops forgetting while the
+  // last fixes leave and it absorbs what they show.
+  int fixes = 0;
+  for (int k = 1; k <= solver_->horizon(); ++k) fixes += solver_->node_weight(k)(0) > 0.0 ? 1 : 0;
+  const bool gnss_in_window = 2 * fixes >= solver_->horizon();
+  // Sustained steering over the window (its mean) shows kappa and eta; the zero-mean steering
+  // corrections of a straight do not, beyond what the model's actuator errors hide.
+  double delta_t = 0.0;
+  double delta_i = 0.0;
+  for (const Eigen::VectorXd& w : solver_->iterate().u) {
+    delta_t += w(model::input::delta_t);
+    delta_i += w(model::input::delta_i);
+  }
+  const double intervals = static_cast<double>(solver_->horizon());
+  const Excitation e = forgetting_->excitation(solver_->iterate().x[0], delta_t / intervals,
+                                               delta_i / intervals, gnss_in_window);
+  forgetting_->variance(e, process_noise_);
+  solver_->set_arrival_process_noise(process_noise_);
+  return e;
+}
+
+void Nmhe::hold_unexcited(const Excitation& e) noexcept {
+  // Below this excitation the window's data says too little to keep a parameter where it was
+  // learnt, so the arrival cost takes over the window's estimate and its confidence (the
+  // window-constant parameter's variance at node N is its variance at node 0).
+  constexpr double kHoldExcitation = 0.25;
+  // What weak data can still do to a held parameter: on a straight the only information on
+  // kappa and eta is the response to zero-mean steering corrections, which the model's
+  // actuator errors bias, so the hold is nearly a freeze (at most 0.01 of standard deviation,
+  // less when the window knew the value better).
+  constexpr double kHoldVariance = 1e-3;
+  const int parameters[3] = {par::mu, par::kappa, par::eta};
+  const double excitation[3] = {e.mu, e.kappa, e.eta};
+  for (int i = 0; i < 3; ++i) {
+    const bool unexcited = excitation[i] < kHoldExcitation;
+    if (unexcited && !held_[i]) {
+      const int z = state_index_of_parameter(parameters[i]);
+      const double variance = std::min(kHoldVariance, solver_->newest_covariance()(z, z));
+      solver_->anchor_arrival(z, solver_->iterate().x[0](z), variance);
+    }
+    held_[i] = unexcited;
+  }
 }
 
 void Nmhe::fill_node_data(const runtime::Measurement& m) noexcept {
@@ -280,19 +380,34 @@ runtime::TickStatus Nmhe::feedback(const runtime::Measurement& measurement,
       counters_.last_status = static_cast<int>(runtime::TickCode::failed);
       return runtime::TickStatus::failed("nmhe waiting for the first GNSS fix");
     }
-    start(measurement);
+    start(measurement, nullptr);
   } else if (prepare_pending_) {
     const runtime::TickStatus prepared = prepare();  // The caller skipped it.
     if (!prepared.usable()) return prepared;
   }
   fill_node_data(measurement);
   fill_interval_data(measurement);
-  solver_->set_newest_node(node_measurement_, node_weight_);
   solver_->set_newest_interval(interval_measurement_, interval_weight_);
+  const FixVerdict verdict = gate_fix();
+  if (verdict == FixVerdict::restart) {
+    ++counters_.reinitialisations;
+    const runtime::Estimate keep = last_good_;
+    start(measurement, &keep);
+    fill_node_data(measurement);
+    fill_interval_data(measurement);
+    solver_->set_newest_interval(interval_measurement_, interval_weight_);
+  }
+  consecutive_rejections_ = verdict == FixVerdict::rejected ? consecutive_rejections_ : 0;
+  counters_.gnss_used = (verdict == FixVerdict::used || verdict == FixVerdict::restart) ? 1 : 0;
+  solver_->set_newest_node(node_measurement_, node_weight_);
   const ocp::OcpSolveResult result = solver_->feedback();
   previous_measurement_ = measurement;
   prepare_pending_ = true;
+  return conclude(result, verdict, measurement.time_s, estimate);
+}
 
+runtime::TickStatus Nmhe::conclude(const ocp::OcpSolveResult& result, FixVerdict verdict,
+                                   double time_s, runtime::Estimate& estimate) noexcept {
   counters_.qp_iterations = result.iterations;
   counters_.kkt_residual = result.kkt_residual;
   counters_.feedback_time_s = result.time_s;
@@ -302,16 +417,24 @@ runtime::TickStatus Nmhe::feedback(const runtime::Measurement& measurement,
     ++counters_.failed_qps;
     counters_.last_status = static_cast<int>(runtime::TickCode::failed);
     estimate = last_good_;
-    estimate.time_s = measurement.time_s;
+    estimate.time_s = time_s;
     return runtime::TickStatus::failed("nmhe qp failed; last good estimate kept");
   }
   counters_.cost = result.cost;
   counters_.arrival_cost = solver_->arrival_cost_value();
-  publish(estimate, measurement.time_s);
+  const double heading_variance = solver_->newest_covariance()(st::psit, st::psit);
+  counters_.heading_std_rad = std::sqrt(std::max(0.0, heading_variance));
+  publish(estimate, time_s);
   last_good_ = estimate;
+  counters_.last_status = static_cast<int>(runtime::TickCode::degraded);
   if (result.termination == ocp::OcpTermination::max_iterations) {
-    counters_.last_status = static_cast<int>(runtime::TickCode::degraded);
     return runtime::TickStatus::degraded("nmhe qp hit its iteration limit");
+  }
+  if (verdict == FixVerdict::rejected) {
+    return runtime::TickStatus::degraded("nmhe gnss rejected by innovation gate");
+  }
+  if (verdict == FixVerdict::restart) {
+    return runtime::TickStatus::degraded("nmhe gnss rejected repeatedly: restarted from fix");
   }
   counters_.last_status = static_cast<int>(runtime::TickCode::ok);
   return runtime::TickStatus::ok();
@@ -320,9 +443,11 @@ runtime::TickStatus Nmhe::feedback(const runtime::Measurement& measurement,
 runtime::TickStatus Nmhe::prepare() noexcept {
   if (!started_ || !prepare_pending_) return runtime::TickStatus::ok();
   prepare_pending_ = false;
+  const Excitation excitation = set_forgetting();
   if (solver_->shift() == ocp::ArrivalUpdateStatus::kept_previous) {
     ++counters_.arrival_updates_kept;
   }
+  if (options_.hold_unexcited && solver_->window_full()) hold_unexcited(excitation);
   const ocp::PrepareResult prepared = solver_->prepare();
   if (!prepared.ready()) {
     started_ = false;  // The next GNSS fix starts a fresh window.

@@ -9,9 +9,20 @@
 namespace furrow::nmhe {
 
 namespace {
-constexpr const char* kDiagnosticNames[] = {
-    "status",         "qp_iterations", "kkt_residual",         "arrival_cost",     "cost",
-    "measured_nodes", "failed_qps",    "arrival_updates_kept", "backend_qp_solves"};
+constexpr const char* kDiagnosticNames[] = {"status",
+                                            "qp_iterations",
+                                            "kkt_residual",
+                                            "arrival_cost",
+                                            "cost",
+                                            "measured_nodes",
+                                            "failed_qps",
+                                            "arrival_updates_kept",
+                                            "backend_qp_solves",
+                                            "rejected_gnss",
+                                            "nis",
+                                            "gnss_used",
+                                            "reinitialisations",
+                                            "heading_std_rad"};
 constexpr std::size_t kDiagnosticCount = std::size(kDiagnosticNames);
 }  // namespace
 
@@ -70,7 +81,12 @@ void NmheEstimator::diagnostics(std::span<double> values) const noexcept {
                                         static_cast<double>(c.measured_nodes),
                                         static_cast<double>(c.failed_qps),
                                         static_cast<double>(c.arrival_updates_kept),
-                                        static_cast<double>(c.backend_qp_solves)};
+                                        static_cast<double>(c.backend_qp_solves),
+                                        static_cast<double>(c.rejected_gnss),
+                                        c.nis,
+                                        static_cast<double>(c.gnss_used),
+                                        static_cast<double>(c.reinitialisations),
+                                        c.heading_std_rad};
   for (std::size_t i = 0; i < values.size() && i < kDiagnosticCount; ++i) values[i] = all[i];
 }
 

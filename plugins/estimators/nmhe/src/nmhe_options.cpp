@@ -54,6 +54,22 @@ runtime::Status validate(const NmheOptions& o) {
       return error(keys::kDUpdate, "[" + std::to_string(i) + "] must be > 0");
     }
   }
+  for (int i = 0; i < kDUpdateSize; ++i) {
+    if (!positive(o.d_hold[i])) {
+      return error(keys::kDHold, "[" + std::to_string(i) + "] must be > 0");
+    }
+  }
+  if (!positive(o.excitation_speed_mps)) return error(keys::kExcitationSpeed, "must be > 0");
+  if (!positive(o.excitation_yaw_rate_rad_per_s)) {
+    return error(keys::kExcitationYawRate, "must be > 0");
+  }
+  if (!(o.gate_probability >= 0.5 && o.gate_probability <= 0.999999)) {
+    return error(keys::kGatingProbability, "must lie in [0.5, 0.999999]");
+  }
+  if (!(o.gate_model_error_m >= 0.0 && std::isfinite(o.gate_model_error_m))) {
+    return error(keys::kGatingModelError, "must be >= 0");
+  }
+  if (o.gate_restart_after_rejections < 0) return error(keys::kGatingRestart, "must be >= 0");
   if (!(o.initial_traction >= 0.0 && o.initial_traction <= 1.0)) {
     return error(keys::kInitialTraction, "must lie in [0, 1]");
   }

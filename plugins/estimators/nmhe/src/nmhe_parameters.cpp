@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "furrow/estimators/parameter_helpers.hpp"
@@ -65,6 +66,40 @@ runtime::ParameterSchema nmhe_parameter_schema() {
               .doc = "arrival-cost update weight D_update (inverse process-noise variance per "
                      "period) in the paper's order x^t y^t psi^t x^i y^i psi^i mu kappa eta "
                      "beta v"});
+  schema.add({.key = keys::kHoldUnexcited,
+              .type = runtime::ParameterType::boolean,
+              .default_value = d.hold_unexcited,
+              .doc = "forget (add D_update to the arrival covariance) only what the leaving data "
+                     "excites; otherwise add d_hold (false: always D_update, the paper)"});
+  schema.add({.key = keys::kDHold,
+              .type = runtime::ParameterType::real_array,
+              .default_value = std::vector<double>(d.d_hold.begin(), d.d_hold.end()),
+              .minimum = 1e-12,
+              .array_size = kDUpdateSize,
+              .doc = "process-noise variance per period of an unexcited state, paper order as "
+                     "d_update (taken as min(d_hold, d_update))"});
+  schema.add(real_spec(keys::kExcitationSpeed, d.excitation_speed_mps, 1e-3, 100.0, "m/s",
+                       "ground speed from which the track excites heading and mu fully"));
+  schema.add(real_spec(keys::kExcitationYawRate, d.excitation_yaw_rate_rad_per_s, 1e-4, 10.0,
+                       "rad/s",
+                       "yaw rate per unit kappa (eta) from which the steering excites it fully"));
+  schema.add(
+      {.key = keys::kGatingEnabled,
+       .type = runtime::ParameterType::boolean,
+       .default_value = d.gating_enabled,
+       .doc = "chi-square innovation gate on each GNSS fix against the window's prediction"});
+  schema.add(real_spec(keys::kGatingProbability, d.gate_probability, 0.5, 0.999999, "",
+                       "probability that a consistent fix passes the gate"));
+  schema.add(real_spec(keys::kGatingModelError, d.gate_model_error_m, 0.0, 100.0, "m",
+                       "standard deviation per GNSS coordinate of the model's one-period error, "
+                       "added to the prediction's covariance"));
+  schema.add({.key = keys::kGatingRestart,
+              .type = runtime::ParameterType::integer,
+              .default_value = std::int64_t{d.gate_restart_after_rejections},
+              .minimum = 0.0,
+              .maximum = 1000000.0,
+              .doc = "consecutive rejected fixes after which the window restarts from the fix, "
+                     "keeping heading, speed and traction (0: never)"});
   schema.add({.key = keys::kDrawbarModel,
               .type = runtime::ParameterType::string,
               .default_value = std::string("link_yaw"),
@@ -77,6 +112,38 @@ runtime::ParameterSchema nmhe_parameter_schema() {
                        "bound |beta| <= limit (paper: 20 deg)"));
   return schema;
 }
+
+namespace {
+/// arrival.*: D_update, d_hold and the excitation scales.
+runtime::Status read_arrival(const runtime::ParameterSet& parameters, NmheOptions& read) {
+  for (const auto& [key, target] :
+       {std::pair{keys::kDUpdate, &read.d_update}, std::pair{keys::kDHold, &read.d_hold}}) {
+    if (!parameters.contains(key)) continue;
+    const std::vector<double>& d = parameters.reals(key);
+    if (d.size() != static_cast<std::size_t>(kDUpdateSize)) {
+      return runtime::Status::error(std::string("nmhe: ") + key + " must hold " +
+                                    std::to_string(kDUpdateSize) + " values, got " +
+                                    std::to_string(d.size()));
+    }
+    for (int i = 0; i < kDUpdateSize; ++i) (*target)[i] = d[i];
+  }
+  read.hold_unexcited = boolean_or(parameters, keys::kHoldUnexcited, read.hold_unexcited);
+  read.excitation_speed_mps =
+      real_or(parameters, keys::kExcitationSpeed, read.excitation_speed_mps);
+  read.excitation_yaw_rate_rad_per_s =
+      real_or(parameters, keys::kExcitationYawRate, read.excitation_yaw_rate_rad_per_s);
+  return runtime::Status::ok();
+}
+
+/// gating.*: the innovation gate on the GNSS fixes.
+void read_gating(const runtime::ParameterSet& parameters, NmheOptions& read) {
+  read.gating_enabled = boolean_or(parameters, keys::kGatingEnabled, read.gating_enabled);
+  read.gate_probability = real_or(parameters, keys::kGatingProbability, read.gate_probability);
+  read.gate_model_error_m = real_or(parameters, keys::kGatingModelError, read.gate_model_error_m);
+  read.gate_restart_after_rejections = static_cast<int>(
+      integer_or(parameters, keys::kGatingRestart, read.gate_restart_after_rejections));
+}
+}  // namespace
 
 runtime::Status read_options(const runtime::ParameterSet& parameters, double period_s,
                              NmheOptions& options) {
@@ -99,15 +166,9 @@ runtime::Status read_options(const runtime::ParameterSet& parameters, double per
         real_or(parameters, keys::kSigmaTrailerSteering, read.sigma_trailer_steering_rad);
     read.sigma_hydrostat_pct = real_or(parameters, keys::kSigmaHydrostat, read.sigma_hydrostat_pct);
     read.sigma_drawbar_rad = real_or(parameters, keys::kSigmaDrawbar, read.sigma_drawbar_rad);
-    if (parameters.contains(keys::kDUpdate)) {
-      const std::vector<double>& d = parameters.reals(keys::kDUpdate);
-      if (d.size() != static_cast<std::size_t>(kDUpdateSize)) {
-        return runtime::Status::error(std::string("nmhe: ") + keys::kDUpdate + " must hold " +
-                                      std::to_string(kDUpdateSize) + " values, got " +
-                                      std::to_string(d.size()));
-      }
-      for (int i = 0; i < kDUpdateSize; ++i) read.d_update[i] = d[i];
-    }
+    runtime::Status arrival = read_arrival(parameters, read);
+    if (!arrival) return arrival;
+    read_gating(parameters, read);
     const std::string drawbar = string_or(parameters, keys::kDrawbarModel, "link_yaw");
     if (drawbar == "per_interval") {
       read.drawbar_model = DrawbarModel::per_interval;

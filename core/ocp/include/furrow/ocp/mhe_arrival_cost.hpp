@@ -62,6 +62,20 @@ class MheArrivalCost {
                              const Eigen::Ref<const Eigen::VectorXd>& state_lower,
                              const Eigen::Ref<const Eigen::VectorXd>& state_upper) noexcept;
 
+  /// The process-noise covariance of the next updates becomes diag(variance) (nz entries, each
+  /// >= 0): an estimator that forgets only what its data excites (docs/nmhe.md, "Arrival cost")
+  /// sets it before every update. Allocates nothing.
+  void set_process_noise_variance(const Eigen::Ref<const Eigen::VectorXd>& variance) noexcept;
+  const Eigen::MatrixXd& process_noise_covariance() const noexcept {
+    return options_.process_noise_covariance;
+  }
+
+  /// Replaces the prior's marginal of z_index by N(value, variance), uncorrelated with the
+  /// rest (whose marginal is kept: the weight's Schur complement). An estimator uses it to hold
+  /// what its window learnt of a quantity the data stops exciting. Allocates nothing; a
+  /// non-positive or non-finite variance is ignored.
+  void anchor(int index, double value, double variance) noexcept;
+
   const Eigen::VectorXd& state() const noexcept { return state_; }
   const Eigen::MatrixXd& weight() const noexcept { return weight_; }
   /// Covariance Pi^-1 after the last update (or reset()'s, when it was invertible).

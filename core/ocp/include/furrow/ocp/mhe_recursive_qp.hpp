@@ -7,7 +7,10 @@
 //                measurement does not touch): V_k(dz) = 0.5 dz'P_k dz + p_k'dz is the cost of
 //                nodes 0..k and intervals 0..k-1 minimised over all earlier variables, and
 //                P_{k+1} = M_k^-1 + Q_{k+1},  M_k = A_k P_k^-1 A_k' + B_k R_k^-1 B_k';
-//   solve(qp)    completes interval N-1 and node N with their (newest) terms, minimises V_N over
+//   predict_newest(qp)  (optional, once R_{N-1}, r_{N-1} are final) completes interval N-1:
+//                node N's prediction from every term but its own, for an innovation test;
+//   solve(qp)    completes interval N-1 (unless predict_newest() did) and node N with their
+//   (newest) terms, minimises V_N over
 //                node N's box bounds exactly (an enumerated box QP in the <= kMaxBoxedStates
 //                bounded components), then runs the smoother back to node 0 and the multipliers
 //                (pi from stationarity, the box multipliers of node N).
@@ -20,6 +23,7 @@
 // positive definite) yields not_applicable. make_mhe_recursive_qp() picks a kernel compiled for
 // the NMHE's sizes where it can. Construction allocates; prepare() and solve() do not.
 
+#include <Eigen/Core>
 #include <memory>
 #include <string_view>
 
@@ -53,10 +57,20 @@ class MheRecursiveQp {
   virtual bool fixed_size() const noexcept = 0;
   /// Uses every field of `qp` except Q_N, q_N, R_{N-1}, r_{N-1} and the bounds.
   virtual MheRecursiveResult prepare(const OcpQp& qp) noexcept = 0;
+  /// Needs prepare() on the same qp and R_{N-1}, r_{N-1} in their final values: node N's step
+  /// as predicted by every term except node N's own, `mean` (nz), and the covariance of that
+  /// prediction in the QP's units, `covariance` = M_{N-1} (nz x nz; the inverse Hessian of the
+  /// cost-to-arrive). The next solve() reuses this interval; R_{N-1}, r_{N-1} must not change.
+  virtual MheRecursiveResult predict_newest(const OcpQp& qp, Eigen::Ref<Eigen::VectorXd> mean,
+                                            Eigen::Ref<Eigen::MatrixXd> covariance) noexcept = 0;
   /// Needs prepare() on the same qp, with only Q_N, q_N, R_{N-1}, r_{N-1} and the bounds changed
   /// since. `feasibility_tolerance`: how far (absolute) a checked bound may be exceeded.
   virtual MheRecursiveResult solve(const OcpQp& qp, OcpQpSolution& solution,
                                    double feasibility_tolerance) noexcept = 0;
+  /// After a solve() that got as far as node N (solved or bound_elsewhere): the inverse Hessian
+  /// of V_N, node N's covariance in the QP's units given every term of the window. False
+  /// otherwise.
+  virtual bool newest_covariance(Eigen::Ref<Eigen::MatrixXd> covariance) const noexcept = 0;
 };
 
 /// Throws std::invalid_argument for horizon < 1, nx < 1, nu < 0, or sizes above kMaxStates.

@@ -47,7 +47,8 @@ struct MheRtiOptions {
   /// where an input measurement is missing).
   double input_regularization = 1e-8;
   /// Solve the QP by the recursion prepared in prepare(), falling back to the QP backend when a
-  /// bound other than the newest node's is active; false: always the backend.
+  /// bound other than the newest node's is active; false: always the backend (the recursion is
+  /// still prepared, for predict_newest()).
   bool prepared_recursion = true;
 };
 
@@ -85,8 +86,29 @@ class MheRtiSolver {
   /// m_{N-1} and the diagonal of V_{N-1} (nw each); ignored while interval N-1 is padding.
   void set_newest_interval(const Eigen::Ref<const Eigen::VectorXd>& measurement,
                            const Eigen::Ref<const Eigen::VectorXd>& weight) noexcept;
+  /// After set_newest_interval() (optional, before feedback()): node N as predicted by every
+  /// term of the window except node N's own measurement, for an innovation test on it. False
+  /// when the prepared recursion does not apply (then there is no prediction this tick).
+  bool predict_newest() noexcept;
+  /// The last predict_newest()'s state z_N + dz_N and covariance (Gaussian units: the cost is
+  /// -2 log p, so the QP's inverse Hessian M gives 2 M).
+  const Eigen::VectorXd& predicted_state() const noexcept { return predicted_state_; }
+  const Eigen::MatrixXd& predicted_covariance() const noexcept { return predicted_covariance_; }
   /// Needs a prepare() since the last feedback(). A failed QP leaves the iterate untouched.
   OcpSolveResult feedback() noexcept;
+  /// Covariance of node N after the last feedback() (Gaussian units): the recursion's, given
+  /// every term of the window; the prediction's when only the backend ran; zero before.
+  const Eigen::MatrixXd& newest_covariance() const noexcept { return newest_covariance_; }
+  /// The arrival cost's process-noise covariance for the next shift() becomes diag(variance).
+  void set_arrival_process_noise(const Eigen::Ref<const Eigen::VectorXd>& variance) noexcept {
+    arrival_.set_process_noise_variance(variance);
+  }
+  /// MheArrivalCost::anchor on the current arrival cost (after shift(), before prepare()).
+  void anchor_arrival(int index, double value, double variance) noexcept {
+    arrival_.anchor(index, value, variance);
+  }
+  /// Diagonal of W_k as set (0 where node k's output was missing or refused).
+  const Eigen::VectorXd& node_weight(int node) const noexcept { return node_weight_[node]; }
   /// Moves the window; returns how the arrival cost fared (updated while it was padding).
   ArrivalUpdateStatus shift() noexcept;
 
@@ -157,6 +179,11 @@ class MheRtiSolver {
   Eigen::MatrixXd shift_A_;
   Eigen::MatrixXd shift_B_;
   Eigen::VectorXd last_interval_next_;  ///< F of the new last interval, from shift().
+  Eigen::VectorXd predicted_state_;
+  Eigen::VectorXd predicted_step_;
+  Eigen::MatrixXd predicted_covariance_;
+  Eigen::MatrixXd newest_covariance_;
+  bool predicted_ = false;  ///< predict_newest() succeeded since the last prepare().
 };
 
 }  // namespace furrow::ocp

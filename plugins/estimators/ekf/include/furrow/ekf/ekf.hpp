@@ -9,15 +9,17 @@
 
 #include <cstdint>
 
-#include "furrow/ekf/chi_square_gate.hpp"
 #include "furrow/ekf/discrete_model.hpp"
 #include "furrow/ekf/ekf_options.hpp"
+#include "furrow/estimators/chi_square_gate.hpp"
 #include "furrow/model/vehicle_constants.hpp"
 #include "furrow/model/vehicle_layout.hpp"
 #include "furrow/runtime/signals.hpp"
 #include "furrow/runtime/status.hpp"
 
 namespace furrow::ekf {
+
+using estimators::InnovationGate;
 
 /// What the filter did, cumulatively and on the last feedback; becomes the log's diagnostics.
 struct EkfCounters {

@@ -35,6 +35,9 @@ class EkfEstimator final : public runtime::Estimator {
   const Ekf* filter() const noexcept { return filter_ ? &*filter_ : nullptr; }
 
  private:
+  /// sqrt(P) of the tractor heading: what the filter knows of psi^t (diagnostic).
+  double heading_std_rad() const noexcept;
+
   std::optional<Ekf> filter_;
 };
 

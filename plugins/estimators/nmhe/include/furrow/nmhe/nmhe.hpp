@@ -16,6 +16,8 @@
 #include <optional>
 
 #include "furrow/model/vehicle_constants.hpp"
+#include "furrow/nmhe/arrival_forgetting.hpp"
+#include "furrow/nmhe/gnss_gate.hpp"
 #include "furrow/nmhe/nmhe_options.hpp"
 #include "furrow/ocp/mhe_augmented_dynamics.hpp"
 #include "furrow/ocp/mhe_rti_solver.hpp"
@@ -39,6 +41,13 @@ struct NmheCounters {
   long arrival_updates_kept = 0;  ///< Cumulative: arrival updates refused (non-finite).
   long backend_qp_solves = 0;     ///< Cumulative: QPs with an active bound before node N.
   double feedback_time_s = 0.0;   ///< Wall time of the last QP solve.
+  long rejected_gnss = 0;         ///< Cumulative: fixes refused by the innovation gate.
+  long reinitialisations = 0;     ///< Cumulative: restarts after repeated rejections.
+  double nis = 0.0;               ///< NIS of the last fix against the prediction (0: none).
+  int gnss_used = 0;              ///< 1 when the last feedback fused a GNSS fix.
+  /// Standard deviation of the newest node's tractor heading given the window: large at rest,
+  /// where nothing but the antenna pair (0.2 m apart in the forward layout) shows the heading.
+  double heading_std_rad = 0.0;
 };
 
 class Nmhe {
@@ -67,16 +76,37 @@ class Nmhe {
   int state_index_of_parameter(int parameter) const noexcept;
 
  private:
-  void start(const runtime::Measurement& measurement) noexcept;
+  enum class FixVerdict { none, used, rejected, restart };
+
+  /// Opens the window on `measurement`'s fix; `keep` (a restart) carries the heading, speed
+  /// and traction over from the last estimate, nullptr starts as at the first fix.
+  void start(const runtime::Measurement& measurement, const runtime::Estimate* keep) noexcept;
+  /// The innovation gate on the newest fix (after set_newest_interval); clears the GNSS
+  /// weights of a refused fix.
+  FixVerdict gate_fix() noexcept;
+  /// The arrival cost's process noise for the coming shift (ArrivalForgetting); returns the
+  /// excitation it used (all 1 when it does not apply).
+  Excitation set_forgetting() noexcept;
+  /// After the shift: a traction parameter whose excitation has just fallen below
+  /// kHoldExcitation is held at the window's estimate with the window's variance.
+  void hold_unexcited(const Excitation& excitation) noexcept;
   void fill_node_data(const runtime::Measurement& measurement) noexcept;
   void fill_interval_data(const runtime::Measurement& measurement) noexcept;
   void publish(runtime::Estimate& estimate, double time_s) noexcept;
+  /// Counters, the published estimate and the tick's status after the QP.
+  runtime::TickStatus conclude(const ocp::OcpSolveResult& result, FixVerdict verdict, double time_s,
+                               runtime::Estimate& estimate) noexcept;
 
   NmheOptions options_;
   model::VehicleConstants constants_;
   ocp::Rk4Integrator<ocp::VehicleKinematics> integrator_;
   ocp::MheAugmentedDynamics dynamics_;
   std::unique_ptr<ocp::MheRtiSolver> solver_;
+  std::unique_ptr<ArrivalForgetting> forgetting_;
+  GnssGate gate_;
+  Eigen::VectorXd process_noise_;  ///< Scratch for set_forgetting().
+  int consecutive_rejections_ = 0;
+  bool held_[3] = {false, false, false};  ///< mu, kappa, eta held by hold_unexcited().
 
   // Which measurement feeds which residual.
   Eigen::VectorXi node_outputs_;      ///< Output index of each node residual row.

@@ -27,8 +27,9 @@ class NmheEstimator final : public runtime::Estimator {
   runtime::TickStatus prepare() noexcept override;
 
   /// status (TickCode of the last feedback, -1 before the first), qp_iterations,
-  /// kkt_residual, arrival_cost, cost, measured_nodes, failed_qps (cumulative),
-  /// arrival_updates_kept (cumulative).
+  /// kkt_residual, arrival_cost, cost, measured_nodes, failed_qps, arrival_updates_kept,
+  /// backend_qp_solves, rejected_gnss, nis, gnss_used, reinitialisations, heading_std_rad
+  /// (docs/nmhe.md, "Statuses").
   std::vector<std::string> diagnostic_names() const override;
   void diagnostics(std::span<double> values) const noexcept override;
 

@@ -35,6 +35,14 @@ inline constexpr const char* kDUpdate = "arrival.d_update";
 inline constexpr const char* kDrawbarModel = "drawbar_model";
 inline constexpr const char* kInitialTraction = "initial.traction";
 inline constexpr const char* kDrawbarLimit = "bounds.drawbar_angle_rad";
+inline constexpr const char* kHoldUnexcited = "arrival.hold_unexcited";
+inline constexpr const char* kDHold = "arrival.d_hold";
+inline constexpr const char* kExcitationSpeed = "arrival.excitation_speed_mps";
+inline constexpr const char* kExcitationYawRate = "arrival.excitation_yaw_rate_rad_per_s";
+inline constexpr const char* kGatingEnabled = "gating.enabled";
+inline constexpr const char* kGatingProbability = "gating.probability";
+inline constexpr const char* kGatingModelError = "gating.model_error_m";
+inline constexpr const char* kGatingRestart = "gating.reinitialise_after_rejections";
 }  // namespace keys
 
 /// D_update in the paper's order (eq. 8 and the list after it).
@@ -62,7 +70,30 @@ struct NmheOptions {
 
   /// Arrival-cost update weight (the inverse process-noise covariance), paper order.
   std::array<double, kDUpdateSize> d_update = {10.0, 10.0, 0.1,  10.0, 10.0, 0.1,
-                                               0.25, 0.25, 0.25, 1.0,  1.0};
+                                               0.01, 1e-4, 1e-4, 1.0,  1.0};
+  /// Forget (add D_update) only what the data leaving the window excites; otherwise add the
+  /// smaller d_hold (docs/nmhe.md, "Arrival cost"). False: always D_update (the paper).
+  bool hold_unexcited = true;
+  /// Process-noise variance per period of a state the leaving data does not excite, paper
+  /// order, used as min(d_hold, d_update): positions and yaws without GNSS in the window
+  /// dead-reckon (0.01 m, 0.01 rad per period); traction on a straight or at rest holds
+  /// (0.001 per period).
+  std::array<double, kDUpdateSize> d_hold = {1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4,
+                                             1e-6, 1e-6, 1e-6, 1.0,  1.0};
+  /// Ground speed at which the track excites heading and mu fully (below: (v / this)^2).
+  double excitation_speed_mps = 0.3;
+  /// Yaw rate per unit kappa (resp. eta) at which the steering excites kappa (eta) fully.
+  double excitation_yaw_rate_rad_per_s = 0.1;
+
+  /// Chi-square innovation gate on the newest GNSS fix against the window's prediction.
+  bool gating_enabled = true;
+  double gate_probability = 0.999;
+  /// Standard deviation per GNSS coordinate of the model's one-period error, added to the
+  /// prediction's covariance (the window's dynamics carry no process noise of their own).
+  double gate_model_error_m = 0.1;
+  /// Consecutive rejected fixes after which the window restarts from the fix (0: never).
+  int gate_restart_after_rejections = 10;
+
   DrawbarModel drawbar_model = DrawbarModel::link_yaw;
   double initial_traction = 1.0;                 ///< mu = kappa = eta at the start.
   double drawbar_limit_rad = 0.349065850398866;  ///< |beta| <= 20 deg.

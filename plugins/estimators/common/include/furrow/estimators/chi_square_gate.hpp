@@ -4,7 +4,7 @@
 
 #include <limits>
 
-namespace furrow::ekf {
+namespace furrow::estimators {
 
 /// Inverse CDF of the chi-square distribution (Boost.Math). Setup only: may throw
 /// std::domain_error for degrees_of_freedom < 1 or probability outside (0, 1).
@@ -24,4 +24,4 @@ class InnovationGate {
   double threshold_ = std::numeric_limits<double>::infinity();
 };
 
-}  // namespace furrow::ekf
+}  // namespace furrow::estimators

@@ -1,12 +1,12 @@
 // Gate thresholds are chi-square quantiles; the gate accepts at and below its threshold.
 
+#include "furrow/estimators/chi_square_gate.hpp"
+
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 
-#include "furrow/ekf/chi_square_gate.hpp"
-
-namespace furrow::ekf {
+namespace furrow::estimators {
 namespace {
 
 TEST(ChiSquareGate, QuantilesMatchStandardTables) {
@@ -31,4 +31,4 @@ TEST(ChiSquareGate, RefusesAProbabilityOfOne) {
 }
 
 }  // namespace
-}  // namespace furrow::ekf
+}  // namespace furrow::estimators
