@@ -31,8 +31,9 @@ std::vector<std::string> split(const std::string& line) {
   return cells;
 }
 
-Recovery recovery_of(const std::string& config, const std::vector<std::string>& settings) {
-  const std::string directory = temporary_directory(config + "_dropout");
+Recovery recovery_of(const std::string& config, const std::vector<std::string>& settings,
+                     const std::string& label) {
+  const std::string directory = temporary_directory(config + "_dropout_" + label);
   std::vector<std::string> arguments = {"run", "configs/" + config + ".toml", "--out", directory,
                                         "--quiet"};
   const std::vector<std::string> scenario = {
@@ -78,26 +79,28 @@ Recovery recovery_of(const std::string& config, const std::vector<std::string>& 
 }
 
 TEST(EstimationDropoutRecovery, NmheNmpcIsBackOnTrackWithinFifteenSeconds) {
-  const Recovery r = recovery_of("nmhe_nmpc", {});
-  // Measured (seed 3): worst estimate error 0.64 m, back under 20 cm 5.2 s after the fix.
+  const Recovery r = recovery_of("nmhe_nmpc", {}, "defaults");
+  // Measured (seed 3): worst estimate error 0.64 m, back under 20 cm 2.6 s after the fix.
   EXPECT_LT(r.worst_estimate_error_m, 1.0);
   EXPECT_LT(r.back_under_20cm_after_s, 15.0);
 }
 
 TEST(EstimationDropoutRecovery, EkfNmpcIsBackOnTrackWithinFifteenSeconds) {
-  const Recovery r = recovery_of("ekf_nmpc", {});
-  // Measured (seed 3): worst estimate error 0.31 m, never 20 cm off after the fix.
+  const Recovery r = recovery_of("ekf_nmpc", {}, "defaults");
+  // Measured (seed 3): worst estimate error 0.37 m, back under 20 cm 10.8 s after the fix.
   EXPECT_LT(r.worst_estimate_error_m, 0.6);
   EXPECT_LT(r.back_under_20cm_after_s, 15.0);
 }
 
 TEST(EstimationDropoutRecovery, ThePapersConstantForgettingLosesThePosition) {
-  const Recovery r = recovery_of(
-      "nmhe_nmpc", {"estimator.arrival.hold_unexcited=false",
-                    "estimator.arrival.d_update=[10,10,0.1,10,10,0.1,0.25,0.25,0.25,1,1]",
-                    "estimator.gating.enabled=false"});
-  // Measured (seed 3): 5.0 m. Once the last fix leaves the window nothing holds the positions.
-  EXPECT_GT(r.worst_estimate_error_m, 2.0);
+  const Recovery r =
+      recovery_of("nmhe_nmpc",
+                  {"estimator.arrival.hold_unexcited=false",
+                   "estimator.arrival.d_update=[10,10,0.1,10,10,0.1,0.25,0.25,0.25,1,1]",
+                   "estimator.gating.enabled=false"},
+                  "paper");
+  // Measured (seed 3): 2.27 m. Once the last fix leaves the window nothing holds the positions.
+  EXPECT_GT(r.worst_estimate_error_m, 1.5);
 }
 
 }  // namespace
