@@ -5,6 +5,7 @@ project(furrow VERSION 0.1.0 LANGUAGES CXX)
 option(FURROW_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FURROW_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(FURROW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FURROW_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; preset fuzz)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -36,6 +37,12 @@ include(FurrowSuiteSparse)
 
 if(FURROW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(FURROW_FUZZ)
+  # Coverage instrumentation everywhere, so the fuzzers see into the libraries they call;
+  # only the fuzz binaries link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)

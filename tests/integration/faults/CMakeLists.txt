@@ -6,6 +6,7 @@ if(FURROW_BUILD_TESTS)
       ${PROJECT_SOURCE_DIR}/tests/integration/run/process.cpp TIMEOUT 300 LABELS faults)
     target_include_directories(${test} PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration/run)
     target_compile_definitions(${test} PRIVATE FURROW_TEST_PLUGIN_DIR="${FURROW_TEST_PLUGIN_DIR}")
-    add_dependencies(${test} furrow_plugin_faulty_controller furrow_plugin_faulty_estimator)
+    add_dependencies(${test} furrow furrow_plugin_sim furrow_plugin_ekf furrow_plugin_pure_pursuit
+      furrow_plugin_faulty_controller furrow_plugin_faulty_estimator)
   endforeach()
 endif()

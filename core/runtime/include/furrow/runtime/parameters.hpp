@@ -36,13 +36,15 @@ using ParameterValue = std::variant<bool, std::int64_t, double, std::string, std
 struct ParameterSpec {
   std::string key;
   ParameterType type = ParameterType::real;
-  std::optional<ParameterValue> default_value{};  ///< nullopt: the key is required.
-  std::optional<double> minimum{};                ///< Inclusive; integer, real, each array element.
-  std::optional<double> maximum{};                ///< Inclusive.
-  std::optional<std::size_t> array_size{};        ///< Exact length for real_array.
-  std::vector<std::string> choices{};             ///< Allowed values for string; empty = any.
-  std::string unit{};                             ///< SI unit, "rad", "%", or "" if dimensionless.
-  std::string doc{};                              ///< One line.
+  /// nullopt: the key is required. No default member initializer: one would instantiate
+  /// ParameterValue's destructor here, where ParameterSet is still incomplete (clang rejects it).
+  std::optional<ParameterValue> default_value;
+  std::optional<double> minimum{};          ///< Inclusive; integer, real, each array element.
+  std::optional<double> maximum{};          ///< Inclusive.
+  std::optional<std::size_t> array_size{};  ///< Exact length for real_array.
+  std::vector<std::string> choices{};       ///< Allowed values for string; empty = any.
+  std::string unit{};                       ///< SI unit, "rad", "%", or "" if dimensionless.
+  std::string doc{};                        ///< One line.
   std::shared_ptr<const ParameterSchema> element_schema{};  ///< For table_array.
 };
 
