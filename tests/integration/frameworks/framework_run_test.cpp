@@ -281,10 +281,10 @@ TEST(FrameworkComparison, NmheNmpcTracksBetterThanEkfIslLmpc) {
   ASSERT_EQ(nmhe_nmpc.result.exit_code, 0) << nmhe_nmpc.result.err;
   ASSERT_EQ(ekf_lmpc.result.exit_code, 0) << ekf_lmpc.result.err;
   const Tracking n = tracking_of(nmhe_nmpc), l = tracking_of(ekf_lmpc);
-  // The paper's finding (Sec. V) on the curves, both bodies. Measured: tractor 22.0 / 9.4 cm
-  // against 22.0 / 16.6 cm, trailer 21.4 / 8.9 cm against 22.3 / 17.2 cm: alike on the
-  // straights, whose means both carry the standing start (seed 3: 27.6 cm against 22.0 cm), 57 %
-  // on the curves.
+  // The paper's finding (Sec. V) on the curves, both bodies. Measured (seed 7): tractor 19.4 /
+  // 6.1 cm against 22.0 / 16.6 cm, trailer 18.8 / 4.8 cm against 22.3 / 17.2 cm. The straight
+  // means both carry the standing start and are not compared (they have swapped order with the
+  // seed: 27.6 against 22.0 cm at seed 3 before the NMPC modelled its actuators).
   EXPECT_LT(n.tractor_curve, 0.7 * l.tractor_curve);
   EXPECT_LT(n.trailer_curve, 0.7 * l.trailer_curve);
 }
