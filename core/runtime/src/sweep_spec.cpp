@@ -169,6 +169,11 @@ class SpecReader {
 void SpecReader::read_scenarios(const ConfigNode& node, SweepSpec& spec) {
   std::set<std::string> names;
   const auto found = elements(node, "scenarios", NodeKind::table, "tables");
+  if (node.kind == NodeKind::array && node.children.empty()) {
+    fail(node.value_location, "scenarios",
+         "expected at least one scenario (or no key: one "
+         "\"default\" scenario)");
+  }
   for (std::size_t i = 0; i < found.size(); ++i) {
     const std::string path = element_path("scenarios", i);
     SweepScenario scenario;

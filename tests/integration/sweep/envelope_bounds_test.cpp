@@ -174,6 +174,9 @@ TEST(EnvelopeSweep, TheShippedEnvelopeHoldsTheIssuesCellsAndPassesItsChecks) {
   const ProcessResult check = run_furrow({"sweep", "configs/sweeps/envelope.toml", "--check"});
   EXPECT_EQ(check.exit_code, 0) << check.err;
   EXPECT_NE(check.out.find("ok (72 cells, 720 runs;"), std::string::npos) << check.out;
+  const ProcessResult smoke = run_furrow({"sweep", "configs/sweeps/smoke.toml", "--check"});
+  EXPECT_EQ(smoke.exit_code, 0) << smoke.err;
+  EXPECT_NE(smoke.out.find("ok (8 cells, 16 runs;"), std::string::npos) << smoke.out;
 }
 
 // Negative control for the bound checks: a run at its strategy's bounds passes, just above fails.
