@@ -79,7 +79,7 @@ void expect_tracking_and_steering_bounds(const CsvTable& table_) {
       ADD_FAILURE() << cell_name(row) << ": " << violation;
     }
   }
-  EXPECT_EQ(reachable, 3u * 4u * 12u);  // 12 of the 18 scenario cells are reachable.
+  EXPECT_EQ(reachable, 3u * 4u * 13u);  // 13 of the 18 scenario cells are reachable.
 }
 
 void expect_nmhe_nmpc_best_on_wet_ground_and_steps(const CsvTable& table_) {
