@@ -349,6 +349,38 @@ double tractor_virtual_input_miss(bool use_traction_estimates, const Traction& p
   return (realised.head<2>() - controller.last_virtual_input().head<2>()).norm();
 }
 
+/// The command for a learnt traction `learnt` on the first arc, 10 cm off.
+fm::InputVector command_with_learnt(const Traction& learnt) {
+  const fm::VehicleConstants vehicle{};
+  const reference::Figure8Reference figure8(reference::Figure8Options{}, vehicle);
+  fr::PluginContext context;
+  context.reference = &figure8;
+  fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  parameters.set("use_traction_estimates", true);
+  parameters.set("start_hold_distance_m", 0.0);
+  LmpcController controller;
+  EXPECT_TRUE(controller.configure(parameters, context));
+  EXPECT_TRUE(controller.activate());
+  fr::Estimate estimate;
+  estimate.state = figure8.at(30.0).state;
+  estimate.state(fm::state::yt) += 0.1;
+  estimate.parameters << learnt.mu, learnt.kappa, learnt.eta, 0.0;
+  estimate.traction_estimated = true;
+  fr::Command previous;
+  previous.input << 0.2, 0.0, 62.0;
+  fr::Command command;
+  EXPECT_TRUE(controller.feedback({30.0, &estimate, &figure8, &previous}, command).usable());
+  return command.input;
+}
+
+TEST(LmpcController, ALearntSideTractionBelowOneHalfIsTakenAsOneHalf) {
+  // The NMHE's kappa, eta at a crawl are noise (down to 0.27 on ground at 1); the inverse map
+  // divides by them. Below 0.5 the command is the one at 0.5; above, it follows the estimate.
+  const fm::InputVector at_half = command_with_learnt({1.0, 0.5, 0.5});
+  EXPECT_EQ(command_with_learnt({1.0, 0.27, 0.27}), at_half);
+  EXPECT_NE(command_with_learnt({1.0, 0.6, 0.6}), at_half);  // Negative control.
+}
+
 TEST(LmpcController, WithLearnedTractionTheCommandRealisesTheWantedVirtualInput) {
   // Inverse and forward maps with the same mu, kappa: the tractor's u_z comes back to rounding.
   const Traction wet{0.8, 0.7, 0.7};

@@ -17,6 +17,9 @@ namespace {
 /// Learned traction below this makes the inverse transform ill-conditioned (it divides by mu,
 /// kappa, eta); an estimate that low means the vehicle is stuck and no transform helps.
 constexpr double kMinTraction = 0.2;
+/// kappa, eta below this are what the NMHE reads into noise at a crawl (0.27 at 0.5 m/s on
+/// ground at 1): delta = atan(..) / kappa would then swing the steering to its stops.
+constexpr double kMinSideTraction = 0.5;
 
 /// The trailer's pose from the tractor's, the measured beta and delta^i, for the vehicle's hitch
 /// layout (model/hitch_geometry.hpp): the wheel heads along psi^t - beta - delta^i.
@@ -191,8 +194,8 @@ Traction LmpcController::traction_of(const fr::Estimate& estimate) const noexcep
   if (settings_.use_traction_estimates && estimate.traction_estimated) {
     const fm::ParameterVector& p = estimate.parameters;
     traction.mu = std::clamp(p(fm::param::mu), kMinTraction, 1.0);
-    traction.kappa = std::clamp(p(fm::param::kappa), kMinTraction, 1.0);
-    traction.eta = std::clamp(p(fm::param::eta), kMinTraction, 1.0);
+    traction.kappa = std::clamp(p(fm::param::kappa), kMinSideTraction, 1.0);
+    traction.eta = std::clamp(p(fm::param::eta), kMinSideTraction, 1.0);
   }
   return traction;
 }
