@@ -74,7 +74,10 @@ FaultRun run_fault_config(const std::string& name, const std::string& toml,
   const std::string directory = temporary_directory(name);
   const std::string config = directory + "/config.toml";
   std::ofstream(config) << toml;
-  const std::string output = directory + "/run";
+  // A test may run several configs under one name: each run gets an output folder of its own
+  // (furrow refuses to write into a non-empty one).
+  static int runs = 0;
+  const std::string output = directory + "/run" + std::to_string(runs++);
   std::vector<std::string> arguments = {"run", config, "--out", output, "--quiet"};
   arguments.insert(arguments.end(), options.begin(), options.end());
 
