@@ -162,7 +162,7 @@ TEST(EkfLmpcRun, StaysOnTheTrackWithinThePapersErrorRange) {
 }
 
 TEST(NmheLmpcRun, StaysOnTheTrackWithTheLearntTractionAndDampedTractorInputRates) {
-  // Measured (seed 7, whole run): tractor 23.7 / 17.4 cm, trailer 26.7 / 13.2 cm, max 1.93 m,
+  // Measured (seed 7, whole run): tractor 22.8 / 13.8 cm, trailer 25.0 / 10.5 cm, max 1.93 m,
   // with the config's learnt traction and R = diag(10, 10, 0.01, 0.01). Below the paper's
   // ISL-LMPC field figures on curves (tractor 37, trailer 33 cm).
   expect_tracking_within("nmhe_lmpc", "NMHE + LMPC",
