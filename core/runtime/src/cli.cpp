@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bench_command.hpp"
+#include "compare_command.hpp"
 #include "furrow/runtime/plugin_loader.hpp"
 #include "furrow/runtime/run_assembly.hpp"
 #include "run_command.hpp"
@@ -19,9 +20,10 @@ namespace {
 constexpr const char* kUsage = R"(usage: furrow <command> [options]
 
 commands:
-  run CONFIG [--out DIR] [--set KEY=VALUE]... [--quiet]
+  run CONFIG [--out DIR] [--set KEY=VALUE]... [--quiet] [--plot]
                         run the control loop; writes DIR/log.csv, DIR/summary.json and
-                        DIR/config.toml (DIR defaults to runs/<config name>)
+                        DIR/config.toml (DIR defaults to runs/<config name>); --plot also
+                        draws DIR/plots/fig4.png
   check CONFIG... [--set KEY=VALUE]...
                         validate configs (core tables, plugins, plugin parameters) and exit
   plugins [--path DIR]...
@@ -31,6 +33,14 @@ commands:
   bench CONFIG... [--set KEY=VALUE]...
                         run each config in fast mode and print the paper's Table I
                         (preparation and feedback times per estimator and controller)
+  compare CONFIG... [--seeds A,B,...] [--set KEY=VALUE]... --out DIR
+  compare --runs RUN_DIR... --out DIR
+                        the paper's tracking table and Table I, diagnostics, fallbacks,
+                        estimation errors, side by side; printed and written to
+                        DIR/compare.md and DIR/compare.json (runs go to DIR/runs/)
+  plot RUN_DIR... --out DIR [--svg]
+                        the paper's Fig. 4 (paths, errors, commands, traction), runs
+                        overlaid; box plots per cell for a sweep directory
 
 options:
   --set KEY=VALUE       override a config value, e.g. --set controller.horizon_s=2
@@ -42,7 +52,9 @@ plugins are searched in a config's [plugins] search_paths, then FURROW_PLUGIN_PA
 
 exit codes: 0 ok, 2 usage, 3 config, 4 plugin load, 5 plugin setup, 6 run-time fault,
 7 interrupted (SIGINT/SIGTERM; safe stop sent, logs flushed), 8 sensor timeout
-(no fresh hardware data for run.sensor_timeout_s; safe stop sent, logs flushed)
+(no fresh hardware data for run.sensor_timeout_s; safe stop sent, logs flushed),
+9 compare/plot: python3, matplotlib or their scripts missing, 10 compare/plot: a run
+directory's file or column missing or malformed
 )";
 
 int usage_error(const std::string& message) {
@@ -57,6 +69,7 @@ struct ParsedArguments {
   std::vector<std::filesystem::path> paths;
   std::filesystem::path output_directory;
   bool quiet = false;
+  bool plot = false;
   std::string error;
 };
 
@@ -92,6 +105,9 @@ ParsedArguments parse_arguments(int argc, char** argv, int first, bool allow_run
       }
     } else if (allow_run_options && argument == "--quiet") {
       parsed.quiet = true;
+      continue;
+    } else if (allow_run_options && argument == "--plot") {
+      parsed.plot = true;
       continue;
     } else if (!argument.empty() && argument[0] == '-') {
       parsed.error = "unknown option " + argument;
@@ -204,6 +220,10 @@ int run_cli(int argc, char** argv) {
     std::cout << "furrow " << FURROW_VERSION << " (" << kAbiFingerprint << ")\n";
     return kExitOk;
   }
+  if (command == "compare" || command == "plot") {
+    const std::vector<std::string> rest(argv + 2, argv + argc);
+    return command == "compare" ? compare_cli(rest) : plot_cli(rest);
+  }
   const bool is_run = command == "run";
   ParsedArguments arguments = parse_arguments(argc, argv, 2, is_run);
   if (!arguments.error.empty()) return usage_error(arguments.error);
@@ -215,6 +235,7 @@ int run_cli(int argc, char** argv) {
       options.output_directory = arguments.output_directory;
       options.overrides = arguments.overrides;
       options.quiet = arguments.quiet;
+      options.plot = arguments.plot;
       return run_command(options);
     }
     if (command == "check") return check_command(arguments);

@@ -1,6 +1,7 @@
 #include "furrow/runtime/run_assembly.hpp"
 
 #include <array>
+#include <fstream>
 
 #include "furrow/runtime/cli.hpp"
 
@@ -11,6 +12,37 @@ namespace {
 constexpr std::array<std::string_view, 7> kTopLevelTables = {
     "run", "vehicle", "reference", "estimator", "controller", "hardware", "plugins"};
 constexpr std::array<std::string_view, 1> kSlotReservedKeys = {"type"};
+
+/// A plugin's string parameter whose key ends in `_path` names an input file: it is resolved
+/// against the directory of the file that sets it (the working directory for --set) and must
+/// be a readable regular file, so `check` refuses what `run` would fail on at configure.
+void resolve_path_parameters(const ConfigDocument& document, PluginSlot& slot,
+                             std::vector<ConfigError>& config_errors) {
+  const ParameterSchema schema = slot.library->descriptor().schema();
+  for (const ParameterSpec& spec : schema.specs()) {
+    const std::string& key = spec.key;
+    if (spec.type != ParameterType::string || key.size() < 5 ||
+        key.compare(key.size() - 5, 5, "_path") != 0 || !slot.parameters.contains(key)) {
+      continue;
+    }
+    const std::string dotted = slot.instance_name + "." + key;
+    const std::filesystem::path written = slot.parameters.string(key);
+    if (written.empty() || !document.contains(dotted)) continue;
+    const std::filesystem::path resolved =
+        (written.is_absolute() ? written : document.directory_of(dotted) / written)
+            .lexically_normal();
+    std::error_code error;
+    const bool regular = std::filesystem::is_regular_file(resolved, error);
+    if (!regular || !std::ifstream(resolved)) {
+      config_errors.push_back({document.location_of(dotted), dotted,
+                               "file '" + resolved.string() +
+                                   (regular ? "' is not readable" : "' does not exist") +
+                                   " (a relative path is taken from the config file's directory)"});
+      continue;
+    }
+    slot.parameters.set(key, std::filesystem::absolute(resolved, error).string());
+  }
+}
 
 /// Locates a slot's plugin and validates the slot's table against its schema. A slot whose
 /// plugin cannot be loaded still gets its load error reported with the config's location.
@@ -40,6 +72,7 @@ void assemble_slot(const ConfigDocument& document, const PluginLoader& loader, P
   slot.library = opened.value();
   slot.parameters = document.validate(slot.instance_name, slot.library->descriptor().schema(),
                                       config_errors, kSlotReservedKeys);
+  resolve_path_parameters(document, slot, config_errors);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "compare_command.hpp"
 #include "furrow/runtime/cli.hpp"
 #include "furrow/runtime/control_loop.hpp"
 #include "furrow/runtime/managed_plugin.hpp"
@@ -163,7 +164,11 @@ int run_command(const RunCommandOptions& options, RunRecord* record) {
   controller.value().shutdown();
   estimator.value().shutdown();
   hardware.value().shutdown();
-  return written ? exit_code : kExitRuntimeFault;
+  if (!written) return kExitRuntimeFault;
+  const int plotted = options.plot ? plot_runs({output_directory.string()},
+                                               output_directory / "plots", false)
+                                   : kExitOk;
+  return exit_code != kExitOk ? exit_code : plotted;
 }
 
 }  // namespace furrow::runtime

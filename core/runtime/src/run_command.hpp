@@ -15,6 +15,7 @@ struct RunCommandOptions {
   std::filesystem::path output_directory;  ///< Empty: runs/<config stem>.
   std::vector<std::string> overrides;
   bool quiet = false;  ///< No result table, no output paths.
+  bool plot = false;   ///< Draw the run's figures into <output>/plots at the end.
 };
 
 /// What a finished run measured, for callers that aggregate runs (furrow bench).

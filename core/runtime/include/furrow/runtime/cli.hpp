@@ -13,6 +13,8 @@ enum ExitCode : int {
   kExitRuntimeFault = 6,   ///< The run stopped on a fault (plugin fault with no fallback left).
   kExitInterrupted = 7,    ///< SIGINT / SIGTERM: safe stop sent, logs flushed.
   kExitSensorTimeout = 8,  ///< No fresh sensor data for run.sensor_timeout_s: safe stop sent.
+  kExitResultsTool = 9,    ///< compare/plot: python3, matplotlib or their scripts missing.
+  kExitRunData = 10,       ///< compare/plot: a run directory's file or column missing/malformed.
 };
 
 int run_cli(int argc, char** argv);
