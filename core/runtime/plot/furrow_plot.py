@@ -107,8 +107,7 @@ def draw_traction(axis, runs):
                       lw=1.0, label=f"{name} {run.label}" if len(runs) > 1 else f"{name} estimated")
             if run is truth and run.has(f"true_{name}"):
                 axis.plot(t, run.column(f"true_{name}", "the traction plot"), "--",
-                          color="k" if len(runs) > 1 else colour, lw=0.8,
-                          label=f"{name} truth")
+                          color=colour, lw=1.6, alpha=0.6, label=f"{name} truth")
     axis.set(title="(f) traction parameters", xlabel="t (s)", ylabel="coefficient")
     axis.set_ylim(0.0, 1.1)
     axis.legend(fontsize=6, loc="lower left", ncol=2)

@@ -56,8 +56,8 @@ CompareArguments parse(const std::vector<std::string>& words) {
       if (word == "--set") parsed.overrides.push_back(*given);
       if (word == "--settle-s") parsed.settle_s = *given;
       if (word == "--seeds" && !parse_seeds(*given, parsed.seeds)) {
-        parsed.error = "--seeds: expected comma-separated non-negative integers, got '" +
-                       *given + "'";
+        parsed.error =
+            "--seeds: expected comma-separated non-negative integers, got '" + *given + "'";
       }
     } else if (!word.empty() && word[0] == '-') {
       parsed.error = "unknown option " + word;
@@ -87,8 +87,9 @@ int run_one(const CompareArguments& arguments, const std::string& config,
   if (seed) options.overrides.push_back("run.seed=" + std::to_string(*seed));
   options.overrides.push_back("run.progress=false");
   options.quiet = true;
-  std::cerr << "furrow compare: running " << config << (seed ? " seed " + std::to_string(*seed) : "")
-            << " -> " << options.output_directory.string() << "\n";
+  std::cerr << "furrow compare: running " << config
+            << (seed ? " seed " + std::to_string(*seed) : "") << " -> "
+            << options.output_directory.string() << "\n";
   const int code = run_command(options);
   // A run that ended early still wrote its summary and belongs in the comparison.
   if (code == kExitOk || code == kExitRuntimeFault || code == kExitInterrupted ||

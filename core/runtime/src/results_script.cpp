@@ -22,7 +22,7 @@ namespace furrow::runtime {
 
 namespace {
 
-constexpr int kScriptRunData = 10;      // furrow_runs.EXIT_RUN_DATA
+constexpr int kScriptRunData = 10;       // furrow_runs.EXIT_RUN_DATA
 constexpr int kScriptNoMatplotlib = 11;  // furrow_plot.EXIT_NO_MATPLOTLIB
 
 /// The scripts' directory: share/furrow/plot next to the binary (build tree and install), then
@@ -54,10 +54,14 @@ int exit_code_of(const std::string& command, int status) {
     return kExitRuntimeFault;
   }
   switch (WEXITSTATUS(status)) {
-    case 0: return kExitOk;
-    case 2: return kExitUsage;
-    case kScriptRunData: return kExitRunData;
-    case kScriptNoMatplotlib: return kExitResultsTool;
+    case 0:
+      return kExitOk;
+    case 2:
+      return kExitUsage;
+    case kScriptRunData:
+      return kExitRunData;
+    case kScriptNoMatplotlib:
+      return kExitResultsTool;
     default:
       std::cerr << "furrow " << command << ": the script failed (exit status "
                 << WEXITSTATUS(status) << ")\n";

@@ -165,9 +165,9 @@ int run_command(const RunCommandOptions& options, RunRecord* record) {
   estimator.value().shutdown();
   hardware.value().shutdown();
   if (!written) return kExitRuntimeFault;
-  const int plotted = options.plot ? plot_runs({output_directory.string()},
-                                               output_directory / "plots", false)
-                                   : kExitOk;
+  const int plotted =
+      options.plot ? plot_runs({output_directory.string()}, output_directory / "plots", false)
+                   : kExitOk;
   return exit_code != kExitOk ? exit_code : plotted;
 }
 

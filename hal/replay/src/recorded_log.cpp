@@ -53,8 +53,9 @@ Status RecordedLogParser::parse_header(std::string_view line) {
   for (std::string_view name : split(line)) log_.columns_.emplace_back(name);
   for (std::string_view wanted : numeric_) {
     if (!log_.has(wanted)) {
-      return fail(1, 0, "missing column '" + std::string(wanted) + "' (header: " +
-                            std::to_string(log_.columns_.size()) + " columns)");
+      return fail(1, 0,
+                  "missing column '" + std::string(wanted) +
+                      "' (header: " + std::to_string(log_.columns_.size()) + " columns)");
     }
   }
   log_.time_column_ = log_.index_of("t");
@@ -73,9 +74,9 @@ Status RecordedLogParser::parse_field(std::string_view field, std::size_t line_n
     const bool number = error == std::errc{} && end == field.data() + field.size();
     if (!number || !std::isfinite(value)) {
       if (must_be_numeric_[column]) {
-        return fail(line_number, char_column,
-                    log_.columns_[column] + ": '" + std::string(field) +
-                        "' is not a finite number");
+        return fail(
+            line_number, char_column,
+            log_.columns_[column] + ": '" + std::string(field) + "' is not a finite number");
       }
       value = std::nan("");  // A text column (segment) or a diagnostic replay does not read.
     }
@@ -88,8 +89,8 @@ Status RecordedLogParser::parse_row(std::string_view line, std::size_t line_numb
   const std::vector<std::string_view> fields = split(line);
   if (fields.size() != log_.columns_.size()) {
     return fail(line_number, 0,
-                "expected " + std::to_string(log_.columns_.size()) + " fields as in the header, got " +
-                    std::to_string(fields.size()));
+                "expected " + std::to_string(log_.columns_.size()) +
+                    " fields as in the header, got " + std::to_string(fields.size()));
   }
   std::size_t char_column = 1;
   for (std::size_t i = 0; i < fields.size(); ++i) {
@@ -102,8 +103,9 @@ Status RecordedLogParser::parse_row(std::string_view line, std::size_t line_numb
   const double t = log_.time_s(row);
   if (std::isnan(t)) return fail(line_number, 1, "t: empty (every row needs its time)");
   if (row > 0 && !(t > log_.time_s(row - 1))) {
-    return fail(line_number, 1, "t: " + std::string(fields[log_.time_column_]) +
-                                    " does not follow the previous row's time");
+    return fail(line_number, 1,
+                "t: " + std::string(fields[log_.time_column_]) +
+                    " does not follow the previous row's time");
   }
   return Status::ok();
 }

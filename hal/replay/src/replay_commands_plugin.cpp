@@ -2,5 +2,6 @@
 #include "furrow/replay/replay_commands.hpp"
 #include "furrow/runtime/abi.hpp"
 
-FURROW_PLUGIN(furrow::replay::ReplayCommands, furrow::runtime::PluginKind::controller, "replay_commands", "1.0.0",
+FURROW_PLUGIN(furrow::replay::ReplayCommands, furrow::runtime::PluginKind::controller,
+              "replay_commands", "1.0.0",
               "Sends the commands a log.csv recorded, at their recorded times")

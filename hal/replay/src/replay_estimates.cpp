@@ -11,9 +11,9 @@ using runtime::Status;
 using runtime::TickStatus;
 
 namespace {
-constexpr std::array<std::string_view, model::kStateSize + model::kParameterSize>
-    kEstimateColumns = {"est_xt",   "est_yt",   "est_psit",  "est_xi",  "est_yi",  "est_psii",
-                        "est_v",    "est_mu",   "est_kappa", "est_eta", "est_beta"};
+constexpr std::array<std::string_view, model::kStateSize + model::kParameterSize> kEstimateColumns =
+    {"est_xt", "est_yt", "est_psit",  "est_xi",  "est_yi",  "est_psii",
+     "est_v",  "est_mu", "est_kappa", "est_eta", "est_beta"};
 
 /// An estimator that does not learn traction publishes mu = kappa = eta = 1 on every row
 /// (docs/outputs.md); anything else was learnt, and controllers may use it.

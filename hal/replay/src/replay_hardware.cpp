@@ -44,7 +44,8 @@ Status ReplayHardware::activate() {
 
 TickStatus ReplayHardware::read(double time_s, runtime::Measurement& measurement) noexcept {
   const std::size_t row = log_.row_at(time_s, row_);
-  if (row == RecordedLog::npos) return TickStatus::failed("replay: tick before the log's first row");
+  if (row == RecordedLog::npos)
+    return TickStatus::failed("replay: tick before the log's first row");
   if (served_ && row == row_) {
     // Nothing newer recorded: the log has ended or is sparser than the run's period.
     return TickStatus::degraded(row + 1 == log_.rows() ? "replay: the recorded log has ended"
@@ -83,8 +84,8 @@ std::vector<std::string> ReplayHardware::diagnostic_names() const {
 
 void ReplayHardware::diagnostics(std::span<double> values) const noexcept {
   if (values.size() < 4) return;
-  values[0] = served_ ? static_cast<double>(log_.line_of(row_))
-                      : std::numeric_limits<double>::quiet_NaN();
+  values[0] =
+      served_ ? static_cast<double>(log_.line_of(row_)) : std::numeric_limits<double>::quiet_NaN();
   for (std::size_t i = 0; i < command_columns_.size(); ++i) {
     const std::size_t column = command_columns_[i];
     values[i + 1] = served_ && column != RecordedLog::npos

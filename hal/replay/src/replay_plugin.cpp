@@ -2,5 +2,7 @@
 #include "furrow/replay/replay_hardware.hpp"
 #include "furrow/runtime/abi.hpp"
 
-FURROW_PLUGIN(furrow::replay::ReplayHardware, furrow::runtime::PluginKind::hardware, "replay", "1.0.0",
-              "Replays a recorded log.csv: its measurements at their recorded times, commands not applied (open loop)")
+FURROW_PLUGIN(furrow::replay::ReplayHardware, furrow::runtime::PluginKind::hardware, "replay",
+              "1.0.0",
+              "Replays a recorded log.csv: its measurements at their recorded times, commands not "
+              "applied (open loop)")

@@ -23,8 +23,7 @@ class RecordedLog {
   /// increasing. Other columns are kept as numbers where they parse, NaN elsewhere. Errors
   /// name the file, line and column: "log.csv:12:31: meas_xt: 'abc' is not a number".
   static runtime::Status read(const std::filesystem::path& path,
-                              std::span<const std::string_view> numeric_columns,
-                              RecordedLog& log);
+                              std::span<const std::string_view> numeric_columns, RecordedLog& log);
 
   std::size_t rows() const noexcept { return rows_; }
   std::size_t index_of(std::string_view column) const noexcept;

@@ -14,8 +14,8 @@
 namespace furrow::replay {
 
 inline constexpr std::array<std::string_view, model::kOutputSize> kMeasurementColumns = {
-    "meas_xt", "meas_yt", "meas_xi", "meas_yi", "meas_v", "meas_delta_t", "meas_delta_i",
-    "meas_hp", "meas_beta"};
+    "meas_xt",      "meas_yt",      "meas_xi", "meas_yi",  "meas_v",
+    "meas_delta_t", "meas_delta_i", "meas_hp", "meas_beta"};
 inline constexpr std::array<std::string_view, model::kInputSize> kCommandColumns = {
     "cmd_delta_t", "cmd_delta_i", "cmd_hp"};
 inline constexpr std::array<std::string_view, model::kStateSize> kEstimateStateColumns = {
@@ -45,8 +45,7 @@ std::array<std::size_t, N> column_indices(const RecordedLog& log,
 template <std::size_t N>
 runtime::Status read_replay_log(const runtime::ParameterSet& parameters,
                                 const std::string& instance_name,
-                                const std::array<std::string_view, N>& columns,
-                                RecordedLog& log) {
+                                const std::array<std::string_view, N>& columns, RecordedLog& log) {
   runtime::Status status =
       RecordedLog::read(parameters.string("log_path"), std::span(columns), log);
   if (!status) return runtime::Status::error(instance_name + ".log_path: " + status.message());
