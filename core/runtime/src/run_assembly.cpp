@@ -34,10 +34,10 @@ void resolve_path_parameters(const ConfigDocument& document, PluginSlot& slot,
     std::error_code error;
     const bool regular = std::filesystem::is_regular_file(resolved, error);
     if (!regular || !std::ifstream(resolved)) {
-      config_errors.push_back({document.location_of(dotted), dotted,
-                               "file '" + resolved.string() +
-                                   (regular ? "' is not readable" : "' does not exist") +
-                                   " (a relative path is taken from the config file's directory)"});
+      config_errors.push_back(
+          {document.location_of(dotted), dotted,
+           "file '" + resolved.string() + (regular ? "' is not readable" : "' does not exist") +
+               " (relative paths are taken from the directory of the file that sets them)"});
       continue;
     }
     slot.parameters.set(key, std::filesystem::absolute(resolved, error).string());
