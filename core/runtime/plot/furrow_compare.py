@@ -16,7 +16,7 @@ import sys
 import furrow_runs as fr
 
 COMPONENTS = (("estimator", "est"), ("controller", "ctl"))
-STEERING_BOUND_TOLERANCE_RAD = 1e-6
+STEERING_BOUND_TOLERANCE_RAD = 1e-3  # As summary.json's steering_at_bound.
 
 
 def tracking(run):
@@ -90,6 +90,13 @@ def component_timing(run, role, prefix):
 
 
 def steering_at_bound(run):
+    """summary.json's `steering_at_bound` shares when it has them, else from log.csv."""
+    found = run.summary.get("steering_at_bound")
+    if isinstance(found, dict) and "tractor_share" in found:
+        return {"tractor": found.get("tractor_share"), "trailer": found.get("trailer_share"),
+                "bounds_rad": {"tractor": found.get("tractor_limit_rad"),
+                               "trailer": found.get("trailer_limit_rad")},
+                "source": "summary.json"}
     bounds = run.bounds()
     shares = {}
     for body, key in (("tractor", "tractor_steer_max_rad"), ("trailer", "trailer_steer_max_rad")):
@@ -99,6 +106,7 @@ def steering_at_bound(run):
         shares[body] = sum(at_bound) / len(at_bound) if at_bound else None
     shares["bounds_rad"] = {"tractor": bounds["tractor_steer_max_rad"],
                             "trailer": bounds["trailer_steer_max_rad"]}
+    shares["source"] = "log.csv"
     return shares
 
 
@@ -123,8 +131,12 @@ def estimation(run):
                                     zip(c["est_psit"], c["true_psit"])]),
         "speed_mps": fr.mean([abs(a - b) for a, b in zip(c["est_v"], c["true_v"])]),
     }
+    summary = run.summary.get("estimation", {})
     for name in ("mu", "kappa", "eta"):
-        result[name] = fr.mean([abs(a - b) for a, b in zip(c[f"est_{name}"], c[f"true_{name}"])])
+        # summary.json's figure when it has one (the same mean over the usable ticks).
+        from_summary = summary.get(name, {}).get("mean_abs") if summary else None
+        result[name] = from_summary if from_summary is not None else fr.mean(
+            [abs(a - b) for a, b in zip(c[f"est_{name}"], c[f"true_{name}"])])
     return result
 
 

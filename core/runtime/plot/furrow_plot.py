@@ -5,7 +5,7 @@ tracking error per cell for a sweep directory (docs/plots.md).
 
 Writes DIR/fig4.png (and .svg), DIR/sweep_boxplots.png for sweep directories, and
 DIR/plots.json listing each file with its pixel size and panel count. Exit status: 0 written,
-10 a run's file or column is missing or malformed, 11 matplotlib is not installed."""
+11 a run's file or column is missing or malformed, 10 matplotlib is not installed."""
 
 import argparse
 import json
@@ -15,7 +15,7 @@ import sys
 
 import furrow_runs as fr
 
-EXIT_NO_MATPLOTLIB = 11
+EXIT_NO_MATPLOTLIB = 10
 FIG4_SIZE_IN = (15.0, 9.0)
 SWEEP_SIZE_IN = (12.0, 5.0)
 DPI = 100  # 1500 x 900 px for Fig. 4, 1200 x 500 px for the box plots.
@@ -143,9 +143,13 @@ def _sweep_cells(rows):
 
 
 def _error_column(header, body, path):
+    """The cell's judged figure: the mean error after the start, else over the whole run."""
+    for wanted in (f"tracking.after_start.{body}.mean_m", f"tracking.{body}.mean_m"):
+        if wanted in header:
+            return wanted
     for suffix in (f"{body}.mean_m", f"{body}_mean_m"):
         for name in header:
-            if name.endswith(suffix) and "after_start" not in name:
+            if name.endswith(suffix):
                 return name
     raise fr.RunDataError(f"{path}: missing column '{body}_mean_m' (needed for the box plots)")
 
@@ -166,7 +170,9 @@ def sweep_boxplots(plt, directory):
         axis.boxplot(data, vert=True)
         axis.set_xticks(range(1, len(cells) + 1), list(cells.keys()), rotation=60, ha="right",
                         fontsize=6)
-        axis.set(title=f"{body}: mean error per cell", ylabel="mean Euclidean error (cm)")
+        after = "after_start" in column
+        axis.set(title=f"{body}: mean error per cell{' after the start' if after else ''}",
+                 ylabel="mean Euclidean error (cm)")
     figure.tight_layout()
     return figure, 2
 

@@ -10,7 +10,7 @@ import tomllib
 
 EXIT_OK = 0
 EXIT_USAGE = 2
-EXIT_RUN_DATA = 10  # A run directory's file or column is missing or malformed (README).
+EXIT_RUN_DATA = 11  # A run directory's file or column is missing or malformed (README).
 
 # The paper's field figures (Kayacan et al. 2018, Sec. V), metres.
 PAPER_TRACKING = {
@@ -106,8 +106,14 @@ class Run:
         return f"{s.get('estimator', '?')} + {s.get('controller', '?')}"
 
     def bounds(self):
-        """The controller's input bounds: its config's `bounds.*` keys, else the paper's."""
-        written = self.config.get("controller", {}).get("bounds", {})
+        """The input bounds: the controller's `bounds.*` keys in the run's config, else the
+        vehicle's steering stops (`vehicle.*_steer_limit_rad`), else the paper's."""
+        written = dict(self.config.get("controller", {}).get("bounds", {}))
+        vehicle = self.config.get("vehicle", {})
+        for body in ("tractor", "trailer"):
+            stop = vehicle.get(f"{body}_steer_limit_rad")
+            if stop is not None:
+                written.setdefault(f"{body}_steer_max_rad", stop)
         return {key: float(written.get(key, value)) for key, value in PAPER_BOUNDS.items()}
 
 

@@ -12,6 +12,7 @@
 #include "furrow/runtime/plugin_loader.hpp"
 #include "furrow/runtime/run_assembly.hpp"
 #include "run_command.hpp"
+#include "sweep_command.hpp"
 
 namespace furrow::runtime {
 
@@ -41,6 +42,13 @@ commands:
   plot RUN_DIR... --out DIR [--svg]
                         the paper's Fig. 4 (paths, errors, commands, traction), runs
                         overlaid; box plots per cell for a sweep directory
+  sweep SWEEP [--out DIR] [--jobs N] [--shard I/N] [--check] [--no-progress]
+                        run every cell (strategy x scenario x varied keys) of a sweep file
+                        once per seed, N runs at once (default: the core count); writes
+                        DIR/runs.csv, DIR/summary.json, DIR/summary.md (DIR defaults to
+                        sweeps/<sweep name>); --shard runs the I-th of N shares of the runs
+  sweep merge DIR... --out DIR
+                        join the shards of one sweep into what the whole sweep writes
 
 options:
   --set KEY=VALUE       override a config value, e.g. --set controller.horizon_s=2
@@ -53,7 +61,8 @@ plugins are searched in a config's [plugins] search_paths, then FURROW_PLUGIN_PA
 exit codes: 0 ok, 2 usage, 3 config, 4 plugin load, 5 plugin setup, 6 run-time fault,
 7 interrupted (SIGINT/SIGTERM; safe stop sent, logs flushed), 8 sensor timeout
 (no fresh hardware data for run.sensor_timeout_s; safe stop sent, logs flushed),
-9 compare/plot: python3, matplotlib or their scripts missing, 10 compare/plot: a run
+9 sweep finished but some of its runs failed (runs.csv's exit_status),
+10 compare/plot: python3, matplotlib or their scripts missing, 11 compare/plot: a run
 directory's file or column missing or malformed
 )";
 
@@ -222,7 +231,20 @@ int run_cli(int argc, char** argv) {
   }
   if (command == "compare" || command == "plot") {
     const std::vector<std::string> rest(argv + 2, argv + argc);
-    return command == "compare" ? compare_cli(rest) : plot_cli(rest);
+    try {
+      return command == "compare" ? compare_cli(rest) : plot_cli(rest);
+    } catch (const std::exception& error) {
+      std::cerr << "furrow: internal error: " << error.what() << "\n";
+      return kExitRuntimeFault;
+    }
+  }
+  if (command == "sweep") {
+    try {
+      return sweep_command(argc, argv);
+    } catch (const std::exception& error) {
+      std::cerr << "furrow: internal error: " << error.what() << "\n";
+      return kExitRuntimeFault;
+    }
   }
   const bool is_run = command == "run";
   ParsedArguments arguments = parse_arguments(argc, argv, 2, is_run);

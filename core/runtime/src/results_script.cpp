@@ -22,8 +22,8 @@ namespace furrow::runtime {
 
 namespace {
 
-constexpr int kScriptRunData = 10;       // furrow_runs.EXIT_RUN_DATA
-constexpr int kScriptNoMatplotlib = 11;  // furrow_plot.EXIT_NO_MATPLOTLIB
+constexpr int kScriptRunData = 11;       // furrow_runs.EXIT_RUN_DATA
+constexpr int kScriptNoMatplotlib = 10;  // furrow_plot.EXIT_NO_MATPLOTLIB
 
 /// The scripts' directory: share/furrow/plot next to the binary (build tree and install), then
 /// the compiled-in install prefix.

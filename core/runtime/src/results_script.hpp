@@ -10,8 +10,8 @@ namespace furrow::runtime {
 
 /// Runs `python3 <plot dir>/<script> <arguments>...` (the interpreter: FURROW_PYTHON, else
 /// /usr/bin/python3, else python3 on PATH)
-/// and returns furrow's exit code: 0, 2 usage, 9 python3, matplotlib or the scripts missing,
-/// 10 a run directory's file or column missing or malformed. `command` prefixes messages.
+/// and returns furrow's exit code: 0, 2 usage, 10 python3, matplotlib or the scripts missing,
+/// 11 a run directory's file or column missing or malformed. `command` prefixes messages.
 int run_results_script(const std::string& command, const std::string& script,
                        const std::vector<std::string>& arguments);
 

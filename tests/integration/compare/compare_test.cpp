@@ -60,10 +60,18 @@ TEST(FurrowCompare, ConfigsPerSeedGiveFiniteFiguresEqualToEachRunsSummary) {
     for (const std::string key : {"fallbacks", "deadline_misses"}) {
       EXPECT_EQ(compared(json, label, {"counts", key}), json_number(summary, {key})) << key;
     }
-    const double mu_error = compared(json, label, {"estimation_error", "mu"});
-    EXPECT_TRUE(std::isfinite(mu_error) && mu_error >= 0.0 && mu_error < 0.5) << mu_error;
-    const double at_bound = compared(json, label, {"steering_at_bound_share", "tractor"});
-    EXPECT_TRUE(at_bound >= 0.0 && at_bound <= 1.0) << at_bound;
+    for (const std::string body : {"tractor", "trailer"}) {
+      EXPECT_EQ(compared(json, label, {"after_start", body, "curve_mean_m"}),
+                json_number(summary, {"tracking", "after_start", body, "curve_mean_m"}));
+      EXPECT_EQ(compared(json, label, {"steering_at_bound_share", body}),
+                json_number(summary, {"steering_at_bound", body + "_share"}));
+    }
+    for (const std::string parameter : {"mu", "kappa", "eta"}) {
+      const double error = compared(json, label, {"estimation_error", parameter});
+      EXPECT_TRUE(std::isfinite(error) && error >= 0.0 && error < 0.5) << error;
+      EXPECT_EQ(error, json_number(summary, {"estimation", parameter, "mean_abs"}));
+    }
+    EXPECT_LT(compared(json, label, {"estimation_error", "tractor_position_m"}), 0.1);
   }
   EXPECT_TRUE(std::isfinite(
       compared(json, "ekf_nmpc_seed7", {"timing", "controller", "qp_iterations_mean"})));
@@ -80,7 +88,7 @@ TEST(FurrowCompare, RunDirectoriesAreReadAsTheyAreAndAMissingSummaryIsNamed) {
   std::filesystem::remove(root + "/a/summary.json");
   const ProcessResult missing =
       run_furrow({"compare", "--runs", root + "/a", "--out", root + "/cmp"});
-  EXPECT_EQ(missing.exit_code, 10) << missing.err;
+  EXPECT_EQ(missing.exit_code, 11) << missing.err;
   EXPECT_TRUE(contains(missing.err, "furrow compare: " + root +
                                         "/a/summary.json: missing (every run directory has one)"))
       << missing.err;

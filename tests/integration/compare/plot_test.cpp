@@ -70,14 +70,14 @@ TEST(FurrowPlot, RunWithPlotDrawsTheRunsFigures) {
   expect_fig4(root + "/plots");
 }
 
-TEST(FurrowPlot, MissingColumnIsNamedWithTheFileAndExitCode10) {
+TEST(FurrowPlot, MissingColumnIsNamedWithTheFileAndExitCode11) {
   const std::string root = temporary_directory("plot-missing-column");
   record_run("ekf_pure_pursuit", 6.0, root + "/a");
   std::string text = read_file(root + "/a/log.csv");
   text.replace(text.find("err_tractor_m"), 13, "err_renamed_m");
   std::ofstream(root + "/a/log.csv", std::ios::trunc) << text;
   const ProcessResult result = run_furrow({"plot", root + "/a", "--out", root + "/plots"});
-  EXPECT_EQ(result.exit_code, 10);
+  EXPECT_EQ(result.exit_code, 11);
   EXPECT_TRUE(contains(result.err, "furrow plot: " + root +
                                        "/a/log.csv: missing column 'err_tractor_m' (needed for "
                                        "the error plot)"))
@@ -85,13 +85,13 @@ TEST(FurrowPlot, MissingColumnIsNamedWithTheFileAndExitCode10) {
   EXPECT_FALSE(std::filesystem::exists(root + "/plots/fig4.png"));
 }
 
-TEST(FurrowPlot, MissingInterpreterIsNamedWithExitCode9) {
+TEST(FurrowPlot, MissingInterpreterIsNamedWithExitCode10) {
   const std::string root = temporary_directory("plot-no-python");
   record_run("ekf_pure_pursuit", 2.0, root + "/a");
   ::setenv("FURROW_PYTHON", "/nonexistent/python3", 1);
   const ProcessResult result = run_furrow({"plot", root + "/a", "--out", root + "/plots"});
   ::unsetenv("FURROW_PYTHON");
-  EXPECT_EQ(result.exit_code, 9);
+  EXPECT_EQ(result.exit_code, 10);
   EXPECT_TRUE(contains(result.err, "furrow plot: cannot start /nonexistent/python3: "))
       << result.err;
 }
