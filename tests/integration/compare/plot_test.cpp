@@ -61,6 +61,24 @@ TEST(FurrowPlot, OneAndSeveralRunsGiveFig4WithSixPanelsAt1500By900) {
   EXPECT_GT(std::filesystem::file_size(root + "/both/fig4.svg"), 20000u);
 }
 
+TEST(FurrowPlot, SweepDirectoryGivesBoxPlotsPerCell) {
+  const std::string root = temporary_directory("plot-sweep");
+  std::ofstream(root + "/tiny.toml")
+      << "strategies = [\"" << FURROW_SOURCE_DIR << "/configs/ekf_pure_pursuit.toml\"]\n"
+      << "seeds = [7, 3]\nset = [\"run.duration_s=24\"]\n[[scenarios]]\nname = \"wet\"\n"
+      << "[vary]\n\"reference.speed_mps\" = [1.0, 1.2]\n";
+  const ProcessResult sweep = run_furrow(
+      {"sweep", root + "/tiny.toml", "--out", root + "/sweep", "--jobs", "1", "--no-progress"});
+  ASSERT_EQ(sweep.exit_code, 0) << sweep.err;
+  const ProcessResult result = run_furrow({"plot", root + "/sweep", "--out", root + "/plots"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const PngSize size = png_size(root + "/plots/sweep_boxplots.png");
+  EXPECT_EQ(size.width, 1200u);
+  EXPECT_EQ(size.height, 500u);
+  EXPECT_EQ(json_number(read_file(root + "/plots/plots.json"), {"sweep_boxplots.png", "panels"}),
+            2.0);
+}
+
 TEST(FurrowPlot, RunWithPlotDrawsTheRunsFigures) {
   const std::string root = temporary_directory("plot-run-option");
   const ProcessResult result =
