@@ -21,10 +21,12 @@ namespace {
 constexpr const char* kUsage = R"(usage: furrow <command> [options]
 
 commands:
-  run CONFIG [--out DIR] [--set KEY=VALUE]... [--quiet] [--plot]
+  run CONFIG [--out DIR [--force]] [--set KEY=VALUE]... [--quiet] [--plot]
                         run the control loop; writes DIR/log.csv, DIR/summary.json and
-                        DIR/config.toml (DIR defaults to runs/<config name>); --plot also
-                        draws DIR/plots/fig4.png
+                        DIR/config.toml. DIR must be new or empty (--force replaces a
+                        previous run's files); without --out, the first free of
+                        runs/<config name>, runs/<config name>-2, ...; --plot also draws
+                        DIR/plots/fig4.png
   check CONFIG... [--set KEY=VALUE]...
                         validate configs (core tables, plugins, plugin parameters) and exit
   plugins [--path DIR]...
@@ -63,7 +65,9 @@ exit codes: 0 ok, 2 usage, 3 config, 4 plugin load, 5 plugin setup, 6 run-time f
 (no fresh hardware data for run.sensor_timeout_s; safe stop sent, logs flushed),
 9 sweep finished but some of its runs failed (runs.csv's exit_status),
 10 compare/plot: python3, matplotlib or their scripts missing, 11 compare/plot: a run
-directory's file or column missing or malformed
+directory's file or column missing or malformed.
+A non-empty --out without --force is a usage error; an output that cannot be written, or a
+disk too small for the run's log, is a run-time fault, found before the first command.
 )";
 
 int usage_error(const std::string& message) {
@@ -79,6 +83,7 @@ struct ParsedArguments {
   std::filesystem::path output_directory;
   bool quiet = false;
   bool plot = false;
+  bool force = false;
   std::string error;
 };
 
@@ -117,6 +122,9 @@ ParsedArguments parse_arguments(int argc, char** argv, int first, bool allow_run
       continue;
     } else if (allow_run_options && argument == "--plot") {
       parsed.plot = true;
+      continue;
+    } else if (allow_run_options && argument == "--force") {
+      parsed.force = true;
       continue;
     } else if (!argument.empty() && argument[0] == '-') {
       parsed.error = "unknown option " + argument;
@@ -258,6 +266,7 @@ int run_cli(int argc, char** argv) {
       options.overrides = arguments.overrides;
       options.quiet = arguments.quiet;
       options.plot = arguments.plot;
+      options.force = arguments.force;
       return run_command(options);
     }
     if (command == "check") return check_command(arguments);

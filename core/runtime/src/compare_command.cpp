@@ -87,6 +87,7 @@ int run_one(const CompareArguments& arguments, const std::string& config,
   if (seed) options.overrides.push_back("run.seed=" + std::to_string(*seed));
   options.overrides.push_back("run.progress=false");
   options.quiet = true;
+  options.force = true;  // DIR/runs is the comparison's own: running it again replaces them.
   std::cerr << "furrow compare: running " << config
             << (seed ? " seed " + std::to_string(*seed) : "") << " -> "
             << options.output_directory.string() << "\n";

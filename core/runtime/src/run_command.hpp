@@ -16,6 +16,7 @@ struct RunCommandOptions {
   std::vector<std::string> overrides;
   bool quiet = false;  ///< No result table, no output paths.
   bool plot = false;   ///< Draw the run's figures into <output>/plots at the end.
+  bool force = false;  ///< An existing non-empty output directory may be reused.
 };
 
 /// What a finished run measured, for callers that aggregate runs (furrow bench).
