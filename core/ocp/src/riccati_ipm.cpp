@@ -11,6 +11,7 @@ std::unique_ptr<RiccatiIpmSolver::Kernel> make_kernel_for(const OcpQpDimensions&
                                                           const QpSolverOptions& o) {
   using riccati_detail::make_kernel;
   if (d.nx == 10 && d.nu == 3) return make_kernel<10, 3>(d, o);
+  if (d.nx == 13 && d.nu == 3) return make_kernel<13, 3>(d, o);
   if (d.nx == 10 && d.nu == 4) return make_kernel<10, 4>(d, o);
   if (d.nx == 11 && d.nu == 3) return make_kernel<11, 3>(d, o);
   if (d.nx == 12 && d.nu == 4) return make_kernel<12, 4>(d, o);

@@ -732,10 +732,13 @@ std::unique_ptr<RiccatiIpmSolver::Kernel> make_kernel(const OcpQpDimensions& dim
 }
 
 // Instantiated once each, in riccati_ipm_kernel_<nx>x<nu>.cpp (so that they compile in parallel):
-// the NMPC QP (7 states + 3 previous inputs, 3 inputs), the NMHE QP with a per-interval drawbar
+// the NMHE QP with the link's yaw (7 states + mu, kappa, eta; 3 inputs), the NMPC QP (7 states
+// + 3 actuator positions + 3 previous commands, 3 inputs), the NMHE QP with a per-interval drawbar
 // angle (7 states + mu, kappa, eta; 3 inputs + beta) and with a window-constant one (beta as an
 // 11th state), the LMPC QP (8 linear states + 4 previous virtual inputs, 4 inputs), and the rest.
 extern template std::unique_ptr<RiccatiIpmSolver::Kernel> make_kernel<10, 3>(
+    const OcpQpDimensions&, const QpSolverOptions&);
+extern template std::unique_ptr<RiccatiIpmSolver::Kernel> make_kernel<13, 3>(
     const OcpQpDimensions&, const QpSolverOptions&);
 extern template std::unique_ptr<RiccatiIpmSolver::Kernel> make_kernel<10, 4>(
     const OcpQpDimensions&, const QpSolverOptions&);

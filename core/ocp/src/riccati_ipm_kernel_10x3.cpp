@@ -1,4 +1,5 @@
-// riccati_ipm's kernel compiled for nx = 10, nu = 3: the NMPC QP.
+// riccati_ipm's kernel compiled for nx = 10, nu = 3: the NMHE QP with the link's yaw (and any 10 x
+// 3 QP).
 
 #include "riccati_ipm_kernel.hpp"
 

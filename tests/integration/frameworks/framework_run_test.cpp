@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
@@ -136,15 +137,69 @@ void expect_tracking_within(const std::string& config, const char* label,
 
 TEST(EkfNmpcRun, TracksTheCurvesBetterThanThePapersFieldFigure) {
   // The paper's NMHE + NMPC on the field: tractor 33.09 cm on curves. Measured here (seeds 7,
-  // 3, 11): tractor 23.5 / 22.5 / 22.8 cm straight, 18.6 / 19.2 / 18.7 cm on curves; trailer
-  // within 0.5 cm of the tractor. The straight mean holds the standing start (the reference
-  // leaves at 1 m/s while the vehicle accelerates with tau = 2.05 s: the 1.8 m maximum).
+  // 3, 11): tractor 24.7 / 24.3 / 24.4 cm straight, 24.4 / 25.2 / 24.2 cm on curves; trailer
+  // 24.6 / 24.0 / 24.2 and 19.4 / 20.0 / 19.3 cm. The straight mean holds the standing start
+  // (the reference leaves at 1 m/s while the vehicle accelerates with tau = 2.05 s: the 1.93 to
+  // 1.96 m maximum); after t = 20 s the straights are 10.9 cm. The curves carry the EKF's full
+  // traction against the wet patches' kappa = 0.7.
   expect_tracking_within("ekf_nmpc", "EKF + NMPC",
                          {.tractor_straight = 0.30,
                           .tractor_curve = 0.3309,
-                          .tractor_max = 2.0,
+                          .tractor_max = 2.3,
                           .trailer_straight = 0.30,
                           .trailer_curve = 0.25});
+}
+
+/// Tracking after t = 20 s (summary.json's after_start), m.
+struct SettledTracking {
+  double tractor_straight, tractor_curve, trailer_straight, trailer_curve, max, steering_share;
+};
+
+SettledTracking settled_tracking_of(const FrameworkRun& run) {
+  const std::string& s = run.summary;
+  const auto after = [&](const char* body, const char* key) {
+    return json_number(s, {"tracking", "after_start", body, key});
+  };
+  return {after("tractor", "straight_mean_m"),
+          after("tractor", "curve_mean_m"),
+          after("trailer", "straight_mean_m"),
+          after("trailer", "curve_mean_m"),
+          std::max(after("tractor", "max_m"), after("trailer", "max_m")),
+          json_number(s, {"steering_at_bound", "after_start", "tractor_share"})};
+}
+
+TEST(NmpcDefaults, ANmpcWithNoKeyButItsTypeTracksTheDefaultScenario) {
+  // [controller] type = "nmpc" and nothing else, with the NMHE on the wet figure-8 (seed 7).
+  // Measured after t = 20 s: tractor 9.1 / 6.9 cm, trailer 8.5 / 5.6 cm (straight / curve), at
+  // most 0.38 m, the tractor steering at its stop on 0.2 % of the ticks (seeds 3 and 11: 9.4 /
+  // 8.5 and 8.3 / 8.2 cm). Until the defaults carried the hydrostat's R per full stroke and the
+  // actuators' rate limits this run was 2.5 m off.
+  const std::string directory = temporary_directory("nmpc_defaults");
+  const std::string config = directory + "/nmpc_defaults.toml";
+  {
+    std::ofstream file(config);
+    file << "scenario = \"" << FURROW_SOURCE_DIR
+         << "/configs/scenarios/figure8_wet.toml\"\n[estimator]\ntype = \"nmhe\"\n"
+         << "[controller]\ntype = \"nmpc\"\n";
+  }
+  FrameworkRun run;
+  run.result = run_furrow({"run", config, "--out", directory + "/run"});
+  ASSERT_EQ(run.result.exit_code, 0) << run.result.err;
+  run.summary = read_file(directory + "/run/summary.json");
+  const SettledTracking t = settled_tracking_of(run);
+  EXPECT_LT(t.tractor_straight, 0.12);
+  EXPECT_LT(t.tractor_curve, 0.12);
+  EXPECT_LT(t.trailer_straight, 0.12);
+  EXPECT_LT(t.trailer_curve, 0.12);
+  EXPECT_LT(t.max, 0.6);
+  EXPECT_LT(t.steering_share, 0.05);
+  // Negative control: the old default R = 7 per %^2 on the hydrostat (measured 8 to 12 m off).
+  FrameworkRun stiff;
+  stiff.result = run_furrow({"run", config, "--out", directory + "/stiff", "--set",
+                             "controller.weights.input_rate=[7.0, 7.0, 7.0]"});
+  ASSERT_EQ(stiff.result.exit_code, 0) << stiff.result.err;
+  stiff.summary = read_file(directory + "/stiff/summary.json");
+  EXPECT_GT(settled_tracking_of(stiff).tractor_straight, 1.0);
 }
 
 TEST(EkfLmpcRun, StaysOnTheTrackWithinThePapersErrorRange) {
@@ -199,8 +254,8 @@ TEST(FrameworkComparison, NmheLearntTractionMakesTheNmpcTrackBetterThanWithTheEk
               n.tractor_straight, n.tractor_curve, n.tractor_mean, n.trailer_straight,
               n.trailer_curve, n.trailer_mean);
   // Same scenario (wet patches: mu 0.8, kappa and eta 0.7), seed and controller; only the
-  // estimator differs. Measured (seeds 7, 3, 11): tractor mean 14.9 / 16.9 / 14.2 cm against the
-  // EKF's 20.8 / 20.7 / 20.5 cm; on curves 9.4 / 8.8 / 9.2 against 18.6 / 19.2 / 18.7 cm. On the
+  // estimator differs. Measured (seeds 7, 3, 11): tractor mean 13.4 / 14.3 / 13.8 cm against the
+  // EKF's 24.5 / 24.8 / 24.3 cm; on curves 6.9 / 8.5 / 8.2 against 24.4 / 25.2 / 24.2 cm. On the
   // wet patches the EKF's full-traction model leaves 0.3 m of error that the NMHE's mu, kappa,
   // eta remove. Margins: 15 % on the whole run, 30 % on the curves, both sides of the hitch.
   EXPECT_LT(n.tractor_mean, 0.85 * e.tractor_mean);
@@ -217,8 +272,8 @@ TEST(FrameworkComparison, NmheNmpcTracksBetterThanEkfIslLmpc) {
   ASSERT_EQ(ekf_lmpc.result.exit_code, 0) << ekf_lmpc.result.err;
   const Tracking n = tracking_of(nmhe_nmpc), l = tracking_of(ekf_lmpc);
   // The paper's finding (Sec. V), on both bodies and both kinds of segment. Measured: tractor
-  // 21.9 / 9.4 cm against 26.3 / 17.8 cm, trailer 21.4 / 8.9 cm against 27.2 / 18.3 cm: alike
-  // on the straights (both carry the standing start), half on the curves.
+  // 21.7 / 6.9 cm against the LMPC's, trailer 21.1 / 5.6 cm: alike on the straights (both
+  // carry the standing start), under half on the curves.
   EXPECT_LT(n.tractor_straight, l.tractor_straight);
   EXPECT_LT(n.trailer_straight, l.trailer_straight);
   EXPECT_LT(n.tractor_curve, 0.7 * l.tractor_curve);

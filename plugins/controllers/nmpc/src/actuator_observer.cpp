@@ -18,31 +18,6 @@ double advance_actuator(double position, double command, const ActuatorLag& lag,
   return command - (command - after_ramp) * std::exp(-(elapsed_s - ramp_s) / lag.time_constant_s);
 }
 
-double command_for(double position, double goal, const ActuatorLag& lag,
-                   double elapsed_s) noexcept {
-  const double step = goal - position;
-  const double direction = step < 0.0 ? -1.0 : 1.0;
-  const double rate = lag.rate_limit_per_s;
-  const double reach = rate * elapsed_s;
-  if (!(lag.time_constant_s > 0.0)) {
-    return position + direction * std::min(std::abs(step), reach);
-  }
-  const double lag_gap = std::abs(step) / (1.0 - std::exp(-elapsed_s / lag.time_constant_s));
-  const double ramp_gap = rate * lag.time_constant_s;  // beyond it the rate limit binds
-  if (lag_gap <= ramp_gap) return position + direction * lag_gap;
-  // Ramp then lag: the distance covered grows with the gap, from below |step| at ramp_gap to
-  // `reach` at ramp_gap + reach; bisect for |step| (clamped to what the limit allows).
-  double low = ramp_gap;
-  double high = ramp_gap + reach;
-  if (std::abs(step) >= reach) return position + direction * high;
-  for (int i = 0; i < 40; ++i) {
-    const double gap = 0.5 * (low + high);
-    const double covered = std::abs(advance_actuator(0.0, gap, lag, elapsed_s));
-    (covered < std::abs(step) ? low : high) = gap;
-  }
-  return position + direction * 0.5 * (low + high);
-}
-
 ActuatorObserver::ActuatorObserver(const NmpcSettings& settings, double period_s)
     : lags_(settings.actuators),
       start_(settings.actuator_start),
@@ -70,16 +45,6 @@ model::InputVector ActuatorObserver::update(const runtime::Measurement* measurem
   }
   initialised_ = true;
   return held_;
-}
-
-model::InputVector ActuatorObserver::command_towards(
-    const model::InputVector& positions, const model::InputVector& goal) const noexcept {
-  if (start_ == ActuatorStart::command) return goal;
-  model::InputVector command;
-  for (int i = 0; i < model::kInputSize; ++i) {
-    command(i) = command_for(positions(i), goal(i), lags_[i], period_s_);
-  }
-  return command;
 }
 
 }  // namespace furrow::nmpc

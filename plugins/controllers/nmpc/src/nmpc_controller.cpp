@@ -142,7 +142,8 @@ TickStatus NmpcController::feedback(const runtime::ControlRequest& request,
   // Rates are counted from what the actuators hold now, not from the last command.
   const model::InputVector actuators =
       problem_->clamp_input(actuators_.update(request.measurement, previous_input));
-  const AugmentedState z0 = problem_->initial_state(estimate.state, estimate.parameters, actuators);
+  const AugmentedState z0 = problem_->initial_state(estimate.state, estimate.parameters, actuators,
+                                                    problem_->clamp_input(previous_input));
   // Used by the next prepare(): the preparation runs before the next estimate exists.
   last_parameters_ = estimate.parameters;
 
@@ -189,7 +190,7 @@ TickStatus NmpcController::feedback(const runtime::ControlRequest& request,
     return fail("nmpc: non-finite input");
   }
   guess_valid_ = true;
-  command.input = problem_->clamp_input(actuators_.command_towards(actuators, u));
+  command.input = problem_->clamp_input(u);
   command.mode = runtime::CommandMode::run;
   if (last_result_.termination == ocp::OcpTermination::max_iterations) {
     return TickStatus::degraded("nmpc: the solver hit its iteration limit");

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "furrow/model/hitch_geometry.hpp"
+
 namespace furrow::nmpc {
 
 namespace {
 
 ocp::LeastSquaresCost make_stage_cost(const NmpcSettings& s) {
-  // Residual (x - x_ref, delta u, u - u_ref); the augmented state carries u.
+  // Residual (x - x_ref, delta u, u - u_ref); the augmented state carries the command u.
   constexpr int nx = model::kStateSize;
   constexpr int nu = model::kInputSize;
   constexpr int nr = nx + 2 * nu;
@@ -35,6 +37,16 @@ ocp::LeastSquaresCost make_terminal_cost(const NmpcSettings& s) {
                                weights.asDiagonal().toDenseMatrix());
 }
 
+ocp::LaggedVehicleKinematics lagged_kinematics(const NmpcSettings& s,
+                                               const model::VehicleConstants& vehicle) {
+  ocp::LaggedVehicleKinematics kinematics;
+  kinematics.vehicle = ocp::VehicleKinematics{vehicle, s.articulation};
+  for (int i = 0; i < model::kInputSize; ++i) {
+    kinematics.time_constant_s[i] = s.actuators[i].time_constant_s;
+  }
+  return kinematics;
+}
+
 double wrapped(double angle_rad) {
   return std::atan2(std::sin(angle_rad), std::cos(angle_rad));
 }
@@ -45,7 +57,7 @@ NmpcProblem::NmpcProblem(const NmpcSettings& settings, const model::VehicleConst
     : vehicle_(vehicle),
       settings_(settings),
       interval_s_(settings.interval_s()),
-      integrator_(ocp::VehicleKinematics{vehicle, settings.articulation}, settings.interval_s(),
+      integrator_(lagged_kinematics(settings, vehicle), settings.interval_s(),
                   settings.integrator_steps),
       dynamics_(integrator_),
       ocp_(dynamics_, settings.intervals, make_stage_cost(settings), make_terminal_cost(settings),
@@ -65,19 +77,20 @@ NmpcProblem::NmpcProblem(const NmpcSettings& settings, const model::VehicleConst
   for (auto& reference : ocp_.stage_reference) reference.setZero();
   ocp_.terminal_reference.setZero();
   ocp_.parameters = model::full_traction(0.0);
-  static_assert(nx + model::kInputSize == kAugmentedStateSize);
-}
-
-AugmentedState NmpcProblem::augment(const model::StateVector& x, const model::InputVector& u_prev) {
-  AugmentedState z;
-  z << x, u_prev;
-  return z;
+  static_assert(nx + 2 * model::kInputSize == kAugmentedStateSize);
 }
 
 AugmentedState NmpcProblem::initial_state(const model::StateVector& x,
                                           const model::ParameterVector& p,
-                                          const model::InputVector& actuators) const noexcept {
-  AugmentedState z = augment(x, actuators);
+                                          const model::InputVector& actuators,
+                                          const model::InputVector& last_command) const noexcept {
+  AugmentedState z;
+  z << x, actuators, last_command;
+  if (settings_.trailer_from_hitch) {
+    z.segment<2>(model::state::xi) =
+        model::trailer_wheel_m(x(model::state::xt), x(model::state::yt), x(model::state::psit),
+                               p(model::param::beta), actuators(model::input::delta_i), vehicle_);
+  }
   // The link's yaw from the measured hitch angle: psi^L = psi^t - beta.
   if (settings_.articulation == ocp::ArticulationSource::link_yaw) {
     z(model::state::psii) = x(model::state::psit) - p(model::param::beta);

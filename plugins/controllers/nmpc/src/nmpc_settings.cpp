@@ -54,7 +54,7 @@ ParameterSpec weights_spec(const char* key, std::vector<double> value, const cha
 }
 void add_actuator_specs(runtime::ParameterSchema& schema, const NmpcSettings& d) {
   const char* lag_doc =
-      "first-order lag of the actuator (the observer's model of what it holds at each tick)";
+      "first-order lag of the actuator, a state of the prediction (at least the RK4 step / 2.5)";
   schema.add(real_spec(keys::kTractorSteerRate, d.actuators[0].rate_limit_per_s, 1e-6, 100.0,
                        "rad/s",
                        "tractor steering rate limit: |d delta_t| <= rate x interval per stage"));
@@ -68,7 +68,7 @@ void add_actuator_specs(runtime::ParameterSchema& schema, const NmpcSettings& d)
   schema.add(real_spec(keys::kHydrostatRate, d.actuators[2].rate_limit_per_s, 1e-6, 1e4, "%/s",
                        "hydrostat rate limit: |d HP| <= rate x interval per stage"));
   schema.add(
-      real_spec(keys::kHydrostatLag, d.actuators[2].time_constant_s, 0.0, 60.0, "s", lag_doc));
+      real_spec(keys::kHydrostatLag, d.actuators[2].time_constant_s, 1e-3, 60.0, "s", lag_doc));
   schema.add(ParameterSpec{.key = keys::kActuatorStart,
                            .type = ParameterType::string,
                            .default_value = std::string("observer"),
@@ -92,6 +92,21 @@ void read_actuators(const runtime::ParameterSet& parameters, NmpcSettings& s) {
                      : start == "command"   ? ActuatorStart::command
                                             : ActuatorStart::observer;
   s.actuator_measurement_gain = parameters.real(keys::kActuatorGain);
+}
+
+/// RK4 on a' = (c - a) / T is stable for steps below 2.78 T; 2.5 T leaves a margin.
+runtime::Status check_lags_integrable(const NmpcSettings& s) {
+  const double step_s = s.interval_s() / s.integrator_steps;
+  const char* names[] = {keys::kTractorSteerLag, keys::kTrailerSteerLag, keys::kHydrostatLag};
+  for (int i = 0; i < 3; ++i) {
+    if (s.actuators[i].time_constant_s * 2.5 < step_s) {
+      return runtime::Status::error(std::string("nmpc: ") + names[i] + " = " +
+                                    std::to_string(s.actuators[i].time_constant_s) +
+                                    " s is below the RK4 step / 2.5 = " +
+                                    std::to_string(step_s / 2.5) + " s: raise integrator_steps");
+    }
+  }
+  return runtime::Status::ok();
 }
 
 ocp::ArticulationSource articulation_from(const std::string& name) {
@@ -126,6 +141,14 @@ runtime::ParameterSchema nmpc_parameter_schema() {
                                   "beta = psi_t - psi_i - delta_i at every node (state: delta_i "
                                   "drops out at eta = 1); or the estimate held as in eq. (1) "
                                   "(parameter; makes delta_i chase beta), docs/nmpc.md"});
+  schema.add(ParameterSpec{.key = keys::kTrailerStart,
+                           .type = ParameterType::string,
+                           .default_value = std::string("hitch"),
+                           .choices = {"hitch", "estimate"},
+                           .doc =
+                               "the trailer position each prediction starts from: placed by "
+                               "the hitch geometry from the estimated tractor pose, beta and "
+                               "the trailer steering (hitch), or the estimate's own (estimate)"});
   schema.add(real_spec(keys::kTractorSteerMax, d.tractor_steer_max_rad, 0.0, 1.5, "rad",
                        "|delta_t| bound (paper: 35 deg)"));
   schema.add(real_spec(keys::kTrailerSteerMax, d.trailer_steer_max_rad, 0.0, 1.5, "rad",
@@ -184,6 +207,7 @@ runtime::Status read_settings(const runtime::ParameterSet& parameters, double pe
     copy_array(parameters.reals(keys::kInputWeight), s.input_weight);
     s.articulation = articulation_from(parameters.string(keys::kArticulation));
     read_actuators(parameters, s);
+    s.trailer_from_hitch = parameters.string(keys::kTrailerStart) == "hitch";
     for (double w : s.input_rate_weight) {
       if (!(w > 0.0)) {
         return runtime::Status::error(std::string("nmpc: ") + keys::kInputRateWeight +
@@ -223,6 +247,8 @@ runtime::Status read_settings(const runtime::ParameterSet& parameters, double pe
                                     " s must be a whole multiple of horizon_s / intervals = " +
                                     std::to_string(s.interval_s()) + " s");
     }
+    runtime::Status lags = check_lags_integrable(s);
+    if (!lags) return lags;
     settings = s;
     return runtime::Status::ok();
   } catch (const std::exception& error) {

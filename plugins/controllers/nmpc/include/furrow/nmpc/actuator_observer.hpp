@@ -18,11 +18,6 @@ namespace furrow::nmpc {
 double advance_actuator(double position, double command, const ActuatorLag& lag,
                         double elapsed_s) noexcept;
 
-/// The target that moves the actuator from `position` to `goal` in `elapsed_s` (the inverse of
-/// advance_actuator); a goal beyond the rate limit's reach gets the target that reaches
-/// furthest towards it.
-double command_for(double position, double goal, const ActuatorLag& lag, double elapsed_s) noexcept;
-
 class ActuatorObserver {
  public:
   ActuatorObserver() = default;
@@ -35,12 +30,6 @@ class ActuatorObserver {
   /// actuator outputs) and the command written at the previous tick.
   model::InputVector update(const runtime::Measurement* measurement,
                             const model::InputVector& previous_command) noexcept;
-
-  /// The command that moves the actuators from `positions` to the planned `goal` within one
-  /// control period (command_for per actuator); the goal itself with ActuatorStart::command,
-  /// where the plan is the command.
-  model::InputVector command_towards(const model::InputVector& positions,
-                                     const model::InputVector& goal) const noexcept;
 
  private:
   std::array<ActuatorLag, 3> lags_{};

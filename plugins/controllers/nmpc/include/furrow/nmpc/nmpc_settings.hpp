@@ -41,6 +41,9 @@ struct NmpcSettings {
   /// beta over the horizon: the hitch link's yaw as the trailer-yaw state (link_yaw), the
   /// estimate held (parameter, the paper) or psi^t - psi^i - delta^i per node (state).
   ocp::ArticulationSource articulation = ocp::ArticulationSource::link_yaw;
+  /// z_0's trailer position: from the hitch geometry (tractor pose, beta, delta^i) or the
+  /// estimate's own.
+  bool trailer_from_hitch = true;
   double tractor_steer_max_rad = 35.0 * 3.14159265358979323846 / 180.0;
   double trailer_steer_max_rad = 25.0 * 3.14159265358979323846 / 180.0;
   double hydrostat_min_pct = 0.0;
@@ -77,6 +80,7 @@ inline constexpr const char* kTerminalWeight = "weights.terminal";
 inline constexpr const char* kInputRateWeight = "weights.input_rate";
 inline constexpr const char* kInputWeight = "weights.input";
 inline constexpr const char* kArticulation = "model.articulation";
+inline constexpr const char* kTrailerStart = "model.trailer_start";
 inline constexpr const char* kTractorSteerMax = "bounds.tractor_steer_max_rad";
 inline constexpr const char* kTrailerSteerMax = "bounds.trailer_steer_max_rad";
 inline constexpr const char* kHydrostatMin = "bounds.hydrostat_min_pct";
