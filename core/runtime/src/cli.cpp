@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bench_command.hpp"
+#include "compare_command.hpp"
 #include "furrow/runtime/plugin_loader.hpp"
 #include "furrow/runtime/run_assembly.hpp"
 #include "run_command.hpp"
@@ -20,11 +21,12 @@ namespace {
 constexpr const char* kUsage = R"(usage: furrow <command> [options]
 
 commands:
-  run CONFIG [--out DIR [--force]] [--set KEY=VALUE]... [--quiet]
+  run CONFIG [--out DIR [--force]] [--set KEY=VALUE]... [--quiet] [--plot]
                         run the control loop; writes DIR/log.csv, DIR/summary.json and
                         DIR/config.toml. DIR must be new or empty (--force replaces a
                         previous run's files); without --out, the first free of
-                        runs/<config name>, runs/<config name>-2, ...
+                        runs/<config name>, runs/<config name>-2, ...; --plot also draws
+                        DIR/plots/fig4.png
   check CONFIG... [--set KEY=VALUE]...
                         validate configs (core tables, plugins, plugin parameters) and exit
   plugins [--path DIR]...
@@ -34,6 +36,14 @@ commands:
   bench CONFIG... [--set KEY=VALUE]...
                         run each config in fast mode and print the paper's Table I
                         (preparation and feedback times per estimator and controller)
+  compare CONFIG... [--seeds A,B,...] [--set KEY=VALUE]... --out DIR
+  compare --runs RUN_DIR... --out DIR
+                        the paper's tracking table and Table I, diagnostics, fallbacks,
+                        estimation errors, side by side; printed and written to
+                        DIR/compare.md and DIR/compare.json (runs go to DIR/runs/)
+  plot RUN_DIR... --out DIR [--svg]
+                        the paper's Fig. 4 (paths, errors, commands, traction), runs
+                        overlaid; box plots per cell for a sweep directory
   sweep SWEEP [--out DIR] [--jobs N] [--shard I/N] [--check] [--no-progress]
                         run every cell (strategy x scenario x varied keys) of a sweep file
                         once per seed, N runs at once (default: the core count); writes
@@ -53,7 +63,9 @@ plugins are searched in a config's [plugins] search_paths, then FURROW_PLUGIN_PA
 exit codes: 0 ok, 2 usage, 3 config, 4 plugin load, 5 plugin setup, 6 run-time fault,
 7 interrupted (SIGINT/SIGTERM; safe stop sent, logs flushed), 8 sensor timeout
 (no fresh hardware data for run.sensor_timeout_s; safe stop sent, logs flushed),
-9 sweep finished but some of its runs failed (runs.csv's exit_status).
+9 sweep finished but some of its runs failed (runs.csv's exit_status),
+10 compare/plot: python3, matplotlib or their scripts missing, 11 compare/plot: a run
+directory's file or column missing or malformed.
 A non-empty --out without --force is a usage error; an output that cannot be written, or a
 disk too small for the run's log, is a run-time fault, found before the first command.
 )";
@@ -70,6 +82,7 @@ struct ParsedArguments {
   std::vector<std::filesystem::path> paths;
   std::filesystem::path output_directory;
   bool quiet = false;
+  bool plot = false;
   bool force = false;
   std::string error;
 };
@@ -106,6 +119,9 @@ ParsedArguments parse_arguments(int argc, char** argv, int first, bool allow_run
       }
     } else if (allow_run_options && argument == "--quiet") {
       parsed.quiet = true;
+      continue;
+    } else if (allow_run_options && argument == "--plot") {
+      parsed.plot = true;
       continue;
     } else if (allow_run_options && argument == "--force") {
       parsed.force = true;
@@ -221,6 +237,15 @@ int run_cli(int argc, char** argv) {
     std::cout << "furrow " << FURROW_VERSION << " (" << kAbiFingerprint << ")\n";
     return kExitOk;
   }
+  if (command == "compare" || command == "plot") {
+    const std::vector<std::string> rest(argv + 2, argv + argc);
+    try {
+      return command == "compare" ? compare_cli(rest) : plot_cli(rest);
+    } catch (const std::exception& error) {
+      std::cerr << "furrow: internal error: " << error.what() << "\n";
+      return kExitRuntimeFault;
+    }
+  }
   if (command == "sweep") {
     try {
       return sweep_command(argc, argv);
@@ -240,6 +265,7 @@ int run_cli(int argc, char** argv) {
       options.output_directory = arguments.output_directory;
       options.overrides = arguments.overrides;
       options.quiet = arguments.quiet;
+      options.plot = arguments.plot;
       options.force = arguments.force;
       return run_command(options);
     }

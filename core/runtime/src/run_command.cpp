@@ -6,6 +6,7 @@
 #include <iostream>
 #include <optional>
 
+#include "compare_command.hpp"
 #include "furrow/runtime/cli.hpp"
 #include "furrow/runtime/control_loop.hpp"
 #include "furrow/runtime/managed_plugin.hpp"
@@ -228,7 +229,11 @@ int finish_run(const RunCommandOptions& options, const RunDirectory& directory,
   }
   if (record) *record = {identity, report};
   if (exit_code != kExitOk) std::cerr << "furrow: run ended: " << report.message << "\n";
-  return written ? exit_code : kExitRuntimeFault;
+  if (!written) return kExitRuntimeFault;
+  const int plotted = options.plot
+                          ? plot_runs({directory.path().string()}, directory.file("plots"), false)
+                          : kExitOk;
+  return exit_code != kExitOk ? exit_code : plotted;
 }
 
 }  // namespace
