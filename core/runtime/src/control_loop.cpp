@@ -102,7 +102,7 @@ class LoopRun {
         log_(diagnostic_names_of(parts)),
         metrics_(report),
         events_(report.events),
-        termination_(settings.fault_tolerance_ticks, parts.hardware_name),
+        termination_(settings, parts.hardware_name),
         diagnostics_(parts, labels_),
         truth_guard_(labels_.hardware, "truth"),
         tick_count_(tick_count_of(settings, *parts.reference)),

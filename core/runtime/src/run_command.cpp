@@ -194,6 +194,8 @@ int exit_code_of(const RunReport& report) {
       return kExitInterrupted;
     case RunOutcome::sensor_timeout:
       return kExitSensorTimeout;
+    case RunOutcome::too_many_fallbacks:
+      return kExitTooManyFallbacks;
     case RunOutcome::fault:
       break;
   }

@@ -56,6 +56,21 @@ ParameterSchema run_schema() {
               .maximum = 1000.0,
               .doc = "Consecutive failed hardware writes after which the run stops (failed reads "
                      "are judged by sensor_timeout_s)."});
+  schema.add({.key = "max_consecutive_failures",
+              .type = ParameterType::integer,
+              .default_value = std::int64_t{10},
+              .minimum = 1.0,
+              .maximum = 100000.0,
+              .doc = "Consecutive ticks with fresh data but no usable command (estimator or "
+                     "controller failed, non-finite, or late) after which the run stops with a "
+                     "safe stop (exit code 6)."});
+  schema.add({.key = "max_fallback_share",
+              .type = ParameterType::real,
+              .default_value = 0.25,
+              .minimum = 0.0,
+              .maximum = 1.0,
+              .doc = "A run that completes with a larger share of its ticks on the fallback "
+                     "command exits with code 12 (too_many_fallbacks) instead of 0."});
   schema.add({.key = "parallel_prepare",
               .type = ParameterType::boolean,
               .default_value = false,
@@ -302,6 +317,9 @@ RunSettings run_settings_from(const ParameterSet& values) {
   settings.deadline_fraction = values.real("deadline_fraction");
   settings.fault_tolerance_ticks =
       static_cast<std::uint64_t>(values.integer("fault_tolerance_ticks"));
+  settings.max_consecutive_failures =
+      static_cast<std::uint64_t>(values.integer("max_consecutive_failures"));
+  settings.max_fallback_share = values.real("max_fallback_share");
   settings.parallel_prepare = values.boolean("parallel_prepare");
   settings.sensor_timeout_s = values.real("sensor_timeout_s");
   settings.phase_deadline_action = values.string("phase_deadline_action") == "log"

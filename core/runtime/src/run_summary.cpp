@@ -26,6 +26,8 @@ const char* outcome_name(RunOutcome outcome) {
       return "interrupted";
     case RunOutcome::fault:
       return "fault";
+    case RunOutcome::too_many_fallbacks:
+      return "too_many_fallbacks";
     case RunOutcome::sensor_timeout:
       return "sensor_timeout";
   }

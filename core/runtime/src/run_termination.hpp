@@ -1,7 +1,8 @@
 #pragma once
 // When and how a run ends: a stop request or stale sensor data makes the next tick the final
-// (safe-stop) tick; consecutive failed writes end the run with a fault; whatever ended it, the
-// vehicle gets a safe stop and the report a message for the user.
+// (safe-stop) tick; consecutive failed writes, or consecutive ticks without a usable command,
+// end the run with a fault; a completed run with too large a share of fallback ticks is
+// flagged; whatever ended it, the vehicle gets a safe stop and the report a message.
 
 #include <cstdint>
 #include <string>
@@ -14,23 +15,32 @@ namespace furrow::runtime {
 
 class RunTermination {
  public:
-  RunTermination(std::uint64_t fault_tolerance_ticks, std::string hardware_name)
-      : fault_tolerance_ticks_(fault_tolerance_ticks), hardware_name_(std::move(hardware_name)) {}
+  RunTermination(const RunSettings& settings, std::string hardware_name)
+      : fault_tolerance_ticks_(settings.fault_tolerance_ticks),
+        max_consecutive_failures_(settings.max_consecutive_failures),
+        max_fallback_share_(settings.max_fallback_share),
+        hardware_name_(std::move(hardware_name)) {}
 
   /// Whether this tick must be the final one; records why in the report's outcome.
   bool final_tick_due(bool sensor_timed_out, bool stop_requested, RunReport& report) noexcept;
   /// After a tick was logged: whether the run ends here (final tick, or too many failed
-  /// writes: a fault with its message).
+  /// writes or ticks without a usable command: a fault with its message).
   bool ends_after(const TickRecord& tick, RunReport& report);
   /// Sends the safe stop unless a tick did, and writes the report's message.
   void finish(RunReport& report, TickExecutor& executor, const SensorWatchdog& watchdog) const;
 
  private:
   std::string sensor_timeout_text(const SensorWatchdog& watchdog) const;
+  /// A completed run above the fallback share becomes too_many_fallbacks.
+  void judge_fallback_share(RunReport& report) const;
+  bool ends_without_command(const TickRecord& tick, RunReport& report);
 
   std::uint64_t fault_tolerance_ticks_;
+  std::uint64_t max_consecutive_failures_;
+  double max_fallback_share_;
   std::string hardware_name_;
   std::uint64_t consecutive_write_faults_ = 0;
+  std::uint64_t consecutive_failures_ = 0;
 };
 
 }  // namespace furrow::runtime

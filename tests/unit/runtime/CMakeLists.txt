@@ -13,7 +13,7 @@ furrow_add_test(control_loop_parts_test
   LIBRARIES Furrow::runtime Threads::Threads
   TIMEOUT 60)
 furrow_add_test(plugin_containment_test
-  SOURCES plugin_containment_test.cpp terminate_safe_stop_test.cpp
+  SOURCES plugin_containment_test.cpp terminate_safe_stop_test.cpp fallback_limits_test.cpp
   LIBRARIES Furrow::runtime Threads::Threads
   TIMEOUT 60)
 furrow_add_test(managed_plugin_test SOURCES managed_plugin_test.cpp

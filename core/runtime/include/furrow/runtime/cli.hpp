@@ -15,7 +15,10 @@ enum ExitCode : int {
   kExitSensorTimeout = 8,  ///< No fresh sensor data for run.sensor_timeout_s: safe stop sent.
   kExitRunsFailed = 9,     ///< furrow sweep: the sweep finished, some of its runs did not exit 0.
   kExitResultsTool = 10,   ///< compare/plot: python3, matplotlib or their scripts missing.
-  kExitRunData = 11,       ///< compare/plot: a run directory's file or column missing/malformed.
+  kExitRunData = 11,
+  kExitTooManyFallbacks =
+      12,  ///< Completed, but above run.max_fallback_share on the fallback.       ///<
+           ///< compare/plot: a run directory's file or column missing/malformed.
 };
 
 int run_cli(int argc, char** argv);

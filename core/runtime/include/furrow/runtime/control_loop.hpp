@@ -26,7 +26,9 @@
 
 namespace furrow::runtime {
 
-enum class RunOutcome { completed, interrupted, fault, sensor_timeout };
+/// too_many_fallbacks: the run went to its end, but more than run.max_fallback_share of its
+/// ticks used the fallback command.
+enum class RunOutcome { completed, interrupted, fault, sensor_timeout, too_many_fallbacks };
 
 struct PhaseTimes {
   MeanMax hw_read_us, est_feedback_us, ctl_feedback_us, hw_write_us, est_prepare_us, ctl_prepare_us,

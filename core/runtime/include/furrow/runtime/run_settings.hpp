@@ -30,6 +30,14 @@ struct RunSettings {
   /// The run stops with a fault after this many consecutive failed hardware writes (reads are
   /// judged by the sensor watchdog).
   std::uint64_t fault_tolerance_ticks = 5;
+  /// The run ends with a safe stop (a fault) after this many consecutive ticks that read fresh
+  /// data but produced no usable command (the estimator or the controller failed, returned
+  /// non-finite values or missed the phase deadline), so the vehicle never rolls on the
+  /// fallback command for long.
+  std::uint64_t max_consecutive_failures = 10;
+  /// A run that completes with a larger share of its ticks on the fallback command ends with
+  /// outcome too_many_fallbacks (exit code 12) instead of 0.
+  double max_fallback_share = 0.25;
   /// Estimator and controller preparations run concurrently (a worker thread runs the
   /// controller's) instead of one after the other. The log is the same either way.
   bool parallel_prepare = false;
