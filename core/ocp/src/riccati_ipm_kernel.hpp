@@ -334,8 +334,11 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       tmpx_objective_.noalias() = mul(Q_[k], x_[k]);
       cost += x_[k].dot(0.5 * tmpx_objective_ + q_[k]);
       if (k == n_) break;
+      // One product per assignment: a scaled product added in place makes Eigen evaluate it
+      // into a heap temporary when the sizes are dynamic.
+      tmpu_objective_.noalias() = mul(R_[k], u_[k]);
+      cost += 0.5 * u_[k].dot(tmpu_objective_);
       tmpu_objective_.noalias() = mul(S_[k], x_[k]);
-      tmpu_objective_.noalias() += mul(R_[k], u_[k]) * 0.5;
       cost += u_[k].dot(tmpu_objective_ + r_[k]);
     }
     return cost;

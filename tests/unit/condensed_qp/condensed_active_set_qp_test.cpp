@@ -426,5 +426,11 @@ TEST(CondensedActiveSetQp, SolveAllocatesNothing) {
   EXPECT_EQ(allocations, 0);
 }
 
+// Negative control: the counter this file relies on sees a dynamic Eigen temporary, the
+// regression a tick path is most likely to bring, so the tests above can fail.
+TEST(CondensedActiveSetQpNegativeControl, TheCounterSeesAnEigenTemporary) {
+  EXPECT_GT(::furrow::testing::allocations_of_an_eigen_temporary(), 0);
+}
+
 }  // namespace
 }  // namespace furrow::ocp

@@ -60,5 +60,11 @@ TEST(EkfTickPath, FeedbackNeverAllocates) {
   EXPECT_EQ(estimator.filter()->counters().resets, 1u);
 }
 
+// Negative control: the counter this file relies on sees a dynamic Eigen temporary, the
+// regression a tick path is most likely to bring, so the tests above can fail.
+TEST(EkfTickPathNegativeControl, TheCounterSeesAnEigenTemporary) {
+  EXPECT_GT(::furrow::testing::gated_allocations_of_an_eigen_temporary(), 0);
+}
+
 }  // namespace
 }  // namespace furrow::ekf

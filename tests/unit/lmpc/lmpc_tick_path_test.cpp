@@ -176,5 +176,11 @@ TEST(LmpcTickPath, ANonFiniteEstimateOnTheActiveSetPathAllocatesNothing) {
   EXPECT_EQ(counts.failed_ticks, 0);
 }
 
+// Negative control: the counter this file relies on sees a dynamic Eigen temporary, the
+// regression a tick path is most likely to bring, so the tests above can fail.
+TEST(LmpcTickPathNegativeControl, TheCounterSeesAnEigenTemporary) {
+  EXPECT_GT(::furrow::testing::allocations_of_an_eigen_temporary(), 0);
+}
+
 }  // namespace
 }  // namespace furrow::lmpc

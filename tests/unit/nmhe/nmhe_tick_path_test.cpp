@@ -55,5 +55,11 @@ TEST(NmheTickPath, FeedbackAndPrepareAllocateNothing) {
   EXPECT_EQ(diagnostics[5], 16.0);  // measured_nodes: the 3 s window is full (N + 1 nodes).
 }
 
+// Negative control: the counter this file relies on sees a dynamic Eigen temporary, the
+// regression a tick path is most likely to bring, so the tests above can fail.
+TEST(NmheTickPathNegativeControl, TheCounterSeesAnEigenTemporary) {
+  EXPECT_GT(::furrow::testing::allocations_of_an_eigen_temporary(), 0);
+}
+
 }  // namespace
 }  // namespace furrow::nmhe

@@ -10,70 +10,15 @@
 #include <string>
 #include <tuple>
 
+#include "allocation_counter.hpp"
 #include "dense_reference_qp_solver.hpp"
 #include "furrow/ocp/rti_solver.hpp"
 #include "tracking_problem.hpp"
 
-// Eigen allocates through malloc, not operator new, so the whole malloc family is counted
-// (operator new ends in malloc too). glibc's __libc_* entry points do the real work.
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-}
-
+// The shared counter counts operator new and the whole malloc family, Eigen's allocations
+// included.
 namespace {
-std::atomic<long> g_allocations{0};
-}
-
-extern "C" {
-void* malloc(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(alignment, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  *out = __libc_memalign(alignment, size);
-  return *out != nullptr ? 0 : 12;  // ENOMEM
-}
-}
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = __libc_malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return ::operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
+std::atomic<long>& g_allocations = furrow::testing::allocation_count;
 }
 
 namespace furrow::ocp {
@@ -125,6 +70,12 @@ TEST(RtiAllocation, TheCounterSeesAnAllocation) {
   const long before = g_allocations.load();
   auto probe = std::make_unique<Eigen::VectorXd>(Eigen::VectorXd::Zero(100));
   EXPECT_EQ(g_allocations.load() - before, 2);  // the object (new) and its coefficients (malloc)
+}
+
+// Negative control: the counter this file relies on sees a dynamic Eigen temporary, the
+// regression a tick path is most likely to bring, so the tests above can fail.
+TEST(RtiAllocationNegativeControl, TheCounterSeesAnEigenTemporary) {
+  EXPECT_GT(::furrow::testing::allocations_of_an_eigen_temporary(), 0);
 }
 
 }  // namespace

@@ -62,5 +62,11 @@ TEST(PurePursuitTick, AllocatesNothingOnAnyPath) {
   EXPECT_EQ(probe.size(), 16u);
 }
 
+// Negative control: the counter this file relies on sees a dynamic Eigen temporary, the
+// regression a tick path is most likely to bring, so the tests above can fail.
+TEST(PurePursuitTickNegativeControl, TheCounterSeesAnEigenTemporary) {
+  EXPECT_GT(::furrow::testing::allocations_of_an_eigen_temporary(), 0);
+}
+
 }  // namespace
 }  // namespace pure_pursuit

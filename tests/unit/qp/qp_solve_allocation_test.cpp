@@ -1,6 +1,6 @@
-// After setup(), solve() allocates nothing: global operator new is replaced in this executable by
-// a counting one, armed only around solve(). CHOLMOD allocates through malloc, which is counted
-// separately through SuiteSparse's configurable allocator.
+// After setup(), solve() allocates nothing: every allocation of this executable (operator new
+// and the malloc family, tests/support/allocation_counter.hpp) is counted around solve();
+// CHOLMOD's are also counted apart through SuiteSparse's configurable allocator.
 
 #include <SuiteSparse_config.h>
 #include <gtest/gtest.h>
@@ -9,19 +9,16 @@
 #include <cstdlib>
 #include <new>
 
+#include "allocation_counter.hpp"
 #include "furrow/ocp/qp_solver.hpp"
 #include "qp_test_problems.hpp"
 
 namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> new_calls{0};
+// Every allocation of the process (operator new and the malloc family) is counted while the
+// gate is open; CHOLMOD's, which go through malloc too, are also counted apart.
+std::atomic<bool>& counting = furrow::testing::allocation_gate;
+std::atomic<long>& all_calls = furrow::testing::gated_allocations;
 std::atomic<long> cholmod_calls{0};
-
-void* counted(std::size_t size) {
-  if (counting.load()) new_calls.fetch_add(1);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
 
 void* (*cholmod_malloc)(size_t) = nullptr;
 void* (*cholmod_calloc)(size_t, size_t) = nullptr;
@@ -40,63 +37,23 @@ void* counting_realloc(void* p, size_t n) {
 }
 }  // namespace
 
-void* operator new(std::size_t size) {
-  return counted(size);
-}
-void* operator new[](std::size_t size) {
-  return counted(size);
-}
-void* operator new(std::size_t size, std::align_val_t align) {
-  if (counting.load()) new_calls.fetch_add(1);
-  const auto a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t align) {
-  return operator new(size, align);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-
 namespace furrow::ocp {
 namespace {
 
 struct Counts {
-  long operator_new = 0;
+  long outside_cholmod = 0;  ///< operator new and malloc, CHOLMOD's own calls left out.
   long cholmod = 0;
 };
 
 /// Solves `qp` with counting armed; returns the allocations seen.
 Counts counted_solve(OcpQpSolver& solver, const OcpQp& qp, OcpQpSolution& solution,
                      QpSolveReport& report) {
-  new_calls = 0;
+  all_calls = 0;
   cholmod_calls = 0;
   counting = true;
   report = solver.solve(qp, solution);
   counting = false;
-  return {new_calls.load(), cholmod_calls.load()};
+  return {all_calls.load() - cholmod_calls.load(), cholmod_calls.load()};
 }
 
 /// The problems a controller meets between two setups: cold and warm, fixed and free x_0,
@@ -141,7 +98,7 @@ void expect_allocation_free(const char* backend, bool check_cholmod) {
                      << backend << " nx=" << qp.dims.nx << " nu=" << qp.dims.nu << " warm=" << warm
                      << " status=" << qp_status_name(report.status));
         EXPECT_NE(report.status, QpStatus::max_iterations);
-        EXPECT_EQ(counts.operator_new, 0);
+        EXPECT_EQ(counts.outside_cholmod, 0);
         if (check_cholmod) EXPECT_EQ(counts.cholmod, 0);
         if (!check_cholmod && counts.cholmod > 0) {
           std::printf("%s: CHOLMOD allocated %ld times in one solve of %d iterations\n", backend,
@@ -159,8 +116,14 @@ TEST(QpSolveAllocation, RiccatiIpmSolveAllocatesNothingAfterSetup) {
   expect_allocation_free("riccati_ipm", true);
 }
 
-TEST(QpSolveAllocation, SparseIpmSolveAllocatesNothingThroughOperatorNew) {
+TEST(QpSolveAllocation, SparseIpmSolveAllocatesNothingOutsideCholmod) {
   expect_allocation_free("sparse_ipm", false);
+}
+
+// Negative control: the counter this file relies on sees a dynamic Eigen temporary, the
+// regression a tick path is most likely to bring, so the tests above can fail.
+TEST(QpSolveAllocationNegativeControl, TheCounterSeesAnEigenTemporary) {
+  EXPECT_GT(::furrow::testing::gated_allocations_of_an_eigen_temporary(), 0);
 }
 
 }  // namespace

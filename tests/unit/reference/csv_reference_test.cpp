@@ -249,5 +249,11 @@ TEST_F(CsvReferenceTest, WriterRejectsABadPeriodAndAnUnwritablePath) {
   EXPECT_EQ(first, "0,0,0,0,-0.19999999999999996,0,0,1,straight");
 }
 
+// Negative control: the counter this file relies on sees a dynamic Eigen temporary, the
+// regression a tick path is most likely to bring, so the tests above can fail.
+TEST(CsvReferenceTestNegativeControl, TheCounterSeesAnEigenTemporary) {
+  EXPECT_GT(::furrow::testing::allocations_of_an_eigen_temporary(), 0);
+}
+
 }  // namespace
 }  // namespace furrow::reference

@@ -534,5 +534,11 @@ TEST(Figure8Reference, RejectsInvalidOptionsNamingTheFieldAndTheBound) {
   EXPECT_TRUE(Figure8Reference::create(Figure8Options{}, constants).is_ok());
 }
 
+// Negative control: the counter this file relies on sees a dynamic Eigen temporary, the
+// regression a tick path is most likely to bring, so the tests above can fail.
+TEST(Figure8ReferenceNegativeControl, TheCounterSeesAnEigenTemporary) {
+  EXPECT_GT(::furrow::testing::allocations_of_an_eigen_temporary(), 0);
+}
+
 }  // namespace
 }  // namespace furrow::reference

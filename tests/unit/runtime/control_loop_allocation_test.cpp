@@ -78,5 +78,11 @@ TEST(ControlLoopTickPath, RealtimeTicksAllocateNothingAfterTheFirstTick) {
   EXPECT_EQ(allocations_in_ticks(true, rt::ClockMode::realtime, "alloc_realtime"), 0);
 }
 
+// Negative control: the counter this file relies on sees a dynamic Eigen temporary, the
+// regression a tick path is most likely to bring, so the tests above can fail.
+TEST(ControlLoopTickPathNegativeControl, TheCounterSeesAnEigenTemporary) {
+  EXPECT_GT(::furrow::testing::gated_allocations_of_an_eigen_temporary(), 0);
+}
+
 }  // namespace
 }  // namespace furrow::testing

@@ -77,5 +77,11 @@ TEST(SimTickPath, ReadWriteTruthAndDiagnosticsAllocateNothing) {
   EXPECT_EQ(diagnostics[5], 60.0);  // The bad commands were seen and refused.
 }
 
+// Negative control: the counter this file relies on sees a dynamic Eigen temporary, the
+// regression a tick path is most likely to bring, so the tests above can fail.
+TEST(SimTickPathNegativeControl, TheCounterSeesAnEigenTemporary) {
+  EXPECT_GT(::furrow::testing::gated_allocations_of_an_eigen_temporary(), 0);
+}
+
 }  // namespace
 }  // namespace furrow::sim

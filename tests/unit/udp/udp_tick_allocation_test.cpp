@@ -59,5 +59,11 @@ TEST(UdpTickPath, ReadWriteAndDiagnosticsAllocateNothing) {
   EXPECT_EQ(vehicle.counters().rx_foreign, 38u);
 }
 
+// Negative control: the counter this file relies on sees a dynamic Eigen temporary, the
+// regression a tick path is most likely to bring, so the tests above can fail.
+TEST(UdpTickPathNegativeControl, TheCounterSeesAnEigenTemporary) {
+  EXPECT_GT(::furrow::testing::gated_allocations_of_an_eigen_temporary(), 0);
+}
+
 }  // namespace
 }  // namespace furrow::udp
