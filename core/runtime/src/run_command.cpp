@@ -39,10 +39,12 @@ struct RunPlugins {
   ManagedPlugin<Estimator> estimator;
   ManagedPlugin<Controller> controller;
 
-  void shutdown() noexcept {
-    controller.shutdown();
-    estimator.shutdown();
-    hardware.shutdown();
+  /// A deactivate or cleanup that threw or failed is contained there and only warned about.
+  void shutdown() {
+    for (const Status& stopped :
+         {controller.shutdown(), estimator.shutdown(), hardware.shutdown()}) {
+      if (!stopped) std::cerr << "furrow: warning: " << stopped.message() << "\n";
+    }
   }
 };
 
@@ -102,6 +104,8 @@ LoopParticipants participants_of(RunPlugins& plugins, const AssembledRun& run,
   participants.controller = &plugins.controller.get();
   participants.reference = &reference;
   participants.hardware_name = run.hardware.type;
+  participants.estimator_type = run.estimator.type;
+  participants.controller_type = run.controller.type;
   participants.hardware_diagnostics = plugins.hardware.get().diagnostic_names();
   participants.estimator_diagnostics = plugins.estimator.get().diagnostic_names();
   participants.controller_diagnostics = plugins.controller.get().diagnostic_names();
@@ -228,6 +232,7 @@ int finish_run(const RunCommandOptions& options, const RunDirectory& directory,
               << "\n  summary: " << directory.file("summary.json").string() << "\n";
   }
   if (record) *record = {identity, report};
+  print_event_summary(std::cerr, report.events);
   if (exit_code != kExitOk) std::cerr << "furrow: run ended: " << report.message << "\n";
   if (!written) return kExitRuntimeFault;
   const int plotted = options.plot
@@ -281,7 +286,7 @@ int run_command(const RunCommandOptions& options, RunRecord* record) {
     directory->discard();
     return kExitPluginSetup;
   } else {
-    report = loop.run(directory->file("log.csv"), stop_requested);
+    report = loop.run({directory->file("log.csv"), directory->file("events.csv")}, stop_requested);
   }
   const int code = finish_run(options, *directory, identity, report, record);
   plugins->shutdown();
