@@ -56,9 +56,17 @@ options:
   --command-timeout-s S  no valid command for S seconds: hydrostat to 0, steering held
                          (default 1)
   --truth-log FILE       write the true state at every sensor packet as CSV
+  --key FILE             the link key (32 bytes, mode 0600), the file the core's
+                         [hardware] key_file names: wire protocol v2, every packet
+                         authenticated (default: [emulator].key_file)
+  --insecure             wire protocol v1 instead: no authentication (the core needs
+                         insecure = true); never on a network others can reach
+  --generate-key FILE    write a new random key to FILE (created with mode 0600, never
+                         overwritten) and exit
   --help                 this text
 
-exit codes: 0 stopped by duration or signal, 2 usage error, 3 configuration error,
+exit codes: 0 stopped by duration or signal (or key written), 2 usage error,
+            3 configuration error (a missing, unprotected or wrong-size key included),
             5 socket setup error
 )";
 }
@@ -70,6 +78,10 @@ CommandLineResult parse_command_line(const std::vector<std::string>& arguments) 
     const std::string& flag = arguments[i];
     if (flag == "--help" || flag == "-h") {
       options.help = true;
+      continue;
+    }
+    if (flag == "--insecure") {
+      options.insecure = true;
       continue;
     }
     if (i + 1 >= arguments.size()) {
@@ -97,6 +109,10 @@ CommandLineResult parse_command_line(const std::vector<std::string>& arguments) 
       options.config = value;
     } else if (flag == "--truth-log") {
       options.truth_log = value;
+    } else if (flag == "--key") {
+      options.key_file = value;
+    } else if (flag == "--generate-key") {
+      options.generate_key = value;
     } else if (flag == "--duration-s") {
       const auto parsed = parse_real(value);
       if (!parsed || *parsed < 0.0) {

@@ -24,6 +24,9 @@ struct CommandLine {
   std::optional<double> physics_rate_hz;
   std::optional<double> command_timeout_s;
   std::filesystem::path truth_log;
+  std::filesystem::path key_file;      ///< --key: the link key (relative to the working dir).
+  bool insecure = false;               ///< --insecure: wire protocol v1, no authentication.
+  std::filesystem::path generate_key;  ///< --generate-key: write a new key there and exit.
 };
 
 struct CommandLineResult {

@@ -5,6 +5,7 @@
 #include "furrow/runtime/config.hpp"
 #include "furrow/runtime/reference_factory.hpp"
 #include "furrow/runtime/run_settings.hpp"
+#include "furrow/runtime/secret_file.hpp"
 #include "furrow/sim/sim_config.hpp"
 
 namespace furrow::emulator {
@@ -44,6 +45,8 @@ ParameterSchema emulator_schema() {
               .maximum = 600.0,
               .unit = "s",
               .doc = "No valid command for this long: hydrostat to 0, steering held"});
+  // The choice is made with the command line's --key / --insecure, so no table check here.
+  udp::add_link_security_parameters(schema);
   return schema;
 }
 
@@ -55,6 +58,35 @@ ParameterSet defaults_of(const ParameterSchema& schema) {
     if (spec.default_value) values.set(spec.key, *spec.default_value);
   }
   return values;
+}
+
+/// --key (relative to the working directory) or [emulator].key_file (relative to the config).
+void read_security(const CommandLine& command_line, const ParameterSet& emulator,
+                   const std::filesystem::path& config_directory, EmulatorSettings& settings,
+                   std::vector<std::string>& errors) {
+  const bool from_command_line = !command_line.key_file.empty() || command_line.insecure;
+  std::filesystem::path key_file = command_line.key_file;
+  bool insecure = command_line.insecure;
+  if (!from_command_line) {
+    const std::string& table_key = emulator.string("key_file");
+    if (!table_key.empty()) key_file = runtime::resolve_against(table_key, config_directory);
+    insecure = emulator.boolean("insecure");
+  }
+  const runtime::Status status = udp::read_link_security(key_file, insecure, "", settings.security);
+  if (status) return;
+  if (!from_command_line && key_file.empty() && !insecure) {
+    errors.push_back(
+        "--key: missing: the link key file the core's hardware.key_file names (wire protocol "
+        "v2; or [emulator].key_file), or --insecure for the unauthenticated v1");
+    return;
+  }
+  // "key_file: ..." or "insecure: ...", named as the user wrote it.
+  const std::string& message = status.message();
+  const std::size_t colon = message.find(": ");
+  const std::string key = message.substr(0, colon);
+  const std::string name =
+      from_command_line ? (key == "key_file" ? "--key" : "--insecure") : "emulator." + key;
+  errors.push_back(name + message.substr(colon));
 }
 
 }  // namespace
@@ -119,6 +151,11 @@ SetupResult load_setup(const CommandLine& command_line) {
   if (command_line.command_timeout_s) settings.command_timeout_s = *command_line.command_timeout_s;
   settings.duration_s = command_line.duration_s.value_or(0.0);
   settings.truth_log = command_line.truth_log;
+  read_security(command_line, emulator,
+                command_line.config.empty()
+                    ? std::filesystem::path()
+                    : std::filesystem::absolute(command_line.config).parent_path(),
+                settings, result.errors);
   if (settings.physics_rate_hz < settings.sensor_rate_hz) {
     result.errors.push_back("the physics rate (" + runtime::to_toml_text(settings.physics_rate_hz) +
                             " Hz) must be at least the sensor rate (" +

@@ -13,6 +13,7 @@
 #include "furrow/model/vehicle_constants.hpp"
 #include "furrow/reference/reference.hpp"
 #include "furrow/runtime/parameters.hpp"
+#include "furrow/udp/link_security.hpp"
 #include "furrow/udp/udp_socket.hpp"
 
 namespace furrow::emulator {
@@ -25,6 +26,7 @@ struct EmulatorSettings {
   double physics_rate_hz = 50.0;
   double command_timeout_s = 1.0;
   std::filesystem::path truth_log;
+  udp::LinkSecurity security;  ///< The key (v2), or none with --insecure (v1).
 };
 
 struct EmulatorSetup {
@@ -41,7 +43,8 @@ struct SetupResult {
   std::vector<std::string> errors;
 };
 
-/// The [emulator] table: bind, peer, sensor_rate_hz, physics_rate_hz, command_timeout_s.
+/// The [emulator] table: bind, peer, sensor_rate_hz, physics_rate_hz, command_timeout_s,
+/// key_file, insecure.
 runtime::ParameterSchema emulator_schema();
 
 SetupResult load_setup(const CommandLine& command_line);

@@ -8,6 +8,7 @@
 
 #include "emulator_options.hpp"
 #include "emulator_setup.hpp"
+#include "furrow/udp/link_security.hpp"
 #include "vehicle_emulator.hpp"
 
 namespace {
@@ -29,6 +30,17 @@ int main(int argc, char** argv) {
   }
   if (parsed.options.help) {
     std::cout << usage_text();
+    return 0;
+  }
+  if (const auto& file = parsed.options.generate_key; !file.empty()) {
+    const furrow::runtime::Status written = furrow::udp::generate_link_key_file(file);
+    if (!written) {
+      std::cerr << "furrow-vehicle-emulator: --generate-key: " << written.message() << "\n";
+      return 3;
+    }
+    std::cout << "wrote a new " << furrow::udp::kLinkKeySize << "-byte link key to "
+              << file.string() << " (mode 0600); name it in the core's [hardware] key_file and "
+              << "give it here with --key " << file.string() << "\n";
     return 0;
   }
   SetupResult loaded = load_setup(parsed.options);

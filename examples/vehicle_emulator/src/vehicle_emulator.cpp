@@ -7,9 +7,22 @@
 #include <cstring>
 #include <utility>
 
+#include "furrow/udp/datagram_fault.hpp"
+#include "furrow/udp/link_codec.hpp"
+
 namespace furrow::emulator {
 
-namespace {}  // namespace
+namespace {
+
+/// A run command may answer a sensor packet at most this many packets old: the packets sent
+/// within one command timeout, plus one in flight.
+std::uint32_t freshness_packets(const EmulatorSettings& settings) {
+  return static_cast<std::uint32_t>(
+             std::ceil(settings.command_timeout_s * settings.sensor_rate_hz)) +
+         1;
+}
+
+}  // namespace
 
 std::unique_ptr<VehicleEmulator> VehicleEmulator::create(std::unique_ptr<EmulatorSetup> setup,
                                                          std::string& error) {
@@ -52,7 +65,9 @@ std::unique_ptr<VehicleEmulator> VehicleEmulator::create(std::unique_ptr<Emulato
 VehicleEmulator::VehicleEmulator(std::unique_ptr<EmulatorSetup> setup, udp::UdpSocket socket)
     : setup_(std::move(setup)),
       socket_(std::move(socket)),
-      watchdog_(setup_->settings.command_timeout_s) {}
+      watchdog_(setup_->settings.command_timeout_s),
+      gate_(setup_->settings.security.insecure() ? 0 : udp::new_session_nonce(),
+            freshness_packets(setup_->settings)) {}
 
 VehicleEmulator::~VehicleEmulator() {
   if (truth_log_ != nullptr) std::fclose(truth_log_);
@@ -77,6 +92,7 @@ void VehicleEmulator::apply(const udp::CommandPacket& packet, double now_s) noex
   if (packet.mode == udp::WireCommandMode::safe_stop) {
     if (!core_safe_stop_) log(now_s, "safe stop commanded by the core: vehicle stopping");
     core_safe_stop_ = true;
+    gate_.reopen();  // the core let go: another may take over
     stop_vehicle();
     return;
   }
@@ -85,31 +101,61 @@ void VehicleEmulator::apply(const udp::CommandPacket& packet, double now_s) noex
   if (vehicle_.write(command).usable()) applied_ = command;
 }
 
+void VehicleEmulator::count_fault(udp::CodecStatus status, const udp::Datagram& datagram) noexcept {
+  switch (udp::fault_of(status, datagram.size, datagram.truncated,
+                        udp::command_packet_size(setup_->settings.security))) {
+    case udp::DatagramFault::oversized:
+      ++counters_.command_oversized;
+      break;
+    case udp::DatagramFault::truncated:
+      ++counters_.command_truncated;
+      break;
+    case udp::DatagramFault::bad_mac:
+      ++counters_.command_bad_mac;
+      break;
+    case udp::DatagramFault::bad_crc:
+    case udp::DatagramFault::malformed:
+      ++counters_.command_malformed;
+      break;
+  }
+}
+
+void VehicleEmulator::receive_command(std::span<const std::uint8_t> bytes,
+                                      const udp::Datagram& datagram, double now_s) noexcept {
+  if (datagram.from != setup_->settings.peer) {
+    ++counters_.command_foreign;
+    return;
+  }
+  const udp::Decoded<udp::CommandPacket> decoded =
+      datagram.truncated ? udp::Decoded<udp::CommandPacket>{udp::CodecStatus::bad_length}
+                         : udp::decode_command_for(setup_->settings.security, bytes);
+  if (!decoded.ok()) return count_fault(decoded.status, datagram);
+  switch (gate_.classify(decoded.packet, sensor_sequence_)) {
+    case CommandVerdict::obey:
+      ++counters_.command_ok;
+      apply(decoded.packet, now_s);
+      break;
+    case CommandVerdict::hello:
+      ++counters_.hellos;
+      break;
+    case CommandVerdict::wrong_session:
+      ++counters_.command_bad_session;
+      break;
+    case CommandVerdict::stale:
+      ++counters_.command_stale;
+      break;
+    case CommandVerdict::old:
+      ++counters_.command_old;
+      break;
+  }
+}
+
 void VehicleEmulator::poll_commands(double now_s) noexcept {
   for (int i = 0; i < 1024; ++i) {
     udp::Datagram datagram;
     if (socket_.receive(receive_buffer_, datagram) != udp::ReceiveOutcome::datagram) return;
-    if (datagram.from != setup_->settings.peer) {
-      ++counters_.command_foreign;
-      continue;
-    }
-    const udp::Decoded<udp::CommandPacket> decoded =
-        udp::decode_command(std::span<const std::uint8_t>(receive_buffer_.data(), datagram.size));
-    if (datagram.truncated || !decoded.ok()) {
-      ++counters_.command_malformed;
-      continue;
-    }
-    // A core that went quiet or stopped may come back as a new process, counting from 1.
-    if (watchdog_.timed_out() || core_safe_stop_) has_command_sequence_ = false;
-    const auto ahead = static_cast<std::int32_t>(decoded.packet.sequence - last_command_sequence_);
-    if (has_command_sequence_ && ahead <= 0) {
-      ++counters_.command_old;
-      continue;
-    }
-    has_command_sequence_ = true;
-    last_command_sequence_ = decoded.packet.sequence;
-    ++counters_.command_ok;
-    apply(decoded.packet, now_s);
+    receive_command(std::span<const std::uint8_t>(receive_buffer_.data(), datagram.size), datagram,
+                    now_s);
   }
 }
 
@@ -129,7 +175,9 @@ void VehicleEmulator::send_sensor_packet(const runtime::Measurement& measurement
   packet.trailer_fix = measurement.valid[out::xi] && measurement.valid[out::yi]
                            ? udp::FixQuality::fixed_rtk
                            : udp::FixQuality::none;
-  const udp::Encoded encoded = udp::encode(packet, send_buffer_);
+  packet.session = gate_.own_session();
+  packet.peer_session = gate_.core_session();
+  const udp::Encoded encoded = udp::encode_for(setup_->settings.security, packet, send_buffer_);
   if (encoded.ok() &&
       socket_.send_to(std::span<const std::uint8_t>(send_buffer_.data(), encoded.size),
                       setup_->settings.peer)) {
@@ -173,15 +221,32 @@ void VehicleEmulator::wait_for_step(std::int64_t start_ns, double step_s,
   }
 }
 
+void VehicleEmulator::print_counters() const noexcept {
+  const EmulatorCounters& c = counters_;
+  auto n = [](std::uint64_t value) { return static_cast<unsigned long long>(value); };
+  std::fprintf(stderr,
+               "emulator: sensor packets sent %llu (failed %llu); commands applied %llu, "
+               "malformed %llu, foreign %llu, old %llu, bad MAC %llu, other session %llu, "
+               "stale %llu, oversized %llu, truncated %llu; hellos %llu; command timeouts %llu\n",
+               n(c.sensor_sent), n(c.sensor_send_failed), n(c.command_ok), n(c.command_malformed),
+               n(c.command_foreign), n(c.command_old), n(c.command_bad_mac),
+               n(c.command_bad_session), n(c.command_stale), n(c.command_oversized),
+               n(c.command_truncated), n(c.hellos), n(c.timeouts));
+}
+
 void VehicleEmulator::run(const std::atomic<bool>& stop) {
   const EmulatorSettings& settings = setup_->settings;
   const double physics_period_s = 1.0 / settings.physics_rate_hz;
   const double sensor_period_s = 1.0 / settings.sensor_rate_hz;
+  if (settings.security.insecure()) {
+    std::fprintf(stderr, "%s\n", udp::insecure_link_warning("emulator").c_str());
+  }
   std::fprintf(stderr,
                "emulator: on %s, sending sensor packets to %s at %g Hz, physics at %g Hz, command "
-               "timeout %g s\n",
+               "timeout %g s, wire protocol v%d\n",
                socket_.local_endpoint().to_string().c_str(), settings.peer.to_string().c_str(),
-               settings.sensor_rate_hz, settings.physics_rate_hz, settings.command_timeout_s);
+               settings.sensor_rate_hz, settings.physics_rate_hz, settings.command_timeout_s,
+               settings.security.insecure() ? 1 : 2);
   log(0.0, "waiting for commands");
 
   runtime::Measurement measurement;
@@ -201,6 +266,7 @@ void VehicleEmulator::run(const std::atomic<bool>& stop) {
     poll_commands(now_s);
     if (watchdog_.expired(now_s)) {
       ++counters_.timeouts;
+      gate_.reopen();  // the core went quiet: a new one may take over
       stop_vehicle();
       char line[128];
       std::snprintf(line, sizeof(line),
@@ -214,16 +280,7 @@ void VehicleEmulator::run(const std::atomic<bool>& stop) {
       next_sensor_s += sensor_period_s;
     }
   }
-  std::fprintf(stderr,
-               "emulator: sensor packets sent %llu (failed %llu); commands applied %llu, "
-               "malformed %llu, foreign %llu, old %llu; command timeouts %llu\n",
-               static_cast<unsigned long long>(counters_.sensor_sent),
-               static_cast<unsigned long long>(counters_.sensor_send_failed),
-               static_cast<unsigned long long>(counters_.command_ok),
-               static_cast<unsigned long long>(counters_.command_malformed),
-               static_cast<unsigned long long>(counters_.command_foreign),
-               static_cast<unsigned long long>(counters_.command_old),
-               static_cast<unsigned long long>(counters_.timeouts));
+  print_counters();
 }
 
 }  // namespace furrow::emulator

@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "furrow/runtime/secret_file.hpp"
+
 namespace furrow::udp {
 
 using runtime::ParameterSchema;
@@ -53,11 +55,13 @@ ParameterSchema udp_parameter_schema() {
               .default_value = std::string("fixed"),
               .choices = {"float", "fixed"},
               .doc = "Weakest GNSS fix quality whose antenna position counts as valid"});
+  add_link_security_parameters(schema);
+  schema.check_table(&check_link_security);
   return schema;
 }
 
 Status read_udp_settings(const ParameterSet& parameters, const std::string& instance_name,
-                         UdpSettings& settings) {
+                         const std::filesystem::path& config_directory, UdpSettings& settings) {
   // Absent keys take the schema's defaults, so tests may pass only what they change.
   ParameterSet values;
   const ParameterSchema schema = udp_parameter_schema();
@@ -107,6 +111,12 @@ Status read_udp_settings(const ParameterSet& parameters, const std::string& inst
   if (settings.peer.address == 0) {
     errors.push_back(prefix + "peer_address: 0.0.0.0 names no sender; give the gateway's address");
   }
+  const std::string& key_file = values.string("key_file");
+  const Status security =
+      read_link_security(key_file.empty() ? std::filesystem::path()
+                                          : runtime::resolve_against(key_file, config_directory),
+                         values.boolean("insecure"), prefix, settings.security);
+  if (!security) errors.push_back(security.message());
   if (errors.empty()) return Status::ok();
   std::string message = errors.front();
   for (std::size_t i = 1; i < errors.size(); ++i) message += "\n" + errors[i];

@@ -59,6 +59,8 @@ SocketOpenResult UdpSocket::open(const Ipv4Endpoint& local) {
   const int on = 1;
   // Arrival stamps are a refinement: without them the age is measured from the read.
   (void)setsockopt(descriptor, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof(on));
+  // So is the kernel's count of datagrams dropped on a full queue (a flood).
+  (void)setsockopt(descriptor, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof(on));
   const sockaddr_in address = to_sockaddr(local);
   if (::bind(descriptor, reinterpret_cast<const sockaddr*>(&address), sizeof(address)) != 0) {
     result.error_number = errno;
@@ -87,7 +89,8 @@ UdpSocket::~UdpSocket() {
 ReceiveOutcome UdpSocket::receive(std::span<std::uint8_t> buffer, Datagram& datagram) noexcept {
   sockaddr_in from{};
   iovec vector{buffer.data(), buffer.size()};
-  alignas(cmsghdr) std::uint8_t control[CMSG_SPACE(sizeof(timespec))];
+  alignas(cmsghdr)
+      std::uint8_t control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))];
   msghdr message{};
   message.msg_name = &from;
   message.msg_namelen = sizeof(from);
@@ -111,6 +114,9 @@ ReceiveOutcome UdpSocket::receive(std::span<std::uint8_t> buffer, Datagram& data
       std::memcpy(&stamp, CMSG_DATA(header), sizeof(stamp));
       datagram.arrival_realtime_ns =
           static_cast<std::int64_t>(stamp.tv_sec) * 1'000'000'000 + stamp.tv_nsec;
+    } else if (header->cmsg_level == SOL_SOCKET && header->cmsg_type == SO_RXQ_OVFL) {
+      std::memcpy(&datagram.kernel_drops_total, CMSG_DATA(header),
+                  sizeof(datagram.kernel_drops_total));
     }
   }
   return ReceiveOutcome::datagram;

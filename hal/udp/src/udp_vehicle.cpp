@@ -1,11 +1,15 @@
 #include "furrow/udp/udp_vehicle.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <thread>
+
+#include "furrow/udp/link_codec.hpp"
 
 namespace furrow::udp {
 
@@ -18,6 +22,8 @@ using runtime::TickStatus;
 namespace {
 /// Bounds one read(): a flood of datagrams cannot keep the tick in the drain loop.
 constexpr int kMaxDatagramsPerDrain = 4096;
+/// How often activate() repeats its hello while the gateway has not answered.
+constexpr double kHelloInterval_s = 0.1;
 
 bool fix_at_least(FixQuality fix, FixQuality minimum) noexcept {
   return static_cast<std::uint8_t>(fix) >= static_cast<std::uint8_t>(minimum);
@@ -31,8 +37,13 @@ Status UdpVehicle::configure(const runtime::ParameterSet& parameters,
   instance_name_ = context.instance_name.empty() ? "hardware" : context.instance_name;
   period_s_ = context.period_s;
   UdpSettings settings;
-  if (Status status = read_udp_settings(parameters, instance_name_, settings); !status) {
+  if (Status status =
+          read_udp_settings(parameters, instance_name_, context.config_directory, settings);
+      !status) {
     return status;
+  }
+  if (settings.security.insecure()) {
+    std::fprintf(stderr, "%s\n", insecure_link_warning(instance_name_).c_str());
   }
   SocketOpenResult opened = UdpSocket::open(settings.bind);
   if (!opened.socket) {
@@ -54,9 +65,17 @@ Status UdpVehicle::activate() {
   latest_.reset();
   unread_packet_ = false;
   last_command_ = {};
+  startup_unanswered_ = 0;
+  kernel_drops_at_activate_ = kernel_drops_seen_;
+  gate_.start(settings_->security.insecure() ? 0 : new_session_nonce());
   const std::int64_t deadline_ns =
       monotonic_ns() + static_cast<std::int64_t>(std::llround(settings_->startup_timeout_s * 1e9));
+  std::int64_t next_hello_ns = monotonic_ns();
   while (true) {
+    if (!settings_->security.insecure() && monotonic_ns() >= next_hello_ns) {
+      send_hello();
+      next_hello_ns += static_cast<std::int64_t>(kHelloInterval_s * 1e9);
+    }
     // Only a packet that arrived within stale_after_s counts: an old queue is not a live link.
     if (drain() && latest_age_s() <= settings_->stale_after_s) {
       // The loop's first tick follows soon after activate(). Returning half a period after
@@ -69,18 +88,31 @@ Status UdpVehicle::activate() {
       }
       return Status::ok();
     }
-    const std::int64_t left_ns = deadline_ns - monotonic_ns();
-    if (left_ns <= 0) break;
-    socket_->wait_readable(static_cast<double>(left_ns) * 1e-9);
+    const std::int64_t now_ns = monotonic_ns();
+    if (now_ns >= deadline_ns) break;
+    const std::int64_t until_ns = settings_->security.insecure()
+                                      ? deadline_ns
+                                      : std::min(deadline_ns, std::max(next_hello_ns, now_ns));
+    socket_->wait_readable(static_cast<double>(until_ns - now_ns) * 1e-9);
   }
+  return Status::error(startup_failure());
+}
+
+std::string UdpVehicle::startup_failure() const {
   auto count = [](std::uint64_t value) { return std::to_string(value); };
-  return Status::error(
+  std::string text =
       instance_name_ + ": no valid sensor packet from " + settings_->peer.to_string() + " within " +
       runtime::to_toml_text(settings_->startup_timeout_s) + " s (startup_timeout_s) on " +
       socket_->local_endpoint().to_string() + "; received " + count(counters_.rx_ok) + " ok, " +
-      count(counters_.rx_malformed) + " malformed, " + count(counters_.rx_bad_crc) +
-      " with a bad CRC, " + count(counters_.rx_foreign) + " from other senders, " +
-      count(counters_.rx_stale) + " stale");
+      count(counters_.rx_malformed) + " malformed, " +
+      count(counters_.rx_oversized + counters_.rx_truncated) + " of the wrong size, " +
+      count(counters_.rx_foreign) + " from other senders, " + count(counters_.rx_stale) + " stale";
+  if (settings_->security.insecure()) {
+    return text + ", " + count(counters_.rx_bad_crc) + " with a bad CRC";
+  }
+  return text + ", " + count(counters_.rx_bad_mac) + " with a bad MAC (another key, or forged), " +
+         count(startup_unanswered_) +
+         " authentic but not answering this run's hello (is another core driving the gateway?)";
 }
 
 void UdpVehicle::deactivate() noexcept {
@@ -90,6 +122,28 @@ void UdpVehicle::deactivate() noexcept {
   if (!stop.input.allFinite()) stop.input.setZero();
   stop.mode = CommandMode::safe_stop;
   (void)send(stop);
+  report_rejections();
+}
+
+void UdpVehicle::report_rejections() const noexcept {
+  const LinkCounters& c = counters_;
+  const std::uint64_t dropped = c.rx_malformed + c.rx_bad_crc + c.rx_bad_mac + c.rx_bad_session +
+                                c.rx_oversized + c.rx_truncated + c.rx_duplicate +
+                                c.rx_kernel_dropped;
+  if (dropped == 0) return;
+  std::fprintf(stderr,
+               "%s: link dropped %llu datagrams from the gateway's address: %llu bad MAC, %llu "
+               "other session, %llu duplicate, %llu oversized, %llu truncated, %llu malformed, "
+               "%llu bad CRC, %llu by the kernel (queue full)\n",
+               instance_name_.c_str(), static_cast<unsigned long long>(dropped),
+               static_cast<unsigned long long>(c.rx_bad_mac),
+               static_cast<unsigned long long>(c.rx_bad_session),
+               static_cast<unsigned long long>(c.rx_duplicate),
+               static_cast<unsigned long long>(c.rx_oversized),
+               static_cast<unsigned long long>(c.rx_truncated),
+               static_cast<unsigned long long>(c.rx_malformed),
+               static_cast<unsigned long long>(c.rx_bad_crc),
+               static_cast<unsigned long long>(c.rx_kernel_dropped));
 }
 
 void UdpVehicle::cleanup() noexcept {
@@ -102,9 +156,10 @@ Ipv4Endpoint UdpVehicle::local_endpoint() const noexcept {
 }
 
 std::vector<std::string> UdpVehicle::diagnostic_names() const {
-  return {"rx_ok",        "rx_malformed",    "rx_bad_crc",      "rx_foreign",
-          "rx_duplicate", "rx_out_of_order", "rx_stale",        "tx_ok",
-          "tx_failed",    "rx_last_reject",  "sensor_sequence", "packet_age_s"};
+  return {"rx_ok",           "rx_malformed",     "rx_bad_crc", "rx_foreign",     "rx_duplicate",
+          "rx_out_of_order", "rx_stale",         "tx_ok",      "tx_failed",      "rx_last_reject",
+          "sensor_sequence", "packet_age_s",     "rx_bad_mac", "rx_bad_session", "rx_oversized",
+          "rx_truncated",    "rx_kernel_dropped"};
 }
 
 void UdpVehicle::diagnostics(std::span<double> values) const noexcept {
@@ -120,8 +175,50 @@ void UdpVehicle::diagnostics(std::span<double> values) const noexcept {
                         static_cast<double>(counters_.tx_failed),
                         static_cast<double>(counters_.last_reject),
                         latest_ ? static_cast<double>(latest_->sequence) : nan,
-                        latest_ ? latest_age_s() : nan};
+                        latest_ ? latest_age_s() : nan,
+                        static_cast<double>(counters_.rx_bad_mac),
+                        static_cast<double>(counters_.rx_bad_session),
+                        static_cast<double>(counters_.rx_oversized),
+                        static_cast<double>(counters_.rx_truncated),
+                        static_cast<double>(counters_.rx_kernel_dropped)};
   for (std::size_t j = 0; j < values.size() && j < std::size(all); ++j) values[j] = all[j];
+}
+
+void UdpVehicle::count_fault(CodecStatus status, const Datagram& datagram) noexcept {
+  counters_.last_reject = datagram.truncated ? CodecStatus::bad_length : status;
+  switch (fault_of(status, datagram.size, datagram.truncated,
+                   sensor_packet_size(settings_->security))) {
+    case DatagramFault::oversized:
+      ++counters_.rx_oversized;
+      break;
+    case DatagramFault::truncated:
+      ++counters_.rx_truncated;
+      break;
+    case DatagramFault::bad_mac:
+      ++counters_.rx_bad_mac;
+      break;
+    case DatagramFault::bad_crc:
+      ++counters_.rx_bad_crc;
+      break;
+    case DatagramFault::malformed:
+      ++counters_.rx_malformed;
+      break;
+  }
+}
+
+bool UdpVehicle::in_session(const SensorPacket& packet) noexcept {
+  if (settings_->security.insecure()) return true;
+  switch (gate_.classify(packet)) {
+    case SessionVerdict::current:
+      return true;
+    case SessionVerdict::unconfirmed:
+      ++startup_unanswered_;
+      return false;
+    case SessionVerdict::foreign:
+      ++counters_.rx_bad_session;
+      return false;
+  }
+  return false;
 }
 
 void UdpVehicle::handle(std::span<const std::uint8_t> bytes, const Datagram& datagram) noexcept {
@@ -129,21 +226,21 @@ void UdpVehicle::handle(std::span<const std::uint8_t> bytes, const Datagram& dat
     ++counters_.rx_foreign;
     return;
   }
-  if (datagram.truncated) {
-    ++counters_.rx_malformed;
-    counters_.last_reject = CodecStatus::bad_length;
-    return;
-  }
-  const Decoded<SensorPacket> decoded = decode_sensor(bytes);
-  if (!decoded.ok()) {
-    ++(decoded.status == CodecStatus::bad_crc ? counters_.rx_bad_crc : counters_.rx_malformed);
-    counters_.last_reject = decoded.status;
-    return;
-  }
-  switch (filter_.classify(decoded.packet.sequence, decoded.packet.timestamp_ns)) {
+  // Only authentic packets of this run's session reach the sequence filter: a forged or
+  // replayed one cannot move its window (a jumped sequence would shut out the real gateway).
+  const Decoded<SensorPacket> decoded = datagram.truncated
+                                            ? Decoded<SensorPacket>{CodecStatus::bad_length}
+                                            : decode_sensor_for(settings_->security, bytes);
+  if (!decoded.ok()) return count_fault(decoded.status, datagram);
+  if (!in_session(decoded.packet)) return;
+  accept(decoded.packet, datagram);
+}
+
+void UdpVehicle::accept(const SensorPacket& packet, const Datagram& datagram) noexcept {
+  switch (filter_.classify(packet.sequence, packet.timestamp_ns)) {
     case PacketVerdict::accepted:
       ++counters_.rx_ok;
-      latest_ = decoded.packet;
+      latest_ = packet;
       latest_arrival_realtime_ns_ = datagram.arrival_realtime_ns;
       unread_packet_ = true;
       break;
@@ -166,6 +263,8 @@ bool UdpVehicle::drain() noexcept {
     const ReceiveOutcome outcome = socket_->receive(receive_buffer_, datagram);
     if (outcome != ReceiveOutcome::datagram) break;
     const std::uint64_t ok_before = counters_.rx_ok;
+    kernel_drops_seen_ = std::max<std::uint64_t>(kernel_drops_seen_, datagram.kernel_drops_total);
+    counters_.rx_kernel_dropped = kernel_drops_seen_ - kernel_drops_at_activate_;
     handle(std::span<const std::uint8_t>(receive_buffer_.data(), datagram.size), datagram);
     accepted = accepted || counters_.rx_ok != ok_before;
   }
@@ -226,7 +325,9 @@ TickStatus UdpVehicle::send(const Command& command) noexcept {
   packet.mode =
       command.mode == CommandMode::safe_stop ? WireCommandMode::safe_stop : WireCommandMode::run;
   packet.sensor_sequence_echo = used_sensor_sequence_;
-  const Encoded encoded = encode(packet, send_buffer_);
+  packet.session = gate_.own_session();
+  packet.peer_session = gate_.gateway_session();
+  const Encoded encoded = encode_for(settings_->security, packet, send_buffer_);
   if (!encoded.ok()) return TickStatus::failed("command not encodable");
   if (!socket_->send_to(std::span<const std::uint8_t>(send_buffer_.data(), encoded.size),
                         settings_->peer)) {
@@ -236,6 +337,22 @@ TickStatus UdpVehicle::send(const Command& command) noexcept {
   ++counters_.tx_ok;
   last_command_ = command;
   return TickStatus::ok();
+}
+
+void UdpVehicle::send_hello() noexcept {
+  CommandPacket hello;
+  hello.sequence = ++command_sequence_;
+  hello.timestamp_ns = static_cast<std::uint64_t>(monotonic_ns());
+  hello.mode = WireCommandMode::hello;
+  hello.session = gate_.own_session();
+  const Encoded encoded = encode_for(settings_->security, hello, send_buffer_);
+  if (encoded.ok() &&
+      socket_->send_to(std::span<const std::uint8_t>(send_buffer_.data(), encoded.size),
+                       settings_->peer)) {
+    ++counters_.tx_ok;
+  } else {
+    ++counters_.tx_failed;
+  }
 }
 
 TickStatus UdpVehicle::write(const Command& command) noexcept {

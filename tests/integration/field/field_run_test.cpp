@@ -1,8 +1,11 @@
 // Field rehearsal: `furrow run` with the udp driver against furrow-vehicle-emulator on loopback,
 // in real time. Nominal tracking of the figure-8, the emulator dying under the core, and the
 // core dying under the emulator.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <array>
 #include <chrono>
@@ -14,6 +17,7 @@
 #include <vector>
 
 #include "child_process.hpp"
+#include "furrow/udp/authenticated_codec.hpp"
 #include "furrow/udp/codec.hpp"
 #include "furrow/udp/udp_socket.hpp"
 
@@ -26,6 +30,22 @@ std::uint16_t free_port() {
   udp::SocketOpenResult opened = udp::UdpSocket::open({kLoopback, 0});
   if (!opened.socket) throw std::runtime_error(opened.error);
   return opened.socket->local_endpoint().port;
+}
+
+/// A link key as the docs make one: 32 random bytes in a new file of mode 0600.
+udp::LinkKey write_key_file(const std::string& path, mode_t mode = 0600) {
+  udp::LinkKey key;
+  for (std::size_t i = 0; i < udp::kLinkKeySize; ++i) {
+    key.bytes()[i] = static_cast<std::uint8_t>(37 * i + 11);
+  }
+  ::unlink(path.c_str());
+  const int descriptor = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  EXPECT_GE(descriptor, 0) << path;
+  EXPECT_EQ(::write(descriptor, key.data(), udp::kLinkKeySize),
+            static_cast<ssize_t>(udp::kLinkKeySize));
+  ::close(descriptor);
+  ::chmod(path.c_str(), mode);
+  return key;
 }
 
 struct Csv {
@@ -79,6 +99,8 @@ class FieldRun : public ::testing::Test {
         "field-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     emulator_port = free_port();
     core_port = free_port();
+    key_file = directory + "/link.key";
+    key = write_key_file(key_file);
   }
 
   void start_emulator(const std::vector<std::string>& extra = {}) {
@@ -87,7 +109,8 @@ class FieldRun : public ::testing::Test {
         "--bind",       "127.0.0.1:" + std::to_string(emulator_port),
         "--peer",       "127.0.0.1:" + std::to_string(core_port),
         "--duration-s", "55",
-        "--truth-log",  directory + "/truth.csv"};
+        "--truth-log",  directory + "/truth.csv",
+        "--key",        key_file};
     arguments.insert(arguments.end(), extra.begin(), extra.end());
     emulator.emplace("furrow-vehicle-emulator", arguments, directory + "/emulator");
     ASSERT_TRUE(emulator->wait_for_stderr("waiting for commands", 10.0)) << emulator->err();
@@ -100,19 +123,26 @@ class FieldRun : public ::testing::Test {
                      "--quiet", "--set", "run.duration_s=" + std::to_string(duration_s), "--set",
                      "hardware.bind_address=\"127.0.0.1\"", "--set",
                      "hardware.bind_port=" + std::to_string(core_port), "--set",
-                     "hardware.peer_port=" + std::to_string(emulator_port)},
+                     "hardware.peer_port=" + std::to_string(emulator_port), "--set",
+                     "hardware.key_file=\"" + key_file + "\""},
                  directory + "/core");
   }
 
   std::string directory;
+  std::string key_file;
+  udp::LinkKey key;
   std::uint16_t emulator_port = 0, core_port = 0;
   std::optional<ChildProcess> emulator, core;
 };
 
-TEST(FieldConfigs, BothShippedFieldConfigsCheckCleanly) {
+TEST(FieldConfigs, BothShippedFieldConfigsCheckCleanlyWithAPrivateKey) {
   const std::string directory = private_directory("field-check");
+  const std::string key_file = directory + "/link.key";
+  write_key_file(key_file);
   ChildProcess check(
-      "furrow", {"check", "configs/field_ekf_pure_pursuit.toml", "configs/field_nmhe_nmpc.toml"},
+      "furrow",
+      {"check", "configs/field_ekf_pure_pursuit.toml", "configs/field_nmhe_nmpc.toml", "--set",
+       "hardware.key_file=\"" + key_file + "\""},
       directory + "/check");
   EXPECT_EQ(check.wait(30.0), 0) << check.err();
   EXPECT_EQ(check.out(),
@@ -120,37 +150,130 @@ TEST(FieldConfigs, BothShippedFieldConfigsCheckCleanly) {
             "configs/field_nmhe_nmpc.toml: ok (nmhe + nmpc on udp)\n");
 }
 
-TEST_F(FieldRun, EmulatorObeysOnlyValidNewCommandsFromItsPeer) {
+/// The newest authentic sensor packet queued on `socket` (waiting up to 1 s for one).
+std::optional<udp::SensorPacket> newest_sensor_packet(udp::UdpSocket& socket,
+                                                      const udp::LinkKey& key) {
+  std::optional<udp::SensorPacket> newest;
+  std::array<std::uint8_t, udp::kMaxDatagramSize> buffer{};
+  for (int attempt = 0; attempt < 20 && !newest; ++attempt) {
+    socket.wait_readable(0.05);
+    udp::Datagram datagram;
+    while (socket.receive(buffer, datagram) == udp::ReceiveOutcome::datagram) {
+      const auto decoded =
+          udp::decode_sensor_v2(std::span<const std::uint8_t>(buffer.data(), datagram.size), key);
+      if (decoded.ok()) newest = decoded.packet;
+    }
+  }
+  return newest;
+}
+
+// The attacks on the emulator's command port, from the core's own address and port (as a
+// spoofing attacker would send them), then one correctly keyed command as the negative
+// control: only that one moves the actuators.
+TEST_F(FieldRun, EmulatorObeysOnlyAuthenticCurrentCommandsFromItsPeer) {
   start_emulator();
   const udp::Ipv4Endpoint emulator_endpoint{kLoopback, emulator_port};
   udp::SocketOpenResult stranger = udp::UdpSocket::open({kLoopback, 0});
   udp::SocketOpenResult peer = udp::UdpSocket::open({kLoopback, core_port});
   ASSERT_TRUE(stranger.socket && peer.socket);
-  auto command = [](std::uint32_t sequence, double hp_pct) {
+  const std::optional<udp::SensorPacket> first = newest_sensor_packet(*peer.socket, key);
+  ASSERT_TRUE(first) << "no authentic sensor packet from the emulator";
+  const std::uint64_t core_session = 0x1234'5678'9ABC'DEF0;
+  udp::LinkKey wrong_key = key;
+  wrong_key.bytes()[0] ^= 0x01;
+
+  auto command = [&](std::uint32_t sequence, double hp_pct, const udp::LinkKey& with) {
     udp::CommandPacket packet;
     packet.sequence = sequence;
     packet.hp_pct = hp_pct;
-    std::array<std::uint8_t, udp::kCommandPacketSize> bytes{};
-    (void)udp::encode(packet, bytes);
+    packet.session = core_session;
+    packet.peer_session = first->session;
+    packet.sensor_sequence_echo = first->sequence;
+    std::vector<std::uint8_t> bytes(udp::kCommandPacketSizeV2);
+    EXPECT_TRUE(udp::encode_v2(packet, with, bytes).ok());
     return bytes;
   };
-  for (std::uint32_t k = 1; k <= 5; ++k) {
-    ASSERT_TRUE(stranger.socket->send_to(command(k, 80.0), emulator_endpoint));
-  }
-  std::array<std::uint8_t, udp::kCommandPacketSize> corrupt = command(1, 50.0);
-  corrupt[30] ^= 0x01;
-  ASSERT_TRUE(peer.socket->send_to(corrupt, emulator_endpoint));
-  ASSERT_TRUE(peer.socket->send_to(command(1, 50.0), emulator_endpoint));
-  ASSERT_TRUE(peer.socket->send_to(command(1, 90.0), emulator_endpoint));  // not newer: dropped
+  auto send = [&](udp::UdpSocket& from, const std::vector<std::uint8_t>& bytes) {
+    ASSERT_TRUE(from.send_to(bytes, emulator_endpoint));
+  };
+  for (std::uint32_t k = 1; k <= 5; ++k) send(*stranger.socket, command(k, 100.0, key));
+  for (std::uint32_t k = 1; k <= 3; ++k) send(*peer.socket, command(k, 100.0, wrong_key));
+  std::vector<std::uint8_t> flipped = command(1, 50.0, key);
+  flipped[40 + 16] ^= 0x40;  // the hydrostat set point, under a MAC that no longer fits
+  send(*peer.socket, flipped);
+  std::array<std::uint8_t, udp::kCommandPacketSize> v1{};
+  udp::CommandPacket v1_packet;
+  v1_packet.sequence = 9;
+  v1_packet.hp_pct = 100.0;
+  ASSERT_TRUE(udp::encode(v1_packet, v1).ok());
+  ASSERT_TRUE(peer.socket->send_to(v1, emulator_endpoint));  // the old unauthenticated format
+  udp::SensorPacket reflected = *first;
+  std::vector<std::uint8_t> sensor_bytes(udp::kSensorPacketSizeV2);
+  ASSERT_TRUE(udp::encode_v2(reflected, key, sensor_bytes).ok());
+  send(*peer.socket, sensor_bytes);  // authentic, but not a command
+  send(*peer.socket, std::vector<std::uint8_t>(3000, 0x46));
+  std::vector<std::uint8_t> truncated = command(1, 100.0, key);
+  truncated.resize(60);
+  send(*peer.socket, truncated);
+  send(*peer.socket, command(1, 100.0, key));  // keyed, but before this core's hello
+
+  // The negative control: hello, then one correctly keyed command answering a fresh packet.
+  udp::CommandPacket hello;
+  hello.sequence = 1;
+  hello.mode = udp::WireCommandMode::hello;
+  hello.session = core_session;
+  std::vector<std::uint8_t> hello_bytes(udp::kCommandPacketSizeV2);
+  ASSERT_TRUE(udp::encode_v2(hello, key, hello_bytes).ok());
+  send(*peer.socket, hello_bytes);
+  const std::vector<std::uint8_t> obeyed = command(2, 50.0, key);
+  send(*peer.socket, obeyed);
+  send(*peer.socket, obeyed);  // replayed: dropped as old
+  udp::CommandPacket other;    // keyed, but another core's session
+  other.sequence = 3;
+  other.hp_pct = 90.0;
+  other.session = core_session + 1;
+  other.peer_session = first->session;
+  other.sensor_sequence_echo = first->sequence;
+  std::vector<std::uint8_t> other_bytes(udp::kCommandPacketSizeV2);
+  ASSERT_TRUE(udp::encode_v2(other, key, other_bytes).ok());
+  send(*peer.socket, other_bytes);
+  std::vector<std::uint8_t> stale = command(4, 90.0, key);
+  udp::CommandPacket stale_packet;  // answers a sensor packet the emulator never sent yet
+  stale_packet.sequence = 4;
+  stale_packet.hp_pct = 90.0;
+  stale_packet.session = core_session;
+  stale_packet.peer_session = first->session;
+  stale_packet.sensor_sequence_echo = first->sequence - 50;
+  ASSERT_TRUE(udp::encode_v2(stale_packet, key, stale).ok());
+  send(*peer.socket, stale);
+
   std::this_thread::sleep_for(std::chrono::milliseconds(600));
   emulator->signal(SIGTERM);
   EXPECT_EQ(emulator->wait(5.0), 0);
-  EXPECT_NE(emulator->err().find("commands applied 1, malformed 1, foreign 5, old 1"),
+  EXPECT_NE(emulator->err().find("commands applied 1, malformed 2, foreign 5, old 1, bad MAC 4, "
+                                 "other session 2, stale 1, oversized 1, truncated 1; hellos 1"),
             std::string::npos)
       << emulator->err();
   const Csv truth = read_csv(directory + "/truth.csv");
   ASSERT_FALSE(truth.rows.empty());
+  double highest_hp_pct = 0.0;
+  for (std::size_t i = 0; i < truth.rows.size(); ++i) {
+    highest_hp_pct = std::max(highest_hp_pct, truth.number(i, "cmd_hp"));
+  }
+  EXPECT_EQ(highest_hp_pct, 50.0);  // never the forged 90 or 100 %
   EXPECT_EQ(truth.number(truth.rows.size() - 1, "cmd_hp"), 50.0);
+}
+
+TEST_F(FieldRun, EmulatorRefusesAKeyOthersCanRead) {
+  ::chmod(key_file.c_str(), 0644);
+  ChildProcess refused("furrow-vehicle-emulator",
+                       {"--config", "configs/scenarios/figure8_wet.toml", "--key", key_file},
+                       directory + "/refused");
+  EXPECT_EQ(refused.wait(10.0), 3);
+  EXPECT_NE(refused.err().find("--key: " + key_file +
+                               ": readable or writable by group or others (mode 0644)"),
+            std::string::npos)
+      << refused.err();
 }
 
 TEST_F(FieldRun, TracksTheFigure8OverTheEmulatorAndExitsZero) {
@@ -227,7 +350,7 @@ TEST_F(FieldRun, EmulatorKilledMidRunEndsTheRunWithASafeStopAndTheSensorTimeoutC
   udp::Datagram datagram;
   while (listener.socket->receive(buffer, datagram) == udp::ReceiveOutcome::datagram) {
     const auto decoded =
-        udp::decode_command(std::span<const std::uint8_t>(buffer.data(), datagram.size));
+        udp::decode_command_v2(std::span<const std::uint8_t>(buffer.data(), datagram.size), key);
     ASSERT_TRUE(decoded.ok()) << decoded.message;
     if (decoded.packet.mode == udp::WireCommandMode::safe_stop) {
       safe_stop_seen = true;

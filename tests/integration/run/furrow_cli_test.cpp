@@ -1,8 +1,12 @@
 // The `furrow` command line as a user meets it: exit codes, messages, check/plugins/describe.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "process.hpp"
@@ -47,18 +51,39 @@ TEST(FurrowCli, VersionPrintsTheVersionAndTheAbiFingerprint) {
   EXPECT_TRUE(contains(result.out, "furrow 0.1.0 (furrow-abi-2;")) << result.out;
 }
 
+/// A private 32-byte link key for the field configs (their key_file is made on each machine).
+std::string private_key_file() {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("furrow-cli-test-" + std::to_string(::getpid()) + ".key"))
+                               .string();
+  ::unlink(path.c_str());
+  const int descriptor = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  const std::string bytes(32, 'k');
+  EXPECT_EQ(::write(descriptor, bytes.data(), bytes.size()), 32);
+  ::close(descriptor);
+  return path;
+}
+
 TEST(FurrowCli, CheckAcceptsEveryShippedConfiguration) {
   int checked = 0;
+  const std::string key_file = private_key_file();
   for (const auto& entry :
        std::filesystem::directory_iterator(std::string(FURROW_SOURCE_DIR) + "/configs")) {
     if (entry.path().extension() != ".toml") continue;
     const std::string relative = "configs/" + entry.path().filename().string();
-    const ProcessResult result = run_furrow({"check", relative});
+    std::stringstream text;
+    text << std::ifstream(entry.path()).rdbuf();
+    std::vector<std::string> arguments = {"check", relative};
+    if (text.str().find("key_file") != std::string::npos) {
+      arguments.insert(arguments.end(), {"--set", "hardware.key_file=\"" + key_file + "\""});
+    }
+    const ProcessResult result = run_furrow(arguments);
     EXPECT_EQ(result.exit_code, 0) << relative << "\n" << result.err;
     EXPECT_TRUE(contains(result.out, relative + ": ok")) << result.out;
     ++checked;
   }
   EXPECT_GE(checked, 1);
+  ::unlink(key_file.c_str());
 }
 
 TEST(FurrowCli, MissingConfigFileIsAConfigErrorWithExitCode3) {

@@ -19,9 +19,9 @@ if(FURROW_BUILD_TESTS)
   unset(CMAKE_REQUIRED_LINK_OPTIONS)
   # The codec is compiled into the target itself, so the fuzzer's coverage instrumentation
   # reaches it.
-  add_executable(udp_fuzz_decode fuzz_decode.cpp ${PROJECT_SOURCE_DIR}/hal/udp/src/codec.cpp)
+  add_executable(udp_fuzz_decode fuzz_decode.cpp ${FURROW_UDP_DECODER_SOURCES})
   target_include_directories(udp_fuzz_decode PRIVATE ${PROJECT_SOURCE_DIR}/hal/udp/include)
-  target_link_libraries(udp_fuzz_decode PRIVATE Furrow::model)
+  target_link_libraries(udp_fuzz_decode PRIVATE Furrow::model PkgConfig::SODIUM)
   set_target_properties(udp_fuzz_decode PROPERTIES RUNTIME_OUTPUT_DIRECTORY
     "${PROJECT_BINARY_DIR}/tests")
   set(corpus "${CMAKE_CURRENT_SOURCE_DIR}/corpus")

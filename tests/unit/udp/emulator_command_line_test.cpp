@@ -1,12 +1,15 @@
 // furrow-vehicle-emulator's command line and setup: flags, their errors, and how they combine
 // with the scenario file.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 
 #include "emulator_options.hpp"
 #include "emulator_setup.hpp"
+#include "furrow/udp/link_security.hpp"
 
 namespace furrow::emulator {
 namespace {
@@ -53,6 +56,7 @@ TEST(EmulatorSetup, UsesTheScenarioAndLetsTheCommandLineOverrideIt) {
   options.config = std::string(FURROW_SOURCE_DIR) + "/configs/scenarios/figure8_wet.toml";
   options.command_timeout_s = 0.25;
   options.bind = udp::Ipv4Endpoint{0x7F000001, 47020};
+  options.insecure = true;
   const SetupResult loaded = load_setup(options);
   ASSERT_TRUE(loaded.setup) << (loaded.errors.empty() ? "" : loaded.errors.front());
   const EmulatorSetup& setup = *loaded.setup;
@@ -71,6 +75,7 @@ TEST(EmulatorSetup, UsesTheScenarioAndLetsTheCommandLineOverrideIt) {
 TEST(EmulatorSetup, RefusesAConfigWhoseHardwareIsNotTheSim) {
   CommandLine options;
   options.config = std::string(FURROW_SOURCE_DIR) + "/configs/field_ekf_pure_pursuit.toml";
+  options.insecure = true;
   const SetupResult loaded = load_setup(options);
   EXPECT_FALSE(loaded.setup);
   ASSERT_EQ(loaded.errors.size(), 1u);
@@ -80,8 +85,11 @@ TEST(EmulatorSetup, RefusesAConfigWhoseHardwareIsNotTheSim) {
 }
 
 TEST(EmulatorSetup, RunsOnDefaultsWithoutAConfig) {
-  const SetupResult loaded = load_setup(CommandLine{});
+  CommandLine options;
+  options.insecure = true;
+  const SetupResult loaded = load_setup(options);
   ASSERT_TRUE(loaded.setup) << (loaded.errors.empty() ? "" : loaded.errors.front());
+  EXPECT_TRUE(loaded.setup->settings.security.insecure());
   EXPECT_EQ(loaded.setup->settings.bind, (udp::Ipv4Endpoint{0, 47000}));
   EXPECT_EQ(loaded.setup->settings.command_timeout_s, 1.0);
   EXPECT_GT(loaded.setup->reference->duration_s(), 0.0);
@@ -90,11 +98,60 @@ TEST(EmulatorSetup, RunsOnDefaultsWithoutAConfig) {
 TEST(EmulatorSetup, RefusesAPhysicsRateBelowTheSensorRate) {
   CommandLine options;
   options.physics_rate_hz = 2.0;
+  options.insecure = true;
   const SetupResult loaded = load_setup(options);
   EXPECT_FALSE(loaded.setup);
   ASSERT_EQ(loaded.errors.size(), 1u);
   EXPECT_EQ(loaded.errors.front(),
             "the physics rate (2.0 Hz) must be at least the sensor rate (5.0 Hz)");
+}
+
+TEST(EmulatorCommandLine, TakesTheKeyInsecureAndGenerateKeyFlags) {
+  const CommandLineResult parsed =
+      parse_command_line({"--key", "k.key", "--insecure", "--generate-key", "new.key"});
+  ASSERT_EQ(parsed.error, "");
+  EXPECT_EQ(parsed.options.key_file, "k.key");
+  EXPECT_TRUE(parsed.options.insecure);
+  EXPECT_EQ(parsed.options.generate_key, "new.key");
+  EXPECT_EQ(parse_command_line({"--key"}).error, "--key: needs a value");
+}
+
+TEST(EmulatorSetup, RefusesToStartWithoutAKeyOrInsecure) {
+  const SetupResult loaded = load_setup(CommandLine{});
+  EXPECT_FALSE(loaded.setup);
+  ASSERT_EQ(loaded.errors.size(), 1u);
+  EXPECT_EQ(loaded.errors.front(),
+            "--key: missing: the link key file the core's hardware.key_file names (wire "
+            "protocol v2; or [emulator].key_file), or --insecure for the unauthenticated v1");
+}
+
+TEST(EmulatorSetup, LoadsAGeneratedKeyAndRefusesItOnceOthersMayReadIt) {
+  const std::filesystem::path file = std::filesystem::temp_directory_path() /
+                                     ("furrow-emulator-key-" + std::to_string(::getpid()));
+  std::filesystem::remove(file);
+  ASSERT_TRUE(udp::generate_link_key_file(file).is_ok());
+  EXPECT_EQ(std::filesystem::status(file).permissions(),
+            std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  const runtime::Status again = udp::generate_link_key_file(file);
+  EXPECT_EQ(again.message(), file.string() +
+                                 ": cannot create: File exists (an existing key is never "
+                                 "overwritten)");
+  CommandLine options;
+  options.key_file = file;
+  SetupResult loaded = load_setup(options);
+  ASSERT_TRUE(loaded.setup) << (loaded.errors.empty() ? "" : loaded.errors.front());
+  EXPECT_FALSE(loaded.setup->settings.security.insecure());
+
+  std::filesystem::permissions(file, std::filesystem::perms::group_read,
+                               std::filesystem::perm_options::add);
+  loaded = load_setup(options);
+  EXPECT_FALSE(loaded.setup);
+  ASSERT_EQ(loaded.errors.size(), 1u);
+  EXPECT_EQ(loaded.errors.front(), "--key: " + file.string() +
+                                       ": readable or writable by group or others (mode 0640); "
+                                       "a key must be private: chmod 600 " +
+                                       file.string());
+  std::filesystem::remove(file);
 }
 
 }  // namespace

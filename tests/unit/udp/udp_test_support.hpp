@@ -70,6 +70,7 @@ inline runtime::ParameterSet driver_parameters(std::uint16_t bind_port, std::uin
   parameters.set("peer_port", std::int64_t{peer_port});
   parameters.set("startup_timeout_s", 1.0);
   parameters.set("stale_after_s", 0.5);
+  parameters.set("insecure", true);  // v1: the authenticated link has its own fixture
   return parameters;
 }
 

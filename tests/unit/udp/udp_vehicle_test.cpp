@@ -1,9 +1,11 @@
-// The udp driver on loopback: which packets it accepts, what it counts, what read() and
-// write() return, and the exact messages of its setup errors.
+// The udp driver on loopback with wire protocol v1 (insecure = true): which packets it
+// accepts, what it counts, what read() and write() return, and the exact messages of its
+// setup errors. The authenticated v2 link is udp_link_authentication_test.cpp.
 #include "furrow/udp/udp_vehicle.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <map>
@@ -66,9 +68,10 @@ TEST_F(UdpDriver, ReturnsFromActivationHalfAPeriodAfterTheFirstPacket) {
   // catches a wait of the wrong size (a whole period or more).
   EXPECT_GE(waited_s, 0.19);
   EXPECT_LT(waited_s, 0.39);
-  std::vector<double> values(vehicle.diagnostic_names().size());
+  const std::vector<std::string> names = vehicle.diagnostic_names();
+  std::vector<double> values(names.size());
   vehicle.diagnostics(values);
-  EXPECT_GE(values.back(), 0.19);  // packet_age_s
+  EXPECT_GE(values[std::find(names.begin(), names.end(), "packet_age_s") - names.begin()], 0.19);
 }
 
 TEST_F(UdpDriver, KeepsOnlyTheNewestOfSeveralQueuedPackets) {
@@ -85,7 +88,7 @@ TEST_F(UdpDriver, KeepsOnlyTheNewestOfSeveralQueuedPackets) {
   EXPECT_EQ(vehicle.counters().rx_ok, 3u);
 }
 
-TEST_F(UdpDriver, DropsAndCountsForeignDuplicateLateStaleAndMalformedPackets) {
+TEST_F(UdpDriver, DropsAndCountsForeignDuplicateLateStaleTruncatedAndMalformedPackets) {
   start();  // Packet 1 at t = 1.0 s is the newest.
   UdpSocket stranger = open_loopback_socket();
   std::array<std::uint8_t, kMaxDatagramSize> bytes{};
@@ -99,13 +102,13 @@ TEST_F(UdpDriver, DropsAndCountsForeignDuplicateLateStaleAndMalformedPackets) {
   gateway.send(sample_sensor_packet(1, seconds_ns(1.0)));  // replay: duplicate 3
   gateway.send(sample_sensor_packet(2, seconds_ns(1.2)));  // never seen, 0.6 s old: stale 1
   gateway.send(sample_sensor_packet(6, seconds_ns(1.2)));  // newer number, old time: stale 2
-  gateway.send_bytes(std::span<const std::uint8_t>(bytes.data(), size - 1));  // malformed 1
+  gateway.send_bytes(std::span<const std::uint8_t>(bytes.data(), size - 1));  // truncated 1
   std::array<std::uint8_t, kMaxDatagramSize> corrupt = bytes;
   corrupt[40] ^= 0x04;
   gateway.send_bytes(std::span<const std::uint8_t>(corrupt.data(), size));  // bad CRC 1
   std::array<std::uint8_t, kMaxDatagramSize> command{};
   const std::size_t command_size = encode_into(sample_command_packet(), command);
-  gateway.send_bytes(std::span<const std::uint8_t>(command.data(), command_size));  // malformed 2
+  gateway.send_bytes(std::span<const std::uint8_t>(command.data(), command_size));  // malformed 1
   settle();
 
   EXPECT_EQ(vehicle.read(0.2, measurement).code, runtime::TickCode::ok);
@@ -115,7 +118,8 @@ TEST_F(UdpDriver, DropsAndCountsForeignDuplicateLateStaleAndMalformedPackets) {
   EXPECT_EQ(counters.rx_duplicate, 3u);
   EXPECT_EQ(counters.rx_out_of_order, 1u);
   EXPECT_EQ(counters.rx_stale, 2u);
-  EXPECT_EQ(counters.rx_malformed, 2u);
+  EXPECT_EQ(counters.rx_malformed, 1u);
+  EXPECT_EQ(counters.rx_truncated, 1u);
   EXPECT_EQ(counters.rx_bad_crc, 1u);
   EXPECT_EQ(counters.last_reject, CodecStatus::wrong_type);
 
@@ -124,7 +128,8 @@ TEST_F(UdpDriver, DropsAndCountsForeignDuplicateLateStaleAndMalformedPackets) {
   vehicle.diagnostics(values);
   const std::map<std::string, double> expected = {
       {"rx_ok", 2},
-      {"rx_malformed", 2},
+      {"rx_malformed", 1},
+      {"rx_truncated", 1},
       {"rx_bad_crc", 1},
       {"rx_foreign", 1},
       {"rx_duplicate", 3},
@@ -139,7 +144,9 @@ TEST_F(UdpDriver, DropsAndCountsForeignDuplicateLateStaleAndMalformedPackets) {
     }
   }
   // packet_age_s: packet 5 arrived a settle() ago, well within stale_after_s.
-  EXPECT_EQ(values.back() >= 0.0 && values.back() < 0.5, true) << "packet_age_s " << values.back();
+  const double age_s =
+      values[std::find(names.begin(), names.end(), "packet_age_s") - names.begin()];
+  EXPECT_EQ(age_s >= 0.0 && age_s < 0.5, true) << "packet_age_s " << age_s;
 }
 
 TEST_F(UdpDriver, IsDegradedWithoutANewPacketAndFailsOnceTheNewestIsStale) {
@@ -254,7 +261,8 @@ TEST_F(UdpDriver, FailsActivationWhenNoValidPacketArrivesAndSaysWhatItGot) {
   EXPECT_EQ(status.message(),
             "hardware: no valid sensor packet from 127.0.0.1:" + std::to_string(gateway.port()) +
                 " within 0.2 s (startup_timeout_s) on 127.0.0.1:" + std::to_string(driver_port) +
-                "; received 0 ok, 1 malformed, 0 with a bad CRC, 0 from other senders, 0 stale");
+                "; received 0 ok, 1 malformed, 0 of the wrong size, 0 from other senders, 0 "
+                "stale, 0 with a bad CRC");
   // It waits the whole timeout, not much longer (the bound only guards against a hang).
   EXPECT_GE(waited_s, 0.19);
   EXPECT_LT(waited_s, 5.0);

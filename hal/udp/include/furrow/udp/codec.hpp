@@ -1,6 +1,8 @@
 #pragma once
-// Encoding and decoding of wire packets. Neither allocates nor throws; decoding accepts any
-// byte sequence, reads only inside it, and says exactly what is wrong with a bad one.
+// Encoding and decoding of wire packets, protocol version 1 (unauthenticated, selected only by
+// `insecure = true`; version 2 is authenticated_codec.hpp). Neither allocates nor throws;
+// decoding accepts any byte sequence, reads only inside it, and says exactly what is wrong
+// with a bad one.
 
 #include <cstddef>
 #include <cstdint>
@@ -24,9 +26,10 @@ enum class CodecStatus : std::uint8_t {
   non_finite_value = 8,     ///< NaN or infinity where a number is required.
   bad_field = 9,            ///< Out-of-range enum, reserved bits or bytes set.
   buffer_too_small = 10,    ///< Encoding only: the output buffer cannot hold the packet.
+  bad_mac = 11,             ///< v2: the MAC does not match (forged, tampered, another key).
 };
 
-inline constexpr std::size_t kCodecStatusCount = 11;
+inline constexpr std::size_t kCodecStatusCount = 12;
 
 std::string_view codec_status_name(CodecStatus status) noexcept;
 

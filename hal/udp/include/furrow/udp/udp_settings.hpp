@@ -3,10 +3,12 @@
 // validated ParameterSet (absent keys take the schema's defaults). Addresses are checked here,
 // since the schema only knows they are strings.
 
+#include <filesystem>
 #include <string>
 
 #include "furrow/runtime/parameters.hpp"
 #include "furrow/runtime/status.hpp"
+#include "furrow/udp/link_security.hpp"
 #include "furrow/udp/udp_socket.hpp"
 #include "furrow/udp/wire_protocol.hpp"
 
@@ -18,12 +20,16 @@ struct UdpSettings {
   double startup_timeout_s = 5.0;
   double stale_after_s = 0.5;
   FixQuality minimum_fix = FixQuality::fixed_rtk;
+  LinkSecurity security;  ///< The key (v2), or none with insecure = true (v1).
 };
 
 runtime::ParameterSchema udp_parameter_schema();
 
-/// Fills `settings`; errors read "<instance>.<key>: message", all of them at once, one a line.
+/// Fills `settings` and loads the key file (relative to `config_directory`); errors read
+/// "<instance>.<key>: message", all of them at once, one a line.
 runtime::Status read_udp_settings(const runtime::ParameterSet& parameters,
-                                  const std::string& instance_name, UdpSettings& settings);
+                                  const std::string& instance_name,
+                                  const std::filesystem::path& config_directory,
+                                  UdpSettings& settings);
 
 }  // namespace furrow::udp

@@ -30,6 +30,9 @@ struct Datagram {
   bool truncated = false;  ///< The datagram was larger than the buffer.
   Ipv4Endpoint from{};
   std::int64_t arrival_realtime_ns = 0;  ///< Kernel arrival stamp (CLOCK_REALTIME).
+  /// Datagrams the kernel dropped on this socket (queue full) since it opened, as of this one's
+  /// arrival (SO_RXQ_OVFL); 0 when none were dropped.
+  std::uint32_t kernel_drops_total = 0;
 };
 
 enum class ReceiveOutcome { datagram, empty, error };

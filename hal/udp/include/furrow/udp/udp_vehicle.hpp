@@ -1,7 +1,8 @@
 #pragma once
 // The "udp" hardware: the real vehicle behind its gateway. read() drains the socket, keeps the
-// newest valid sensor packet from the configured peer and counts everything it drops; write()
-// sends the command packet. Neither allocates.
+// newest authentic sensor packet of this run's session from the configured peer and counts
+// everything it drops; write() sends the command packet. Neither allocates (the MAC is
+// computed into fixed buffers).
 
 #include <array>
 #include <cstdint>
@@ -12,7 +13,9 @@
 
 #include "furrow/runtime/plugin.hpp"
 #include "furrow/udp/codec.hpp"
+#include "furrow/udp/datagram_fault.hpp"
 #include "furrow/udp/sensor_packet_filter.hpp"
+#include "furrow/udp/sensor_session_gate.hpp"
 #include "furrow/udp/udp_settings.hpp"
 #include "furrow/udp/udp_socket.hpp"
 
@@ -20,15 +23,20 @@ namespace furrow::udp {
 
 /// What read() and write() have seen since activate(); exposed as diagnostics columns.
 struct LinkCounters {
-  std::uint64_t rx_ok = 0;            ///< Sensor packets accepted (newest at their arrival).
-  std::uint64_t rx_malformed = 0;     ///< From the peer, not decodable (CRC failures excluded).
-  std::uint64_t rx_bad_crc = 0;       ///< From the peer, CRC trailer wrong.
-  std::uint64_t rx_foreign = 0;       ///< From any other address or port.
-  std::uint64_t rx_duplicate = 0;     ///< Sequence already seen.
-  std::uint64_t rx_out_of_order = 0;  ///< Older sequence arriving late.
-  std::uint64_t rx_stale = 0;         ///< Timestamp too far behind the newest.
-  std::uint64_t tx_ok = 0;            ///< Command packets sent.
-  std::uint64_t tx_failed = 0;        ///< Command packets the kernel refused.
+  std::uint64_t rx_ok = 0;              ///< Sensor packets accepted (newest at their arrival).
+  std::uint64_t rx_malformed = 0;       ///< From the peer, not decodable (counted below excluded).
+  std::uint64_t rx_bad_crc = 0;         ///< From the peer, CRC trailer wrong (v1).
+  std::uint64_t rx_foreign = 0;         ///< From any other address or port.
+  std::uint64_t rx_duplicate = 0;       ///< Sequence already seen.
+  std::uint64_t rx_out_of_order = 0;    ///< Older sequence arriving late.
+  std::uint64_t rx_stale = 0;           ///< Timestamp too far behind the newest.
+  std::uint64_t tx_ok = 0;              ///< Command packets sent.
+  std::uint64_t tx_failed = 0;          ///< Command packets the kernel refused.
+  std::uint64_t rx_bad_mac = 0;         ///< From the peer's address, MAC wrong (v2): forged.
+  std::uint64_t rx_bad_session = 0;     ///< Authentic, but not this run's session (v2): replay.
+  std::uint64_t rx_oversized = 0;       ///< Larger than a sensor packet (or the buffer).
+  std::uint64_t rx_truncated = 0;       ///< Shorter than a sensor packet.
+  std::uint64_t rx_kernel_dropped = 0;  ///< Dropped by the kernel, receive queue full.
   /// Why the last datagram from the peer was rejected by the decoder (ok: none yet).
   CodecStatus last_reject = CodecStatus::ok;
 };
@@ -61,6 +69,14 @@ class UdpVehicle final : public runtime::Hardware {
   /// Reads every queued datagram; true when a newer sensor packet was accepted.
   bool drain() noexcept;
   void handle(std::span<const std::uint8_t> bytes, const Datagram& datagram) noexcept;
+  void count_fault(CodecStatus status, const Datagram& datagram) noexcept;
+  /// v2: false (and counted) when an authentic packet is not of this run's session.
+  bool in_session(const SensorPacket& packet) noexcept;
+  void accept(const SensorPacket& packet, const Datagram& datagram) noexcept;
+  /// v2: announces this run's session until the gateway echoes it.
+  void send_hello() noexcept;
+  std::string startup_failure() const;
+  void report_rejections() const noexcept;
   double latest_age_s() const noexcept;
   void fill(runtime::Measurement& measurement, double time_s) const noexcept;
   runtime::TickStatus send(const runtime::Command& command) noexcept;
@@ -72,7 +88,11 @@ class UdpVehicle final : public runtime::Hardware {
   SensorPacketFilter filter_;
   LinkCounters counters_;
   std::array<std::uint8_t, kMaxDatagramSize> receive_buffer_{};
-  std::array<std::uint8_t, kCommandPacketSize> send_buffer_{};
+  std::array<std::uint8_t, kCommandPacketSizeV2> send_buffer_{};
+  SensorSessionGate gate_;
+  std::uint64_t startup_unanswered_ = 0;  ///< v2: authentic packets before the gateway's echo.
+  std::uint64_t kernel_drops_at_activate_ = 0;
+  std::uint64_t kernel_drops_seen_ = 0;
 
   std::optional<SensorPacket> latest_;
   std::int64_t latest_arrival_realtime_ns_ = 0;
