@@ -274,7 +274,6 @@ ParameterSet ConfigDocument::validate(std::string_view table_key, const Paramete
                                       std::vector<ConfigError>& errors,
                                       std::span<const std::string_view> reserved_keys) const {
   const SchemaLevel level = SchemaLevel::build(schema);
-  const std::size_t errors_before = errors.size();
   TableValidator validator(errors);
   ParameterSet values;
   std::string path;
@@ -302,15 +301,6 @@ ParameterSet ConfigDocument::validate(std::string_view table_key, const Paramete
   } else {
     validator.validate_level(level, table, table->value_location, path, "", values, reserved_keys,
                              true);
-  }
-  if (schema.table_check() != nullptr && errors.size() == errors_before) {
-    const std::filesystem::path directory = std::filesystem::absolute(this->path()).parent_path();
-    for (ParameterIssue& issue : schema.table_check()(values, directory)) {
-      const std::string key = join_key(path, issue.key);
-      // An absent key (a required file not named) is reported where its table is.
-      const SourceLocation where = contains(key) ? location_of(key) : location_of(path);
-      errors.push_back(ConfigError{where, key, std::move(issue.message)});
-    }
   }
   return values;
 }

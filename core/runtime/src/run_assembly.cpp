@@ -12,9 +12,31 @@ constexpr std::array<std::string_view, 7> kTopLevelTables = {
     "run", "vehicle", "reference", "estimator", "controller", "hardware", "plugins"};
 constexpr std::array<std::string_view, 1> kSlotReservedKeys = {"type"};
 
+/// Runs the plugin's own check of its validated table (key files, dependent keys), if any.
+void check_table(const ConfigDocument& document, const PluginSlot& slot,
+                 const std::filesystem::path& config_directory,
+                 std::vector<ConfigError>& config_errors) {
+  TableCheckFunction* check = slot.library->table_check();
+  if (check == nullptr) return;
+  std::vector<ParameterIssue> issues;
+  try {
+    issues = check(slot.parameters, config_directory);
+  } catch (const std::exception& failure) {
+    issues.push_back({"type", std::string("the plugin's table check failed: ") + failure.what()});
+  }
+  for (const ParameterIssue& issue : issues) {
+    const std::string key = slot.instance_name + "." + issue.key;
+    // An absent key (a required file not named) is reported where its table is.
+    const SourceLocation where = document.contains(key) ? document.location_of(key)
+                                                        : document.location_of(slot.instance_name);
+    config_errors.push_back({where, key, issue.message});
+  }
+}
+
 /// Locates a slot's plugin and validates the slot's table against its schema. A slot whose
 /// plugin cannot be loaded still gets its load error reported with the config's location.
 void assemble_slot(const ConfigDocument& document, const PluginLoader& loader, PluginSlot& slot,
+                   const std::filesystem::path& config_directory,
                    std::vector<ConfigError>& config_errors, std::vector<std::string>& load_errors) {
   const std::string type_key = slot.instance_name + ".type";
   const std::optional<std::string> type = document.string_at(type_key);
@@ -38,8 +60,12 @@ void assemble_slot(const ConfigDocument& document, const PluginLoader& loader, P
     return;
   }
   slot.library = opened.value();
+  const std::size_t errors_before = config_errors.size();
   slot.parameters = document.validate(slot.instance_name, slot.library->descriptor().schema(),
                                       config_errors, kSlotReservedKeys);
+  if (config_errors.size() == errors_before) {
+    check_table(document, slot, config_directory, config_errors);
+  }
 }
 
 }  // namespace
@@ -89,7 +115,7 @@ AssemblyResult assemble_run(const std::filesystem::path& config_path,
   assembled->estimator = {"estimator", PluginKind::estimator, {}, {}, {}};
   assembled->controller = {"controller", PluginKind::controller, {}, {}, {}};
   for (PluginSlot* slot : {&assembled->hardware, &assembled->estimator, &assembled->controller}) {
-    assemble_slot(document, loader, *slot, config_errors, load_errors);
+    assemble_slot(document, loader, *slot, assembled->config_directory, config_errors, load_errors);
   }
 
   for (const auto& error : config_errors) result.errors.push_back(error.to_string());

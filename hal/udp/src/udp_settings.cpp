@@ -56,7 +56,6 @@ ParameterSchema udp_parameter_schema() {
               .choices = {"float", "fixed"},
               .doc = "Weakest GNSS fix quality whose antenna position counts as valid"});
   add_link_security_parameters(schema);
-  schema.check_table(&check_link_security);
   return schema;
 }
 

@@ -167,6 +167,24 @@ std::optional<udp::SensorPacket> newest_sensor_packet(udp::UdpSocket& socket,
   return newest;
 }
 
+TEST(FieldConfigs, CheckAndRunRefuseAKeyOthersCanReadWithExitCode3) {
+  const std::string directory = private_directory("field-open-key");
+  const std::string key_file = directory + "/link.key";
+  write_key_file(key_file, 0644);
+  const std::string expected = "hardware.key_file: " + key_file +
+                               ": readable or writable by group or others (mode 0644); a key "
+                               "must be private: chmod 600 " +
+                               key_file;
+  for (const std::string command : {"check", "run"}) {
+    std::vector<std::string> arguments = {command, "configs/field_ekf_pure_pursuit.toml", "--set",
+                                          "hardware.key_file=\"" + key_file + "\""};
+    if (command == "run") arguments.insert(arguments.end(), {"--out", directory + "/run"});
+    ChildProcess refused("furrow", arguments, directory + "/" + command);
+    EXPECT_EQ(refused.wait(30.0), 3) << command << "\n" << refused.err();
+    EXPECT_NE(refused.err().find(expected), std::string::npos) << command << "\n" << refused.err();
+  }
+}
+
 // The attacks on the emulator's command port, from the core's own address and port (as a
 // spoofing attacker would send them), then one correctly keyed command as the negative
 // control: only that one moves the actuators.
@@ -206,11 +224,11 @@ TEST_F(FieldRun, EmulatorObeysOnlyAuthenticCurrentCommandsFromItsPeer) {
   v1_packet.sequence = 9;
   v1_packet.hp_pct = 100.0;
   ASSERT_TRUE(udp::encode(v1_packet, v1).ok());
-  ASSERT_TRUE(peer.socket->send_to(v1, emulator_endpoint));  // the old unauthenticated format
+  ASSERT_TRUE(peer.socket->send_to(v1, emulator_endpoint));  // v1 format: malformed
   udp::SensorPacket reflected = *first;
   std::vector<std::uint8_t> sensor_bytes(udp::kSensorPacketSizeV2);
   ASSERT_TRUE(udp::encode_v2(reflected, key, sensor_bytes).ok());
-  send(*peer.socket, sensor_bytes);  // authentic, but not a command
+  send(*peer.socket, sensor_bytes);  // authentic, but larger than a command: oversized
   send(*peer.socket, std::vector<std::uint8_t>(3000, 0x46));
   std::vector<std::uint8_t> truncated = command(1, 100.0, key);
   truncated.resize(60);
@@ -250,8 +268,8 @@ TEST_F(FieldRun, EmulatorObeysOnlyAuthenticCurrentCommandsFromItsPeer) {
   std::this_thread::sleep_for(std::chrono::milliseconds(600));
   emulator->signal(SIGTERM);
   EXPECT_EQ(emulator->wait(5.0), 0);
-  EXPECT_NE(emulator->err().find("commands applied 1, malformed 2, foreign 5, old 1, bad MAC 4, "
-                                 "other session 2, stale 1, oversized 1, truncated 1; hellos 1"),
+  EXPECT_NE(emulator->err().find("commands applied 1, malformed 1, foreign 5, old 1, bad MAC 4, "
+                                 "other session 2, stale 1, oversized 2, truncated 1; hellos 1"),
             std::string::npos)
       << emulator->err();
   const Csv truth = read_csv(directory + "/truth.csv");

@@ -12,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include "furrow/udp/authenticated_codec.hpp"
 #include "furrow/udp/codec.hpp"
 #include "furrow/udp/crc32.hpp"
 #include "packet_builders.hpp"
@@ -128,23 +129,33 @@ TEST(CodecRobustness, MutatedPacketsDecodeAsOkOnlyWhenTheirCrcMatches) {
 }
 
 TEST(CodecRobustness, SeedCorpusDecodesWithTheStatusItsNameSays) {
-  const std::map<std::string, std::pair<CodecStatus, CodecStatus>> expected = {
-      // file: (as sensor, as command)
-      {"valid_sensor", {CodecStatus::ok, CodecStatus::wrong_type}},
-      {"valid_sensor_no_fix", {CodecStatus::ok, CodecStatus::wrong_type}},
-      {"valid_command", {CodecStatus::wrong_type, CodecStatus::ok}},
-      {"valid_safe_stop", {CodecStatus::wrong_type, CodecStatus::ok}},
-      {"bad_crc", {CodecStatus::bad_crc, CodecStatus::bad_crc}},
-      {"bad_magic", {CodecStatus::bad_magic, CodecStatus::bad_magic}},
-      {"bad_version", {CodecStatus::unsupported_version, CodecStatus::unsupported_version}},
-      {"bad_length_field", {CodecStatus::bad_length, CodecStatus::bad_length}},
-      {"truncated", {CodecStatus::bad_length, CodecStatus::bad_length}},
-      {"too_short", {CodecStatus::too_short, CodecStatus::too_short}},
-      {"empty", {CodecStatus::too_short, CodecStatus::too_short}},
-      {"bad_fix", {CodecStatus::bad_field, CodecStatus::wrong_type}},
-      {"nan_speed", {CodecStatus::non_finite_value, CodecStatus::wrong_type}},
-      {"bad_mode", {CodecStatus::wrong_type, CodecStatus::bad_field}},
+  using S = CodecStatus;
+  constexpr S v1_elsewhere = S::unsupported_version;  // a v1 packet seen by the v2 decoders
+  // file: v1 as sensor, v1 as command, v2 as sensor, v2 as command (key bytes 0..31).
+  const std::map<std::string, std::array<S, 4>> expected = {
+      {"valid_sensor", {S::ok, S::wrong_type, v1_elsewhere, v1_elsewhere}},
+      {"valid_sensor_no_fix", {S::ok, S::wrong_type, v1_elsewhere, v1_elsewhere}},
+      {"valid_command", {S::wrong_type, S::ok, v1_elsewhere, v1_elsewhere}},
+      {"valid_safe_stop", {S::wrong_type, S::ok, v1_elsewhere, v1_elsewhere}},
+      {"bad_crc", {S::bad_crc, S::bad_crc, v1_elsewhere, v1_elsewhere}},
+      {"bad_magic", {S::bad_magic, S::bad_magic, S::bad_magic, S::bad_magic}},
+      // Version 2 in a v1-sized sensor packet: the v2 decoders find the size wrong.
+      {"bad_version",
+       {S::unsupported_version, S::unsupported_version, S::bad_length, S::bad_length}},
+      {"bad_length_field", {S::bad_length, S::bad_length, v1_elsewhere, v1_elsewhere}},
+      {"truncated", {S::bad_length, S::bad_length, v1_elsewhere, v1_elsewhere}},
+      {"too_short", {S::too_short, S::too_short, v1_elsewhere, v1_elsewhere}},
+      {"empty", {S::too_short, S::too_short, S::too_short, S::too_short}},
+      {"bad_fix", {S::bad_field, S::wrong_type, v1_elsewhere, v1_elsewhere}},
+      {"nan_speed", {S::non_finite_value, S::wrong_type, v1_elsewhere, v1_elsewhere}},
+      {"bad_mode", {S::wrong_type, S::bad_field, v1_elsewhere, v1_elsewhere}},
+      {"v2_sensor", {S::unsupported_version, S::unsupported_version, S::ok, S::wrong_type}},
+      {"v2_hello", {S::unsupported_version, S::unsupported_version, S::wrong_type, S::ok}},
+      {"v2_bad_mac", {S::unsupported_version, S::unsupported_version, S::bad_mac, S::bad_mac}},
+      {"v2_truncated",
+       {S::unsupported_version, S::unsupported_version, S::bad_length, S::bad_length}},
   };
+  const LinkKey key = testing::test_key();
   const std::filesystem::path corpus =
       std::filesystem::path(FURROW_SOURCE_DIR) / "tests/unit/udp/corpus";
   std::size_t seen = 0;
@@ -155,12 +166,13 @@ TEST(CodecRobustness, SeedCorpusDecodesWithTheStatusItsNameSays) {
     std::ifstream stream(entry.path(), std::ios::binary);
     const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(stream)),
                                           std::istreambuf_iterator<char>());
-    EXPECT_EQ(codec_status_name(decode_sensor(bytes).status),
-              codec_status_name(found->second.first))
-        << name;
-    EXPECT_EQ(codec_status_name(decode_command(bytes).status),
-              codec_status_name(found->second.second))
-        << name;
+    const std::array<S, 4> got = {decode_sensor(bytes).status, decode_command(bytes).status,
+                                  decode_sensor_v2(bytes, key).status,
+                                  decode_command_v2(bytes, key).status};
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      EXPECT_EQ(codec_status_name(got[k]), codec_status_name(found->second[k]))
+          << name << ", decoder " << k;
+    }
     ++seen;
   }
   EXPECT_EQ(seen, expected.size());

@@ -1,5 +1,7 @@
-// Fuzz target for the wire decoder: any byte sequence decodes without crashing or reading out
-// of bounds, and a packet that decodes re-encodes to exactly the same bytes.
+// Fuzz target for the four wire decoders (v1 decode_sensor / decode_command, v2
+// decode_sensor_v2 / decode_command_v2 under a fixed key): any byte sequence decodes without
+// crashing or reading out of bounds, and a packet that decodes re-encodes to exactly the same
+// bytes.
 //
 // Built with -fsanitize=fuzzer when the compiler supports it (docs/wire-protocol.md says how
 // to run it); otherwise built with FURROW_FUZZ_REPLAY, whose main() replays the seed corpus
@@ -10,6 +12,7 @@
 #include <cstring>
 #include <span>
 
+#include "furrow/udp/authenticated_codec.hpp"
 #include "furrow/udp/codec.hpp"
 
 namespace {
@@ -18,15 +21,26 @@ void require(bool condition) {
   if (!condition) __builtin_trap();
 }
 
-template <class Packet>
+/// The seed corpus's v2 packets are signed with this key: bytes 0, 1, ..., 31.
+const furrow::udp::LinkKey& fuzz_key() {
+  static const furrow::udp::LinkKey key = [] {
+    std::array<std::uint8_t, furrow::udp::kLinkKeySize> bytes{};
+    for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<std::uint8_t>(i);
+    return furrow::udp::LinkKey(bytes);
+  }();
+  return key;
+}
+
+/// `reencode(packet, buffer)` is the decoder's encoder.
+template <class Packet, class Reencode>
 void check_reencodes(const furrow::udp::Decoded<Packet>& decoded,
-                     std::span<const std::uint8_t> input) {
+                     std::span<const std::uint8_t> input, Reencode reencode) {
   if (!decoded.ok()) {
     require(!decoded.message.empty());
     return;
   }
   std::array<std::uint8_t, furrow::udp::kMaxDatagramSize> buffer{};
-  const furrow::udp::Encoded encoded = furrow::udp::encode(decoded.packet, buffer);
+  const furrow::udp::Encoded encoded = reencode(decoded.packet, buffer);
   require(encoded.ok());
   require(encoded.size == input.size());
   require(std::memcmp(buffer.data(), input.data(), input.size()) == 0);
@@ -35,9 +49,18 @@ void check_reencodes(const furrow::udp::Decoded<Packet>& decoded,
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  namespace udp = furrow::udp;
   const std::span<const std::uint8_t> input(data, size);
-  check_reencodes(furrow::udp::decode_sensor(input), input);
-  check_reencodes(furrow::udp::decode_command(input), input);
+  auto v1 = [](const auto& packet, std::span<std::uint8_t> buffer) {
+    return udp::encode(packet, buffer);
+  };
+  auto v2 = [](const auto& packet, std::span<std::uint8_t> buffer) {
+    return udp::encode_v2(packet, fuzz_key(), buffer);
+  };
+  check_reencodes(udp::decode_sensor(input), input, v1);
+  check_reencodes(udp::decode_command(input), input, v1);
+  check_reencodes(udp::decode_sensor_v2(input, fuzz_key()), input, v2);
+  check_reencodes(udp::decode_command_v2(input, fuzz_key()), input, v2);
   return 0;
 }
 

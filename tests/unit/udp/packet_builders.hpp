@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <span>
 
+#include "furrow/udp/authenticated_codec.hpp"
 #include "furrow/udp/codec.hpp"
 #include "furrow/udp/crc32.hpp"
 
@@ -35,6 +36,13 @@ inline CommandPacket sample_command_packet(std::uint32_t sequence = 3) {
   packet.mode = WireCommandMode::run;
   packet.sensor_sequence_echo = 41;
   return packet;
+}
+
+/// A fixed link key: byte i is i + salt (salt 0: bytes 0, 1, ..., 31).
+inline LinkKey test_key(std::uint8_t salt = 0) {
+  std::array<std::uint8_t, kLinkKeySize> bytes{};
+  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<std::uint8_t>(i + salt);
+  return LinkKey(bytes);
 }
 
 template <class Packet, std::size_t N>

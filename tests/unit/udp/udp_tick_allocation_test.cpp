@@ -1,5 +1,5 @@
-// The udp driver's tick path (read with every kind of bad packet queued, write, diagnostics)
-// allocates no memory.
+// The udp driver's tick path (read with every kind of bad packet queued, MAC checks of wire
+// protocol v2 included, write with its MAC, diagnostics) allocates no memory.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -21,14 +21,17 @@ using namespace testing;
 
 TEST(UdpTickPath, ReadWriteAndDiagnosticsAllocateNothing) {
   const std::uint16_t driver_port = free_port();
-  Gateway gateway;
+  KeyedGateway gateway;
   gateway.driver = {kLoopback, driver_port};
   UdpSocket stranger = open_loopback_socket();
   UdpVehicle vehicle;
-  ASSERT_TRUE(vehicle.configure(driver_parameters(driver_port, gateway.port()), hardware_context())
-                  .is_ok());
-  gateway.send(sample_sensor_packet(1, seconds_ns(1.0)));
-  ASSERT_TRUE(vehicle.activate().is_ok());
+  const std::string key_file = write_key_file(gateway.key, "allocation");
+  runtime::ParameterSet parameters = driver_parameters(driver_port, gateway.port());
+  parameters.set("insecure", false);
+  parameters.set("key_file", key_file);
+  ASSERT_TRUE(vehicle.configure(parameters, hardware_context()).is_ok());
+  ::unlink(key_file.c_str());
+  ASSERT_TRUE(activate_keyed(vehicle, gateway, sample_sensor_packet(1, seconds_ns(1.0))).is_ok());
   const std::vector<std::string> names = vehicle.diagnostic_names();
   std::vector<double> diagnostics(names.size());
 
@@ -40,8 +43,13 @@ TEST(UdpTickPath, ReadWriteAndDiagnosticsAllocateNothing) {
   long ok_reads = 0;
   for (std::uint32_t k = 2; k < 40; ++k) {
     // Sending is the test's business; only the driver's calls are counted.
-    gateway.send(sample_sensor_packet(k, seconds_ns(1.0 + 0.2 * k)));
-    gateway.send(sample_sensor_packet(k, seconds_ns(1.0 + 0.2 * k)));
+    const std::vector<std::uint8_t> genuine =
+        gateway.genuine(sample_sensor_packet(k, seconds_ns(1.0 + 0.2 * k)));
+    gateway.send_bytes(genuine);
+    gateway.send_bytes(genuine);
+    std::vector<std::uint8_t> forged = genuine;
+    forged[50] ^= 0x01;
+    gateway.send_bytes(forged);
     gateway.send_bytes(std::span<const std::uint8_t>(junk.data(), 100 + k));
     ASSERT_TRUE(stranger.send_to(std::span<const std::uint8_t>(junk.data(), 50), gateway.driver));
     settle();
@@ -56,6 +64,7 @@ TEST(UdpTickPath, ReadWriteAndDiagnosticsAllocateNothing) {
   EXPECT_EQ(ok_reads, 38);
   EXPECT_EQ(vehicle.counters().rx_duplicate, 38u);
   EXPECT_EQ(vehicle.counters().rx_malformed, 38u);
+  EXPECT_EQ(vehicle.counters().rx_bad_mac, 38u);
   EXPECT_EQ(vehicle.counters().rx_foreign, 38u);
 }
 

@@ -4,7 +4,6 @@
 // and fills defaults, so a plugin's configure() only reads values it can trust.
 
 #include <cstdint>
-#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -47,19 +46,6 @@ struct ParameterSpec {
   std::shared_ptr<const ParameterSchema> element_schema{};  ///< For table_array.
 };
 
-/// One problem a table check found: the key (relative to the table) and what is wrong.
-struct ParameterIssue {
-  std::string key;
-  std::string message;
-};
-
-/// A check over a whole validated table that per-key rules cannot express: keys that depend
-/// on each other, a file a parameter names. Relative paths resolve against
-/// `config_directory`, the directory of the config file given on the command line (the
-/// plugin sees the same one as PluginContext::config_directory).
-using TableCheck = std::vector<ParameterIssue> (*)(const ParameterSet& values,
-                                                   const std::filesystem::path& config_directory);
-
 class ParameterSchema {
  public:
   /// Adds a parameter; keys must be unique (throws std::invalid_argument otherwise).
@@ -67,17 +53,8 @@ class ParameterSchema {
   const std::vector<ParameterSpec>& specs() const noexcept { return specs_; }
   const ParameterSpec* find(std::string_view key) const noexcept;
 
-  /// Runs `check` after the per-key validation of a table passed (`furrow check` and
-  /// `furrow run` alike), so what a plugin's configure() would refuse is refused up front.
-  ParameterSchema& check_table(TableCheck check) noexcept {
-    table_check_ = check;
-    return *this;
-  }
-  TableCheck table_check() const noexcept { return table_check_; }
-
  private:
   std::vector<ParameterSpec> specs_;
-  TableCheck table_check_ = nullptr;
 };
 
 /// Validated values by dotted key. Accessors throw std::out_of_range naming the key when it

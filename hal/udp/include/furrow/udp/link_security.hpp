@@ -10,6 +10,7 @@
 
 #include "furrow/runtime/parameters.hpp"
 #include "furrow/runtime/status.hpp"
+#include "furrow/runtime/table_check.hpp"
 #include "furrow/udp/link_key.hpp"
 
 namespace furrow::udp {
@@ -21,10 +22,10 @@ struct LinkSecurity {
 };
 
 /// Adds `key_file` (string, default "") and `insecure` (boolean, default false) to `schema`.
-/// A table that holds the whole choice installs check_link_security as its table check.
 void add_link_security_parameters(runtime::ParameterSchema& schema);
 
-/// The table check: exactly one of a readable private key file and `insecure = true`.
+/// The udp plugin's table check (a runtime::TableCheckFunction): exactly one of a private key
+/// file and `insecure = true`.
 std::vector<runtime::ParameterIssue> check_link_security(
     const runtime::ParameterSet& values, const std::filesystem::path& config_directory);
 
