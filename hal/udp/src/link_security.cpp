@@ -64,15 +64,18 @@ Status read_link_security(const std::filesystem::path& key_file, bool insecure,
   return Status::ok();
 }
 
+Status read_link_security(const ParameterSet& values, const std::filesystem::path& config_directory,
+                          const std::string& prefix, LinkSecurity& security) {
+  const std::string& key_file = values.string("key_file");
+  return read_link_security(key_file.empty() ? std::filesystem::path()
+                                             : runtime::resolve_against(key_file, config_directory),
+                            values.boolean("insecure"), prefix, security);
+}
+
 std::vector<ParameterIssue> check_link_security(const ParameterSet& values,
                                                 const std::filesystem::path& config_directory) {
-  const std::string& key_file = values.string("key_file");
-  const bool insecure = values.boolean("insecure");
   LinkSecurity security;
-  const Status status =
-      read_link_security(key_file.empty() ? std::filesystem::path()
-                                          : runtime::resolve_against(key_file, config_directory),
-                         insecure, "", security);
+  const Status status = read_link_security(values, config_directory, "", security);
   if (status) return {};
   // The message starts with the key it is about ("key_file: ..." or "insecure: ...").
   const std::string& text = status.message();

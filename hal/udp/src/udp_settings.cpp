@@ -3,8 +3,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "furrow/runtime/secret_file.hpp"
-
 namespace furrow::udp {
 
 using runtime::ParameterSchema;
@@ -110,11 +108,7 @@ Status read_udp_settings(const ParameterSet& parameters, const std::string& inst
   if (settings.peer.address == 0) {
     errors.push_back(prefix + "peer_address: 0.0.0.0 names no sender; give the gateway's address");
   }
-  const std::string& key_file = values.string("key_file");
-  const Status security =
-      read_link_security(key_file.empty() ? std::filesystem::path()
-                                          : runtime::resolve_against(key_file, config_directory),
-                         values.boolean("insecure"), prefix, settings.security);
+  const Status security = read_link_security(values, config_directory, prefix, settings.security);
   if (!security) errors.push_back(security.message());
   if (errors.empty()) return Status::ok();
   std::string message = errors.front();

@@ -328,11 +328,14 @@ TEST_F(FieldRun, TracksTheFigure8OverTheEmulatorAndExitsZero) {
   EXPECT_LT(max_m, 1.2);
   EXPECT_LT(sum_m / samples, 0.7);
 
-  // The link was clean: nothing malformed or foreign, nearly every tick had a new packet.
+  // The link was clean: nothing malformed, forged, of another session or foreign, nearly
+  // every tick had a new packet.
   const std::size_t last = log.rows.size() - 1;
   EXPECT_EQ(log.number(last, "hw_rx_malformed"), 0.0);
   EXPECT_EQ(log.number(last, "hw_rx_bad_crc"), 0.0);
   EXPECT_EQ(log.number(last, "hw_rx_foreign"), 0.0);
+  EXPECT_EQ(log.number(last, "hw_rx_bad_mac"), 0.0);
+  EXPECT_EQ(log.number(last, "hw_rx_bad_session"), 0.0);
   EXPECT_GE(log.number(last, "hw_rx_ok"), 0.9 * static_cast<double>(log.rows.size()));
 
   // The emulator's truth: the vehicle really drove (about 1 m/s for 24 s).

@@ -44,6 +44,8 @@ endif()
 
 furrow_add_test(udp_sensor_packet_filter_test SOURCES sensor_packet_filter_test.cpp
   LIBRARIES furrow_udp_core)
+furrow_add_test(udp_sensor_session_gate_test SOURCES sensor_session_gate_test.cpp
+  LIBRARIES furrow_udp_core)
 furrow_add_test(udp_vehicle_test SOURCES udp_vehicle_test.cpp LIBRARIES furrow_udp_core)
 furrow_add_test(udp_link_authentication_test SOURCES udp_link_authentication_test.cpp
   LIBRARIES furrow_udp_core)

@@ -32,6 +32,10 @@ std::vector<runtime::ParameterIssue> check_link_security(
 /// Loads the key (or selects v1); the error names `<prefix>key_file` or `<prefix>insecure`.
 runtime::Status read_link_security(const std::filesystem::path& key_file, bool insecure,
                                    const std::string& prefix, LinkSecurity& security);
+/// The same from a table's `key_file` (relative to `config_directory`) and `insecure`.
+runtime::Status read_link_security(const runtime::ParameterSet& values,
+                                   const std::filesystem::path& config_directory,
+                                   const std::string& prefix, LinkSecurity& security);
 
 /// Loads a key file: exactly 32 bytes, a regular file with no group or other permissions.
 runtime::Status load_link_key(const std::filesystem::path& file, LinkKey& key);
