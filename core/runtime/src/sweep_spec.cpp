@@ -93,8 +93,10 @@ class SpecReader {
     std::set<std::string> names;
     for (std::size_t i = 0; i < found.size(); ++i) {
       const ConfigNode& element = *found[i];
+      // Relative to the file that wrote it (a sweep file can start from another one).
       const std::filesystem::path config =
-          (file_.parent_path() / element.string_value).lexically_normal();
+          (std::filesystem::path(element.value_location.file).parent_path() / element.string_value)
+              .lexically_normal();
       const std::string name = config.stem().string();
       std::error_code error;
       if (!std::filesystem::is_regular_file(config, error)) {
@@ -167,6 +169,11 @@ class SpecReader {
 void SpecReader::read_scenarios(const ConfigNode& node, SweepSpec& spec) {
   std::set<std::string> names;
   const auto found = elements(node, "scenarios", NodeKind::table, "tables");
+  if (node.kind == NodeKind::array && node.children.empty()) {
+    fail(node.value_location, "scenarios",
+         "expected at least one scenario (or no key: one "
+         "\"default\" scenario)");
+  }
   for (std::size_t i = 0; i < found.size(); ++i) {
     const std::string path = element_path("scenarios", i);
     SweepScenario scenario;

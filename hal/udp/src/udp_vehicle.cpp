@@ -24,6 +24,7 @@ namespace {
 constexpr int kMaxDatagramsPerDrain = 4096;
 /// How often activate() repeats its hello while the gateway has not answered.
 constexpr double kHelloInterval_s = 0.1;
+constexpr double kStopPollS = 0.05;
 
 bool fix_at_least(FixQuality fix, FixQuality minimum) noexcept {
   return static_cast<std::uint8_t>(fix) >= static_cast<std::uint8_t>(minimum);
@@ -36,6 +37,7 @@ Status UdpVehicle::configure(const runtime::ParameterSet& parameters,
   socket_.reset();
   instance_name_ = context.instance_name.empty() ? "hardware" : context.instance_name;
   period_s_ = context.period_s;
+  stop_requested_ = context.stop_requested;
   UdpSettings settings;
   if (Status status =
           read_udp_settings(parameters, instance_name_, context.config_directory, settings);
@@ -88,12 +90,19 @@ Status UdpVehicle::activate() {
       }
       return Status::ok();
     }
+    if (stop_requested_ != nullptr && stop_requested_->load()) {
+      return Status::error(instance_name_ +
+                           ": interrupted while waiting for the first sensor "
+                           "packet from " +
+                           settings_->peer.to_string());
+    }
     const std::int64_t now_ns = monotonic_ns();
     if (now_ns >= deadline_ns) break;
     const std::int64_t until_ns = settings_->security.insecure()
                                       ? deadline_ns
                                       : std::min(deadline_ns, std::max(next_hello_ns, now_ns));
-    socket_->wait_readable(static_cast<double>(until_ns - now_ns) * 1e-9);
+    // A signal interrupts the wait; the cap bounds the reaction if it lands just before it.
+    socket_->wait_readable(std::min(static_cast<double>(until_ns - now_ns) * 1e-9, kStopPollS));
   }
   return Status::error(startup_failure());
 }
