@@ -334,8 +334,11 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       tmpx_objective_.noalias() = mul(Q_[k], x_[k]);
       cost += x_[k].dot(0.5 * tmpx_objective_ + q_[k]);
       if (k == n_) break;
+      // One product per assignment: a scaled product added in place makes Eigen evaluate it
+      // into a heap temporary when the sizes are dynamic.
+      tmpu_objective_.noalias() = mul(R_[k], u_[k]);
+      cost += 0.5 * u_[k].dot(tmpu_objective_);
       tmpu_objective_.noalias() = mul(S_[k], x_[k]);
-      tmpu_objective_.noalias() += mul(R_[k], u_[k]) * 0.5;
       cost += u_[k].dot(tmpu_objective_ + r_[k]);
     }
     return cost;
@@ -732,10 +735,13 @@ std::unique_ptr<RiccatiIpmSolver::Kernel> make_kernel(const OcpQpDimensions& dim
 }
 
 // Instantiated once each, in riccati_ipm_kernel_<nx>x<nu>.cpp (so that they compile in parallel):
-// the NMPC QP (7 states + 3 previous inputs, 3 inputs), the NMHE QP with a per-interval drawbar
+// the NMHE QP with the link's yaw (7 states + mu, kappa, eta; 3 inputs), the NMPC QP (7 states
+// + 3 actuator positions + 3 previous commands, 3 inputs), the NMHE QP with a per-interval drawbar
 // angle (7 states + mu, kappa, eta; 3 inputs + beta) and with a window-constant one (beta as an
 // 11th state), the LMPC QP (8 linear states + 4 previous virtual inputs, 4 inputs), and the rest.
 extern template std::unique_ptr<RiccatiIpmSolver::Kernel> make_kernel<10, 3>(
+    const OcpQpDimensions&, const QpSolverOptions&);
+extern template std::unique_ptr<RiccatiIpmSolver::Kernel> make_kernel<13, 3>(
     const OcpQpDimensions&, const QpSolverOptions&);
 extern template std::unique_ptr<RiccatiIpmSolver::Kernel> make_kernel<10, 4>(
     const OcpQpDimensions&, const QpSolverOptions&);
