@@ -129,11 +129,18 @@ TEST(FurrowRunOutputs, AConfigCopyThatCannotBeWrittenExitsWith6BeforeAnyCommand)
 
 TEST(FurrowRunOutputs, SigintWhileTheDriverWaitsForTheVehicleEndsWithASummaryAndExitCode7) {
   const std::string directory = temporary_directory("sigint_startup");
+  const std::string key = temporary_directory("sigint_startup_key") + "/link.key";
+  {
+    std::ofstream file(key, std::ios::binary);
+    for (int i = 0; i < 32; ++i) file.put(static_cast<char>(i * 7 + 3));
+  }
+  fs::permissions(key, fs::perms::owner_read | fs::perms::owner_write);
   // Nobody sends on this port: the udp driver waits up to 30 s for its first packet.
   const std::string port = std::to_string(47500 + ::getpid() % 400);
   const ProcessResult result = run_furrow_and_signal(
       {"run", "configs/field_ekf_pure_pursuit.toml", "--out", directory, "--quiet", "--set",
-       "hardware.startup_timeout_s=30", "--set", "hardware.bind_port=" + port},
+       "hardware.startup_timeout_s=30", "--set", "hardware.bind_port=" + port, "--set",
+       "hardware.key_file=\"" + key + "\""},
       1.0, SIGINT);
   EXPECT_EQ(result.exit_code, 7) << result.err;
   const std::string summary = read_file(directory + "/summary.json");

@@ -28,6 +28,8 @@ void run_slow(SlowRun& run, rt::ClockMode mode, rt::PhaseDeadlineAction action, 
   settings.mode = mode;
   settings.deadline_fraction = 0.25;
   settings.phase_deadline_action = action;
+  // 3 late ticks of 10 are 30 % fallback ticks: this test is about the deadline, not the limit.
+  settings.max_fallback_share = 1.0;
   rt::ControlLoop loop(settings, run.doubles.participants());
   const std::atomic<bool> stop{false};
   run.report = loop.run(log_path_for(name), stop);
