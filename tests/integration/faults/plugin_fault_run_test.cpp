@@ -4,9 +4,8 @@
 // completes. EKF / pure pursuit alongside, default scenario, 20 s at 0.2 s; faults at tick 50
 // (t = 10 s) unless said otherwise.
 //
-// The DISABLED_ cases wait for the core's containment of plugin exceptions, the logging of
-// tick status messages and the `[controller] fallback` chain (docs/plugin-guide.md); each says
-// what it waits for.
+// The DISABLED_ cases wait for the `[controller] fallback` chain (docs/plugin-guide.md) and for
+// the core to refuse out-of-range commands; each says what it waits for.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -77,9 +76,8 @@ TEST(PluginFaultRun, AnExceptionInConfigureIsASetupErrorNamingThePlugin) {
       << run.process.err;
 }
 
-// Waits for the containment of plugin exceptions (issue 13, deliverable 1): today the throw
-// reaches std::terminate (exit 134, no safe stop, log cut at tick 50).
-TEST(PluginFaultRun, DISABLED_AnExceptionInFeedbackBecomesAFailedTickWithItsText) {
+// The core contains the exception: a failed tick with the exception's text, one fallback tick.
+TEST(PluginFaultRun, AnExceptionInFeedbackBecomesAFailedTickWithItsText) {
   const FaultRun run =
       run_fault_config("controller_throw", faulty_controller("fault = \"throw\"\nstart_tick = 50"));
   ASSERT_EQ(run.process.exit_code, 0) << run.process.err;
@@ -90,9 +88,8 @@ TEST(PluginFaultRun, DISABLED_AnExceptionInFeedbackBecomesAFailedTickWithItsText
   EXPECT_TRUE(contains(everything_written(run), "injected exception in feedback call 50"));
 }
 
-// Waits for the containment of plugin exceptions, as above, in the preparation hooks and in
-// the estimator.
-TEST(PluginFaultRun, DISABLED_AnExceptionInPrepareOrInTheEstimatorIsContained) {
+// The same containment in the preparation hooks and in the estimator.
+TEST(PluginFaultRun, AnExceptionInPrepareOrInTheEstimatorIsContained) {
   for (const auto& [name, config] :
        {std::pair{"controller_prepare_throw",
                   faulty_controller("fault = \"throw\"\nhook = \"prepare\"\nstart_tick = 50")},
@@ -107,9 +104,8 @@ TEST(PluginFaultRun, DISABLED_AnExceptionInPrepareOrInTheEstimatorIsContained) {
   }
 }
 
-// Waits for the logging of tick status messages (issue 13, deliverable 1): today a failed
-// status's message appears nowhere.
-TEST(PluginFaultRun, DISABLED_AFailedStatusMessageIsLogged) {
+// A failed status's message reaches the outputs (events.csv, stderr).
+TEST(PluginFaultRun, AFailedStatusMessageIsLogged) {
   const FaultRun run = run_fault_config("controller_fail_message",
                                         faulty_controller("fault = \"fail\"\nstart_tick = 50"));
   ASSERT_EQ(run.process.exit_code, 0) << run.process.err;
