@@ -7,26 +7,21 @@
 #include <stdexcept>
 
 #include "furrow/model/hitch_geometry.hpp"
+#include "number_text.hpp"
 
 namespace furrow::reference {
 namespace {
-
-std::string number(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
 
 /// Empty when valid, else the first violated rule.
 std::string validation_error(const Figure8Options& o, const model::VehicleConstants& c) {
   auto positive = [](const char* field, double value) -> std::string {
     if (std::isfinite(value) && value > 0.0) return {};
     return std::string("Figure8Options.") + field + " must be a finite number > 0, got " +
-           number(value);
+           number_text(value);
   };
   auto finite = [](const char* field, double value) -> std::string {
     if (std::isfinite(value)) return {};
-    return std::string("Figure8Options.") + field + " must be finite, got " + number(value);
+    return std::string("Figure8Options.") + field + " must be finite, got " + number_text(value);
   };
   for (const std::string& error :
        {positive("straight_length_m", o.straight_length_m),
@@ -41,21 +36,22 @@ std::string validation_error(const Figure8Options& o, const model::VehicleConsta
     return "Figure8Options.first_turn must be left or right";
   }
   if (o.trailer_step_s > 0.1) {
-    return "Figure8Options.trailer_step_s must be <= 0.1, got " + number(o.trailer_step_s);
+    return "Figure8Options.trailer_step_s must be <= 0.1, got " + number_text(o.trailer_step_s);
   }
   if (!(std::isfinite(c.hitch_offset_m) && c.hitch_offset_m >= 0.0 &&
         std::isfinite(c.trailer_length_m) && c.trailer_length_m >= 0.0 &&
         c.hitch_offset_m + c.trailer_length_m > 0.0)) {
     return "VehicleConstants.hitch_offset_m and trailer_length_m must be finite and >= 0 with a "
            "sum > 0, got " +
-           number(c.hitch_offset_m) + " and " + number(c.trailer_length_m);
+           number_text(c.hitch_offset_m) + " and " + number_text(c.trailer_length_m);
   }
   const double trailer_distance_m = model::towed_bar(c).bar_length_m;
   if (!(o.curve_radius_m > trailer_distance_m)) {
     return std::string("Figure8Options.curve_radius_m must exceed the trailer distance ") +
            (c.hitch_layout == model::HitchLayout::forward ? "L^i" : "L^d + L^i") + " = " +
-           number(trailer_distance_m) +
-           " m (a towed trailer cannot follow a tighter circle), got " + number(o.curve_radius_m);
+           number_text(trailer_distance_m) +
+           " m (a towed trailer cannot follow a tighter circle), got " +
+           number_text(o.curve_radius_m);
   }
   return {};
 }
@@ -89,8 +85,8 @@ Result<Figure8Reference> Figure8Reference::create(const Figure8Options& options,
   const double samples = options.laps * geometry.lap_duration_s / options.trailer_step_s;
   if (samples > kMaxTrailerSamples) {
     return Result<Figure8Reference>::failure(
-        "Figure8Options: laps * lap duration / trailer_step_s = " + number(samples) +
-        " trailer samples exceeds the limit of " + number(kMaxTrailerSamples) +
+        "Figure8Options: laps * lap duration / trailer_step_s = " + number_text(samples) +
+        " trailer samples exceeds the limit of " + number_text(kMaxTrailerSamples) +
         "; use fewer laps or a larger trailer_step_s");
   }
   const double turn_sign = options.first_turn == Turn::left ? 1.0 : -1.0;

@@ -5,24 +5,19 @@
 #include <sstream>
 
 #include "furrow/model/hitch_geometry.hpp"
+#include "number_text.hpp"
 
 namespace furrow::reference {
 
 namespace {
 
-std::string number(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
 std::string validation_error(const PathOptions& o, const model::VehicleConstants& c) {
   if (o.pieces.empty()) return "PathOptions.pieces must not be empty";
   if (!(std::isfinite(o.speed_mps) && o.speed_mps > 0.0)) {
-    return "PathOptions.speed_mps must be a finite number > 0, got " + number(o.speed_mps);
+    return "PathOptions.speed_mps must be a finite number > 0, got " + number_text(o.speed_mps);
   }
   if (!(o.trailer_step_s > 0.0 && o.trailer_step_s <= 0.1)) {
-    return "PathOptions.trailer_step_s must be in (0, 0.1], got " + number(o.trailer_step_s);
+    return "PathOptions.trailer_step_s must be in (0, 0.1], got " + number_text(o.trailer_step_s);
   }
   if (!std::isfinite(o.start_x_m) || !std::isfinite(o.start_y_m) ||
       !std::isfinite(o.start_heading_rad)) {
@@ -30,7 +25,7 @@ std::string validation_error(const PathOptions& o, const model::VehicleConstants
   }
   const double bar_m = model::towed_bar(c).bar_length_m;
   if (!(std::isfinite(bar_m) && bar_m > 0.0)) {
-    return "VehicleConstants: the trailer's bar length must be > 0, got " + number(bar_m);
+    return "VehicleConstants: the trailer's bar length must be > 0, got " + number_text(bar_m);
   }
   double length_m = 0.0;
   for (std::size_t k = 0; k < o.pieces.size(); ++k) {
@@ -41,15 +36,15 @@ std::string validation_error(const PathOptions& o, const model::VehicleConstants
     }
     if (std::abs(piece.curvature_per_m) * bar_m >= 1.0) {
       return "PathOptions.pieces[" + std::to_string(k) + "]: radius " +
-             number(1.0 / std::abs(piece.curvature_per_m)) +
+             number_text(1.0 / std::abs(piece.curvature_per_m)) +
              " m is not above the trailer "
              "distance " +
-             number(bar_m) + " m (a towed trailer cannot follow a tighter circle)";
+             number_text(bar_m) + " m (a towed trailer cannot follow a tighter circle)";
     }
     length_m += piece.length_m;
   }
   if (length_m / o.speed_mps / o.trailer_step_s > kMaxTrailerSamples) {
-    return "PathOptions: the path needs more than " + number(kMaxTrailerSamples) +
+    return "PathOptions: the path needs more than " + number_text(kMaxTrailerSamples) +
            " trailer samples; shorten it or use a larger trailer_step_s";
   }
   return {};

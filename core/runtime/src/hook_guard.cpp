@@ -3,18 +3,9 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "fixed_text.hpp"
+
 namespace furrow::runtime {
-
-namespace {
-
-template <std::size_t size>
-void copy_truncated(std::array<char, size>& target, std::string_view text) noexcept {
-  const std::size_t length = std::min(text.size(), size - 1);
-  std::copy_n(text.data(), length, target.data());
-  target[length] = '\0';
-}
-
-}  // namespace
 
 HookGuard::HookGuard(std::string_view label, std::string_view hook) noexcept {
   copy_truncated(label_, label);

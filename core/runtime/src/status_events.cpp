@@ -2,16 +2,11 @@
 
 #include <algorithm>
 
+#include "fixed_text.hpp"
+
 namespace furrow::runtime {
 
 namespace {
-
-template <std::size_t size>
-void copy_truncated(std::array<char, size>& target, std::string_view text) noexcept {
-  const std::size_t length = std::min(text.size(), size - 1);
-  std::copy_n(text.data(), length, target.data());
-  target[length] = '\0';
-}
 
 template <std::size_t size>
 std::string_view truncated(std::string_view text) noexcept {
