@@ -19,6 +19,9 @@ inline constexpr double kColdMu = 1.0;
 // bounds (lam at the floor times their slack), which the first step's fraction to the boundary
 // 1 - mu leaves of every residual (docs/qp-solvers.md).
 inline constexpr double kWarmFloor = 1e-8;
+// Slacks and multipliers of finite bounds never fall below this after a step: a step that lands
+// on the boundary in round-off (tau rounds to 1) would otherwise make 1 / s or lam / s infinite.
+inline constexpr double kPositivityFloor = 1e-30;
 
 /// What Box::load found wrong with a block's bounds, accumulated over blocks.
 struct BoxFlaws {
@@ -221,6 +224,11 @@ struct Box {
     s_upper += alpha * ds_upper;
     lam_lower += alpha * dlam_lower;
     lam_upper += alpha * dlam_upper;
+    // Masked: an infinite bound keeps s = 1 (its step is 0) and lam = 0.
+    s_lower = s_lower.cwiseMax(kPositivityFloor * has_lower);
+    s_upper = s_upper.cwiseMax(kPositivityFloor * has_upper);
+    lam_lower = lam_lower.cwiseMax(kPositivityFloor * has_lower);
+    lam_upper = lam_upper.cwiseMax(kPositivityFloor * has_upper);
   }
 };
 

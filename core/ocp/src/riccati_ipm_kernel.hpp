@@ -36,6 +36,14 @@ inline constexpr double kFractionToBoundary = 0.995;
 // the floor, the step runs into them, and an interior point that close to its boundary crawls
 // (steps of 1e-2 to 1e-5 for ten and more iterations where the cold start takes 6 to 9).
 inline constexpr double kWarmStartReduction = 1e-2;
+// The corrector's centring target sigma mu is kept at or above this fraction of the tolerance.
+// Without the floor, once the predictor reaches the active set sigma = (mu_aff / mu)^3 drops to
+// 1e-27 and one step takes mu from 1e-10 to 1e-19: the slacks of the active bounds fall below
+// 1e-18, lam / s passes 1e18, the condensed step loses every digit of the multipliers (the
+// stationarity rose from 1e-12 to 1e-9 and stayed there) and, with tau = 1 - mu rounding to 1,
+// the next step lands on the boundary and the factorisation fails. A complementarity of 1 % of
+// the tolerance is all the termination test needs.
+inline constexpr double kCentringFloor = 1e-2;
 
 /// inverse = h^-1 through the Cholesky factor of the symmetric h (its upper triangle is read);
 /// false when h is not positive definite (or holds NaN). Written out for small compile-time
@@ -629,7 +637,8 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       const double sigma = ratio * ratio * ratio;
       for (auto& box : xbox_) box.store_corrector();
       for (auto& box : ubox_) box.store_corrector();
-      direction(sigma * mu_, true);  // Centring + second-order corrector.
+      const double sigma_mu = std::max(sigma * mu_, kCentringFloor * options_.tolerance);
+      direction(sigma_mu, true);  // Centring + second-order corrector.
       alpha = max_step();
     }
     for (int k = 0; k <= n_; ++k) {
@@ -672,7 +681,11 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       report.solution_usable = true;
       return report;
     }
-    if (status == QpStatus::max_iterations) {
+    // At the iteration limit, and when a factorisation fails after the first step (the iterate
+    // is then the last finite one: the failed factorisation has not moved it), the iterate is
+    // returned with its residual, usable when its dynamics and bounds are nearly met.
+    if (status == QpStatus::max_iterations ||
+        (status == QpStatus::numerical_error && iterations > 0)) {
       residuals();  // rx_[0] of the final iterate, for lam_initial.
       export_solution(solution);
       const KktResiduals parts = kkt_residuals(qp, solution);

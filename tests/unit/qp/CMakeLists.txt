@@ -6,3 +6,6 @@ furrow_add_test(furrow_qp_test
 furrow_add_test(furrow_qp_allocation_test
   SOURCES qp_solve_allocation_test.cpp
   LIBRARIES Furrow::ocp Furrow::cholmod TIMEOUT 60)
+furrow_add_test(furrow_qp_tolerance_sweep_test
+  SOURCES qp_tolerance_sweep_test.cpp
+  LIBRARIES Furrow::ocp TIMEOUT 120)
