@@ -145,6 +145,70 @@ bool read_stage_header(Tokens& t, int k) {
   return true;
 }
 
+/// The optional solution block of a document.
+bool read_solution(Tokens& t, const OcpQpDimensions& d, QpFileContents& contents) {
+  contents.solution.reset();
+  if (t.peek() != "solution") return true;
+  t.expect("solution");
+  const long nx = d.nx, nu = d.nu;
+  OcpQpSolution s(d);
+  for (int k = 0; k <= d.horizon; ++k) {
+    if (!read_stage_header(t, k) || !read_sized(t, "x", nx, s.x[k]) ||
+        !read_sized(t, "lam_x_lower", nx, s.lam_x_lower[k]) ||
+        !read_sized(t, "lam_x_upper", nx, s.lam_x_upper[k])) {
+      return false;
+    }
+    if (k == d.horizon) break;
+    if (!read_sized(t, "u", nu, s.u[k]) || !read_sized(t, "lam_u_lower", nu, s.lam_u_lower[k]) ||
+        !read_sized(t, "lam_u_upper", nu, s.lam_u_upper[k]) || !read_sized(t, "pi", nx, s.pi[k])) {
+      return false;
+    }
+  }
+  if (!read_sized(t, "lam_initial", nx, s.lam_initial)) return false;
+  contents.solution = std::move(s);
+  return true;
+}
+
+/// One document, from the magic line to 'end'.
+bool read_document(Tokens& t, QpFileContents& contents) {
+  long version = 0, horizon = 0, nx = 0, nu = 0, fixed = 0;
+  if (!t.expect(kMagic) || !t.integer(version)) return false;
+  if (version != kVersion) {
+    return t.fail("unsupported version " + std::to_string(version));
+  }
+  if (!t.expect("dimensions") || !t.integer(horizon) || !t.integer(nx) || !t.integer(nu)) {
+    return false;
+  }
+  if (horizon < 1 || nx < 1 || nu < 0 || horizon > 1000000 || nx > 100000 || nu > 100000) {
+    return t.fail("dimensions need horizon >= 1, nx >= 1, nu >= 0");
+  }
+  const OcpQpDimensions d{static_cast<int>(horizon), static_cast<int>(nx), static_cast<int>(nu)};
+  OcpQp& qp = contents.qp;
+  qp = OcpQp(d);
+  if (!t.expect("initial_state_fixed") || !t.integer(fixed)) return false;
+  if (fixed != 0 && fixed != 1) {
+    return t.fail("initial_state_fixed must be 0 or 1");
+  }
+  qp.initial_state_fixed = fixed == 1;
+  if (!read_sized(t, "initial_state", nx, qp.initial_state)) return false;
+  for (int k = 0; k <= d.horizon; ++k) {
+    if (!read_stage_header(t, k) || !read_sized(t, "Q", nx, nx, qp.Q[k]) ||
+        !read_sized(t, "q", nx, qp.q[k]) || !read_sized(t, "x_lower", nx, qp.x_lower[k]) ||
+        !read_sized(t, "x_upper", nx, qp.x_upper[k])) {
+      return false;
+    }
+    if (k == d.horizon) break;
+    if (!read_sized(t, "S", nu, nx, qp.S[k]) || !read_sized(t, "R", nu, nu, qp.R[k]) ||
+        !read_sized(t, "r", nu, qp.r[k]) || !read_sized(t, "u_lower", nu, qp.u_lower[k]) ||
+        !read_sized(t, "u_upper", nu, qp.u_upper[k]) || !read_sized(t, "A", nx, nx, qp.A[k]) ||
+        !read_sized(t, "B", nx, nu, qp.B[k]) || !read_sized(t, "b", nx, qp.b[k])) {
+      return false;
+    }
+  }
+  if (!read_solution(t, d, contents)) return false;
+  return t.expect("end");
+}
+
 }  // namespace
 
 void write_qp(std::ostream& out, const OcpQp& qp, const OcpQpSolution* solution) {
@@ -191,68 +255,23 @@ void write_qp(std::ostream& out, const OcpQp& qp, const OcpQpSolution* solution)
 
 QpFileStatus read_qp(std::istream& in, QpFileContents& contents) {
   Tokens t(in);
-  long version = 0, horizon = 0, nx = 0, nu = 0, fixed = 0;
-  auto failed = [&]() { return QpFileStatus{false, t.error()}; };
-  if (!t.expect(kMagic) || !t.integer(version)) return failed();
-  if (version != kVersion) {
-    t.fail("unsupported version " + std::to_string(version));
-    return failed();
-  }
-  if (!t.expect("dimensions") || !t.integer(horizon) || !t.integer(nx) || !t.integer(nu)) {
-    return failed();
-  }
-  if (horizon < 1 || nx < 1 || nu < 0 || horizon > 1000000 || nx > 100000 || nu > 100000) {
-    t.fail("dimensions need horizon >= 1, nx >= 1, nu >= 0");
-    return failed();
-  }
-  const OcpQpDimensions d{static_cast<int>(horizon), static_cast<int>(nx), static_cast<int>(nu)};
-  OcpQp& qp = contents.qp;
-  qp = OcpQp(d);
-  if (!t.expect("initial_state_fixed") || !t.integer(fixed)) return failed();
-  if (fixed != 0 && fixed != 1) {
-    t.fail("initial_state_fixed must be 0 or 1");
-    return failed();
-  }
-  qp.initial_state_fixed = fixed == 1;
-  if (!read_sized(t, "initial_state", nx, qp.initial_state)) return failed();
-  for (int k = 0; k <= d.horizon; ++k) {
-    if (!read_stage_header(t, k) || !read_sized(t, "Q", nx, nx, qp.Q[k]) ||
-        !read_sized(t, "q", nx, qp.q[k]) || !read_sized(t, "x_lower", nx, qp.x_lower[k]) ||
-        !read_sized(t, "x_upper", nx, qp.x_upper[k])) {
-      return failed();
-    }
-    if (k == d.horizon) break;
-    if (!read_sized(t, "S", nu, nx, qp.S[k]) || !read_sized(t, "R", nu, nu, qp.R[k]) ||
-        !read_sized(t, "r", nu, qp.r[k]) || !read_sized(t, "u_lower", nu, qp.u_lower[k]) ||
-        !read_sized(t, "u_upper", nu, qp.u_upper[k]) || !read_sized(t, "A", nx, nx, qp.A[k]) ||
-        !read_sized(t, "B", nx, nu, qp.B[k]) || !read_sized(t, "b", nx, qp.b[k])) {
-      return failed();
-    }
-  }
-  contents.solution.reset();
-  if (t.peek() == "solution") {
-    t.expect("solution");
-    OcpQpSolution s(d);
-    for (int k = 0; k <= d.horizon; ++k) {
-      if (!read_stage_header(t, k) || !read_sized(t, "x", nx, s.x[k]) ||
-          !read_sized(t, "lam_x_lower", nx, s.lam_x_lower[k]) ||
-          !read_sized(t, "lam_x_upper", nx, s.lam_x_upper[k])) {
-        return failed();
-      }
-      if (k == d.horizon) break;
-      if (!read_sized(t, "u", nu, s.u[k]) || !read_sized(t, "lam_u_lower", nu, s.lam_u_lower[k]) ||
-          !read_sized(t, "lam_u_upper", nu, s.lam_u_upper[k]) ||
-          !read_sized(t, "pi", nx, s.pi[k])) {
-        return failed();
-      }
-    }
-    if (!read_sized(t, "lam_initial", nx, s.lam_initial)) return failed();
-    contents.solution = std::move(s);
-  }
-  if (!t.expect("end")) return failed();
+  if (!read_document(t, contents)) return {false, t.error()};
   if (!t.done()) {
     t.fail("unexpected '" + t.peek() + "' after 'end'");
-    return failed();
+    return {false, t.error()};
+  }
+  return {};
+}
+
+QpFileStatus read_qp_sequence(std::istream& in, std::vector<QpFileContents>& sequence) {
+  Tokens t(in);
+  sequence.clear();
+  while (!t.done()) {
+    QpFileContents contents;
+    if (!read_document(t, contents)) {
+      return {false, "QP " + std::to_string(sequence.size() + 1) + ", " + t.error()};
+    }
+    sequence.push_back(std::move(contents));
   }
   return {};
 }
@@ -265,6 +284,15 @@ QpFileStatus write_qp_file(const std::filesystem::path& path, const OcpQp& qp,
   out.flush();
   if (!out) return {false, "writing '" + path.string() + "' failed"};
   return {};
+}
+
+QpFileStatus read_qp_sequence_file(const std::filesystem::path& path,
+                                   std::vector<QpFileContents>& sequence) {
+  std::ifstream in(path);
+  if (!in) return {false, "cannot open '" + path.string() + "'"};
+  QpFileStatus status = read_qp_sequence(in, sequence);
+  if (!status.ok) status.message = path.string() + ": " + status.message;
+  return status;
 }
 
 QpFileStatus read_qp_file(const std::filesystem::path& path, QpFileContents& contents) {

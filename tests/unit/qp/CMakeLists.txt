@@ -9,3 +9,6 @@ furrow_add_test(furrow_qp_allocation_test
 furrow_add_test(furrow_qp_tolerance_sweep_test
   SOURCES qp_tolerance_sweep_test.cpp
   LIBRARIES Furrow::ocp TIMEOUT 120)
+furrow_add_test(furrow_qp_recorder_test
+  SOURCES qp_recorder_test.cpp
+  LIBRARIES Furrow::ocp TIMEOUT 60)

@@ -1,7 +1,8 @@
 // Both backends converge to every tolerance from 1e-6 to 1e-10 on QPs recorded from the nmpc
 // controller in closed loop: the three offset-start QPs (N = 15, 100, 200) on which riccati_ipm
-// used to fail with numerical_error at 1e-10, 1e-9 and 1e-8, and a recorded closed-loop
-// sequence. Converged means the status and the independently measured kkt_residual().
+// used to fail with numerical_error at 1e-10, 1e-9 and 1e-8, and a closed-loop sequence
+// recorded by qp.record_file. Converged means the status and the independently measured
+// kkt_residual().
 
 #include <gtest/gtest.h>
 
@@ -46,7 +47,9 @@ SweepPoint solve_at(const std::string& backend, const OcpQp& qp, double toleranc
   return point;
 }
 
-void expect_converges_at_every_tolerance(const std::string& backend, const OcpQp& qp) {
+/// `iterations`: the most a solve may take (cold start).
+void expect_converges_at_every_tolerance(const std::string& backend, const OcpQp& qp,
+                                         int iterations) {
   for (const double tolerance : kTolerances) {
     SCOPED_TRACE(backend + " at tolerance " + std::to_string(tolerance));
     const SweepPoint point = solve_at(backend, qp, tolerance);
@@ -59,7 +62,7 @@ void expect_converges_at_every_tolerance(const std::string& backend, const OcpQp
     EXPECT_TRUE(point.report.solution_usable);
     EXPECT_LE(point.report.kkt_residual, tolerance);
     EXPECT_LE(point.measured_kkt, tolerance);
-    EXPECT_LE(point.report.iterations, 12);
+    EXPECT_LE(point.report.iterations, iterations);
   }
 }
 
@@ -67,17 +70,40 @@ class SharedRegressionQp : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(SharedRegressionQp, RiccatiIpmConvergesFrom1e6To1e10) {
   const QpFileContents contents = read(GetParam());
-  expect_converges_at_every_tolerance("riccati_ipm", contents.qp);
+  expect_converges_at_every_tolerance("riccati_ipm", contents.qp, 12);
 }
 
 TEST_P(SharedRegressionQp, SparseIpmConvergesFrom1e6To1e10) {
   const QpFileContents contents = read(GetParam());
-  expect_converges_at_every_tolerance("sparse_ipm", contents.qp);
+  expect_converges_at_every_tolerance("sparse_ipm", contents.qp, 12);
 }
 
 INSTANTIATE_TEST_SUITE_P(OffsetStart, SharedRegressionQp,
                          ::testing::Values("nmpc_offset_start_n15.qp", "nmpc_offset_start_n100.qp",
                                            "nmpc_offset_start_n200.qp"));
+
+// 16 QPs (nx 13, nu 3) of the default scenario (configs/ekf_nmpc.toml, 907 ticks), every 60th
+// tick's, recorded
+// by the controller itself: furrow run configs/ekf_nmpc.toml --set
+// controller.qp.record_file=nmpc_closed_loop_ekf_nmpc.qps --set controller.qp.record_every=60
+class RecordedClosedLoop : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RecordedClosedLoop, EveryQpConvergesFrom1e6To1e10) {
+  std::vector<QpFileContents> sequence;
+  const QpFileStatus status =
+      read_qp_sequence_file(kData / "nmpc_closed_loop_ekf_nmpc.qps", sequence);
+  ASSERT_TRUE(status.ok) << status.message;
+  ASSERT_EQ(sequence.size(), 16u);
+  for (std::size_t i = 0; i < sequence.size(); ++i) {
+    SCOPED_TRACE("QP " + std::to_string(i) + " of the sequence");
+    // Cold starts: the QPs where the active set changes take 11 or 12 iterations at 1e-10,
+    // the others 4 to 9.
+    expect_converges_at_every_tolerance(GetParam(), sequence[i].qp, 20);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, RecordedClosedLoop,
+                         ::testing::Values("riccati_ipm", "sparse_ipm"));
 
 // Negative control: the check above can fail. The solution stored with each QP is the one
 // riccati_ipm returned in the loop at the controller's tolerance (1e-6); measured against the

@@ -43,6 +43,8 @@ runtime::Status NmpcController::configure(const runtime::ParameterSet& parameter
     shift_intervals_ = static_cast<int>(std::lround(context.period_s / settings.interval_s()));
     actuators_ = ActuatorObserver(settings, context.period_s);
     ipopt_iterate_ = ocp::ShootingTrajectory(settings.intervals, kAugmentedStateSize, kNu);
+    status = open_qp_record(settings, rti.get());
+    if (!status) return status;
     problem_ = std::move(problem);
     rti_ = std::move(rti);
     ipopt_ = std::move(ipopt);
@@ -60,6 +62,30 @@ runtime::Status NmpcController::activate() {
   last_result_ = ocp::OcpSolveResult{};
   last_status_ = 0;
   return runtime::Status::ok();
+}
+
+runtime::Status NmpcController::open_qp_record(const NmpcSettings& settings,
+                                               const ocp::RtiSolver* rti) {
+  if (settings.qp_record_file.empty()) return runtime::Status::ok();
+  if (rti == nullptr) {
+    return runtime::Status::error(std::string("nmpc: ") + keys::kQpRecordFile +
+                                  " needs solver = \"rti\" (Ipopt solves no QPs)");
+  }
+  try {
+    qp_recorder_.open({settings.qp_record_file, settings.qp_record_every, settings.qp_record_max},
+                      rti->qp().dims);
+  } catch (const std::exception& error) {
+    return runtime::Status::error(std::string("nmpc: ") + keys::kQpRecordFile + ": " +
+                                  error.what());
+  }
+  return runtime::Status::ok();
+}
+
+void NmpcController::deactivate() {
+  const ocp::QpFileStatus written = qp_recorder_.flush();
+  if (!written.ok) {
+    throw std::runtime_error(std::string("nmpc: ") + keys::kQpRecordFile + ": " + written.message);
+  }
 }
 
 void NmpcController::cleanup() noexcept {
@@ -169,6 +195,7 @@ TickStatus NmpcController::feedback(const runtime::ControlRequest& request,
   if (rti_) {
     last_result_ = rti_->feedback(z0);
     last_status_ = static_cast<int>(rti_->last_qp_status());
+    qp_recorder_.offer(rti_->qp(), rti_->qp_solution());
     if (!last_result_.usable) {
       guess_valid_ = false;
       return TickStatus::failed("nmpc: the QP failed; the guess is rebuilt next tick");

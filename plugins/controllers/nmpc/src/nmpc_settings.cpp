@@ -109,6 +109,25 @@ runtime::Status check_lags_integrable(const NmpcSettings& s) {
   return runtime::Status::ok();
 }
 
+void add_qp_record_specs(runtime::ParameterSchema& schema, const NmpcSettings& d) {
+  schema.add(ParameterSpec{.key = keys::kQpRecordFile,
+                           .type = ParameterType::string,
+                           .default_value = d.qp_record_file,
+                           .doc = "record the ticks' QPs and their solutions to this QP "
+                                  "sequence file (relative to the working directory; written "
+                                  "when the run ends; empty: off; solver = rti only)"});
+  schema.add(integer_spec(keys::kQpRecordEvery, d.qp_record_every, 1, 1000000,
+                          "record the 1st, (n + 1)-th, ... QP"));
+  schema.add(integer_spec(keys::kQpRecordMax, d.qp_record_max, 1, 100000,
+                          "QPs recorded at most (their memory is allocated at configure)"));
+}
+
+void read_qp_record(const runtime::ParameterSet& parameters, NmpcSettings& s) {
+  s.qp_record_file = parameters.string(keys::kQpRecordFile);
+  s.qp_record_every = static_cast<int>(parameters.integer(keys::kQpRecordEvery));
+  s.qp_record_max = static_cast<int>(parameters.integer(keys::kQpRecordMax));
+}
+
 ocp::ArticulationSource articulation_from(const std::string& name) {
   if (name == "parameter") return ocp::ArticulationSource::parameter;
   if (name == "state") return ocp::ArticulationSource::state;
@@ -184,6 +203,7 @@ runtime::ParameterSchema nmpc_parameter_schema() {
                            .doc = "start each QP from the previous QP's multipliers, shifted "
                                   "one interval with the guess, and a zero step (false: centred "
                                   "multipliers every tick, a cold interior point start)"});
+  add_qp_record_specs(schema, d);
   schema.add(integer_spec(keys::kIpoptMaxIterations, d.ipopt_max_iterations, 1, 100000,
                           "Ipopt iteration limit per tick"));
   schema.add(real_spec(keys::kIpoptTolerance, d.ipopt_tolerance, 1e-14, 1.0, "", "Ipopt tol"));
@@ -232,6 +252,7 @@ runtime::Status read_settings(const runtime::ParameterSet& parameters, double pe
     s.qp_max_iterations = static_cast<int>(parameters.integer(keys::kQpMaxIterations));
     s.qp_tolerance = parameters.real(keys::kQpTolerance);
     s.qp_warm_start = parameters.boolean(keys::kQpWarmStart);
+    read_qp_record(parameters, s);
     s.ipopt_max_iterations = static_cast<int>(parameters.integer(keys::kIpoptMaxIterations));
     s.ipopt_tolerance = parameters.real(keys::kIpoptTolerance);
     s.recovery_jump_ratio = parameters.real(keys::kRecoveryJumpRatio);

@@ -6,6 +6,7 @@
 #include <iosfwd>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "furrow/ocp/ocp_qp.hpp"
 
@@ -30,5 +31,11 @@ QpFileStatus write_qp_file(const std::filesystem::path& path, const OcpQp& qp,
 /// Parses a QP file; on failure `contents` is unspecified and the status says where and why.
 QpFileStatus read_qp(std::istream& in, QpFileContents& contents);
 QpFileStatus read_qp_file(const std::filesystem::path& path, QpFileContents& contents);
+
+/// A QP sequence file (what QpRecorder writes): QP documents one after another, each as above.
+/// An empty file is an empty sequence. A failure names the QP (counted from 1) and the line.
+QpFileStatus read_qp_sequence(std::istream& in, std::vector<QpFileContents>& sequence);
+QpFileStatus read_qp_sequence_file(const std::filesystem::path& path,
+                                   std::vector<QpFileContents>& sequence);
 
 }  // namespace furrow::ocp

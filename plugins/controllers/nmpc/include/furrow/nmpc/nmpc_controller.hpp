@@ -18,6 +18,7 @@
 #include "furrow/nmpc/nmpc_problem.hpp"
 #include "furrow/nmpc/nmpc_settings.hpp"
 #include "furrow/ocp/ipopt_ocp_solver.hpp"
+#include "furrow/ocp/qp_recorder.hpp"
 #include "furrow/ocp/rti_solver.hpp"
 #include "furrow/runtime/plugin.hpp"
 
@@ -30,6 +31,8 @@ class NmpcController final : public runtime::Controller {
   runtime::Status configure(const runtime::ParameterSet& parameters,
                             const runtime::PluginContext& context) override;
   runtime::Status activate() override;
+  /// Writes the recorded QPs (qp.record_file); throws std::runtime_error when that fails.
+  void deactivate() override;
   void cleanup() noexcept override;
 
   std::vector<std::string> diagnostic_names() const override;
@@ -51,6 +54,7 @@ class NmpcController final : public runtime::Controller {
   void reinitialise(const reference::Reference& reference, double time_s,
                     const AugmentedState& z0) noexcept;
   runtime::TickStatus fail(std::string_view message) noexcept;
+  runtime::Status open_qp_record(const NmpcSettings& settings, const ocp::RtiSolver* rti);
 
   NmpcSettings settings_{};
   runtime::PluginContext context_{};
@@ -60,6 +64,7 @@ class NmpcController final : public runtime::Controller {
   ocp::ShootingTrajectory ipopt_iterate_;
   int shift_intervals_ = 1;
   ActuatorObserver actuators_;
+  ocp::QpRecorder qp_recorder_;  ///< Open when qp.record_file is set.
 
   const reference::Reference* last_reference_ = nullptr;
   model::ParameterVector last_parameters_ = model::full_traction(0.0);

@@ -62,6 +62,11 @@ struct NmpcSettings {
   double qp_tolerance = 1e-6;
   /// Start each QP from the last QP's multipliers shifted with the iterate (RtiSolver).
   bool qp_warm_start = true;
+  /// Where the QP of every qp_record_every-th tick goes (docs/qp-file-format.md, a QP sequence
+  /// file written when the run ends); empty: nothing is recorded.
+  std::string qp_record_file;
+  int qp_record_every = 1;
+  int qp_record_max = 1000;  ///< QPs kept at most (memory allocated at configure).
   int ipopt_max_iterations = 200;
   double ipopt_tolerance = 1e-8;
   /// Re-initialise the guess by a rollout from x_hat when the estimate jumps by more than this
@@ -101,6 +106,9 @@ inline constexpr const char* kQpSolver = "qp_solver";
 inline constexpr const char* kQpMaxIterations = "qp.max_iterations";
 inline constexpr const char* kQpTolerance = "qp.tolerance";
 inline constexpr const char* kQpWarmStart = "qp.warm_start";
+inline constexpr const char* kQpRecordFile = "qp.record_file";
+inline constexpr const char* kQpRecordEvery = "qp.record_every";
+inline constexpr const char* kQpRecordMax = "qp.record_max";
 inline constexpr const char* kIpoptMaxIterations = "ipopt.max_iterations";
 inline constexpr const char* kIpoptTolerance = "ipopt.tolerance";
 inline constexpr const char* kRecoveryJumpRatio = "recovery.jump_ratio";
