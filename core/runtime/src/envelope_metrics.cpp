@@ -34,7 +34,8 @@ double SteeringAtLimit::trailer_share() const noexcept {
 
 void EnvelopeMetrics::observe(const EnvelopeTick& tick) noexcept {
   const bool after_start = tick.time_s >= settings_.settle_s;
-  if (after_start) {
+  outages_.observe(tick.time_s, tick.gnss_valid, tick.err_tractor_m, tick.err_trailer_m);
+  if (after_start && !outages_.excluded()) {
     add_finite(tractor_after_start_, tick.segment, tick.err_tractor_m);
     add_finite(trailer_after_start_, tick.segment, tick.err_trailer_m);
     // NaN compares false: a tick without an error cannot leave the track.

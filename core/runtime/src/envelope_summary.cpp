@@ -33,6 +33,18 @@ std::string estimation_json(const EnvelopeMetrics& metrics) {
   return json + "\n  }";
 }
 
+std::string gnss_outages_json(const GnssOutageMetrics& outages) {
+  const GnssOutageSettings& settings = outages.settings();
+  return "{\"min_s\": " + json_number(settings.min_s) +
+         ", \"allowance_s\": " + json_number(settings.allowance_s) +
+         ", \"recovered_m\": " + json_number(settings.recovered_m) +
+         ", \"hold_s\": " + json_number(settings.hold_s) +
+         ",\n    \"count\": " + std::to_string(outages.count()) +
+         ", \"unrecovered\": " + std::to_string(outages.unrecovered()) +
+         ", \"worst_recovery_s\": " + json_number(outages.worst_recovery_s()) +
+         ", \"max_m\": " + json_number(outages.max_m()) + "}";
+}
+
 }  // namespace
 
 std::string tracking_json(const TrackingError& error) {
@@ -61,6 +73,7 @@ std::string envelope_members_json(const EnvelopeMetrics& metrics) {
          ", \"trailer_limit_rad\": " + json_number(settings.trailer_steer_limit_rad) + ", " +
          steering_json(metrics.steering()) + ",\n    \"after_start\": {" +
          steering_json(metrics.steering_after_start()) + "}},\n" +
+         "  \"gnss_outages\": " + gnss_outages_json(metrics.gnss_outages()) + ",\n" +
          "  \"estimation\": " + estimation_json(metrics) + ",\n";
 }
 

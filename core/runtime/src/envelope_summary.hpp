@@ -13,7 +13,7 @@ namespace furrow::runtime {
 std::string tracking_json(const TrackingError& error);
 /// tracking.after_start: the settle time and both bodies' tracking from it on.
 std::string after_start_json(const EnvelopeMetrics& metrics);
-/// The "left_track", "steering_at_bound" and "estimation" members, each line indented by two
+/// The "left_track", "steering_at_bound", "gnss_outages" and "estimation" members, each line indented by two
 /// spaces and ending with ",\n".
 std::string envelope_members_json(const EnvelopeMetrics& metrics);
 

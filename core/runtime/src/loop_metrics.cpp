@@ -62,7 +62,7 @@ void LoopMetrics::add_envelope(const TickSample& sample) noexcept {
   const TickRecord& tick = sample.tick;
   const bool estimated = tick.control_ran && tick.est_status.usable();
   report_.envelope.observe({tick.time_s, sample.ref.segment, sample.error.tractor_m,
-                            sample.error.trailer_m,
+                            sample.error.trailer_m, sample.measurement.gnss_valid(),
                             tick.control_ran ? &sample.command.input : nullptr,
                             estimated ? &sample.estimate.parameters : nullptr,
                             sample.truth != nullptr ? &sample.truth->parameters : nullptr});

@@ -11,6 +11,64 @@ std::filesystem::path resolve(const std::string& text, const std::filesystem::pa
   const std::filesystem::path path(text);
   return path.is_absolute() ? path : (base / path).lexically_normal();
 }
+/// run.settle_s and the keys that judge the operating envelope (docs/outputs.md).
+void add_envelope_keys(ParameterSchema& schema) {
+  const EnvelopeSettings envelope;
+  schema.add({.key = "settle_s",
+              .type = ParameterType::real,
+              .default_value = envelope.settle_s,
+              .minimum = 0.0,
+              .maximum = 86400.0,
+              .unit = "s",
+              .doc = "summary.json's after_start figures count the ticks from this time on."});
+  schema.add({.key = "left_track_m",
+              .type = ParameterType::real,
+              .default_value = envelope.left_track_m,
+              .minimum = 0.001,
+              .maximum = 1000.0,
+              .unit = "m",
+              .doc = "A tractor or trailer error above this after settle_s has left the track."});
+  schema.add({.key = "estimation_settle_s",
+              .type = ParameterType::real,
+              .default_value = envelope.estimation_settle_s,
+              .minimum = 0.0,
+              .maximum = 86400.0,
+              .unit = "s",
+              .doc = "summary.json's estimation.*.settled figures count the ticks after settle_s "
+                     "and this long after the simulated traction last changed."});
+  const GnssOutageSettings outage;
+  schema.add({.key = "gnss_outage_min_s",
+              .type = ParameterType::real,
+              .default_value = outage.min_s,
+              .minimum = 0.0,
+              .maximum = 86400.0,
+              .unit = "s",
+              .doc = "A gap in the GNSS fix at least this long is an outage: it and its recovery "
+                     "are judged by summary.json's gnss_outages, not by the after_start figures."});
+  schema.add({.key = "gnss_recovery_allowance_s",
+              .type = ParameterType::real,
+              .default_value = outage.allowance_s,
+              .minimum = 0.0,
+              .maximum = 86400.0,
+              .unit = "s",
+              .doc = "The longest recovery after the fix returns; past it the ticks count in the "
+                     "after_start figures again and the outage is unrecovered."});
+  schema.add({.key = "gnss_recovered_m",
+              .type = ParameterType::real,
+              .default_value = outage.recovered_m,
+              .minimum = 0.001,
+              .maximum = 1000.0,
+              .unit = "m",
+              .doc = "Both bodies under this error, for gnss_recovery_hold_s, have recovered."});
+  schema.add({.key = "gnss_recovery_hold_s",
+              .type = ParameterType::real,
+              .default_value = outage.hold_s,
+              .minimum = 0.0,
+              .maximum = 86400.0,
+              .unit = "s",
+              .doc = "How long both bodies must stay under gnss_recovered_m to have recovered."});
+}
+
 }  // namespace
 
 ParameterSchema run_schema() {
@@ -110,29 +168,7 @@ ParameterSchema run_schema() {
               .maximum = 1023.0,
               .doc = "realtime with parallel_prepare: CPU the preparation worker is pinned to; "
                      "-1 does not pin."});
-  const EnvelopeSettings envelope;
-  schema.add({.key = "settle_s",
-              .type = ParameterType::real,
-              .default_value = envelope.settle_s,
-              .minimum = 0.0,
-              .maximum = 86400.0,
-              .unit = "s",
-              .doc = "summary.json's after_start figures count the ticks from this time on."});
-  schema.add({.key = "left_track_m",
-              .type = ParameterType::real,
-              .default_value = envelope.left_track_m,
-              .minimum = 0.001,
-              .maximum = 1000.0,
-              .unit = "m",
-              .doc = "A tractor or trailer error above this after settle_s has left the track."});
-  schema.add({.key = "estimation_settle_s",
-              .type = ParameterType::real,
-              .default_value = envelope.estimation_settle_s,
-              .minimum = 0.0,
-              .maximum = 86400.0,
-              .unit = "s",
-              .doc = "summary.json's estimation.*.settled figures count the ticks after settle_s "
-                     "and this long after the simulated traction last changed."});
+  add_envelope_keys(schema);
   return schema;
 }
 
@@ -331,6 +367,9 @@ RunSettings run_settings_from(const ParameterSet& values) {
   settings.envelope.settle_s = values.real("settle_s");
   settings.envelope.left_track_m = values.real("left_track_m");
   settings.envelope.estimation_settle_s = values.real("estimation_settle_s");
+  settings.envelope.gnss_outage = {
+      values.real("gnss_outage_min_s"), values.real("gnss_recovery_allowance_s"),
+      values.real("gnss_recovered_m"), values.real("gnss_recovery_hold_s")};
   return settings;
 }
 

@@ -75,11 +75,15 @@ const FigureStats* CellSummary::figure(const std::string& path) const {
 }
 
 bool is_cell_figure(const std::string& path) {
-  for (const char* prefix : {"tracking.", "estimation.", "steering_at_bound.", "timing_us."}) {
+  for (const char* prefix :
+       {"tracking.", "estimation.", "steering_at_bound.", "timing_us.", "gnss_outages."}) {
     if (!starts_with(path, prefix)) continue;
     // Counts and settings are the same for every seed: not figures.
-    return !ends_with(path, ".samples") && !ends_with(path, ".ticks") &&
-           !ends_with(path, "settle_s") && !ends_with(path, "_limit_rad");
+    for (const char* setting : {".samples", ".ticks", "settle_s", "_limit_rad", ".min_s",
+                                ".allowance_s", ".recovered_m", ".hold_s"}) {
+      if (ends_with(path, setting)) return false;
+    }
+    return true;
   }
   return path == "fallbacks" || path == "deadline_misses" || path == "overruns";
 }

@@ -78,16 +78,37 @@ std::string mean_worst(const CellSummary& cell, const std::string& path, double 
   return text;
 }
 
+/// "mean (worst) recovery (unrecovered outages)" over the seeds, or "-" for a cell without outages.
+std::string recovery_text(const CellSummary& cell) {
+  const FigureStats* count = cell.figure("gnss_outages.count");
+  if (count == nullptr || count->worst == 0.0) return "-";
+  const FigureStats* unrecovered = cell.figure("gnss_outages.unrecovered");
+  const FigureStats* recovery = cell.figure("gnss_outages.worst_recovery_s");
+  const double runs_unrecovered =
+      unrecovered ? unrecovered->mean * static_cast<double>(unrecovered->count) : 0.0;
+  char text[64];
+  std::snprintf(text, sizeof text, "%s (%.0f)",
+                recovery
+                    ? mean_worst(cell, "gnss_outages.worst_recovery_s", 1.0, "%.1f (%.1f)").c_str()
+                    : "-",
+                runs_unrecovered);
+  return text;
+}
+
 std::string markdown(const std::vector<CellSummary>& cells, const SweepTable& table,
                      const std::string& sweep_file) {
   const std::string as = "tracking.after_start.";
   std::ostringstream md;
   md << "# Sweep " << sweep_file << "\n\nAfter the start transient (`run.settle_s`), mean over "
-     << "the seeds (worst seed): errors in cm, steering at its stop in % of ticks.\n\n"
+     << "the seeds (worst seed): errors in cm, steering at its stop in % of ticks; GNSS outages "
+     << "(`run.gnss_outage_min_s` and longer) and their recoveries are left out of the tracking "
+     << "columns and judged by the last: seconds from the fix's return until both bodies are "
+     << "back under `run.gnss_recovered_m`, and how many outages did not end in a recovery within "
+     << "`run.gnss_recovery_allowance_s`.\n\n"
      << "| strategy | scenario | keys | reachable | runs | failed | left track | tractor "
         "straight | tractor curve | trailer straight | trailer curve | tractor max | trailer max "
-        "| steering at stop (tractor / trailer) |\n|---|---|---|---|---|---|---|---|---|---|---|"
-        "---|---|---|\n";
+        "| steering at stop (tractor / trailer) | GNSS recovery s (unrecovered outages) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const CellSummary& cell : cells) {
     std::string keys;
     for (std::size_t k = 0; k < table.key_columns.size(); ++k) {
@@ -106,7 +127,7 @@ std::string markdown(const std::vector<CellSummary>& cells, const SweepTable& ta
        << mean_worst(cell, "steering_at_bound.after_start.tractor_share", 100.0, "%.1f (%.1f)")
        << " / "
        << mean_worst(cell, "steering_at_bound.after_start.trailer_share", 100.0, "%.1f (%.1f)")
-       << " |\n";
+       << " | " << recovery_text(cell) << " |\n";
   }
   return md.str();
 }

@@ -100,22 +100,16 @@ void expect_nmhe_nmpc_best_on_wet_ground_and_steps(const CsvTable& table_) {
   }
 }
 
-void expect_recovery_after_the_gnss_dropout(const std::string& directory_) {
-  // The dropout of the envelope's gnss_dropout scenario ends at t = 70 s.
+void expect_recovery_after_the_gnss_dropout(const CsvTable& table_) {
+  // summary.json's gnss_outages: the 10 s dropout is one outage, and both bodies are back under
+  // run.gnss_recovered_m (0.2 m) for 2 s within 15 s of the fix's return.
   std::size_t checked = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(directory_ + "/out/runs")) {
-    if (entry.path().filename().string().find("gnss_dropout") == std::string::npos) continue;
-    for (const auto& seed : std::filesystem::directory_iterator(entry.path())) {
-      const CsvTable log = read_csv_table((seed.path() / "log.csv").string());
-      double worst_m = 0.0;
-      for (const auto& tick : log.rows) {
-        if (number(tick, "t") < 85.0) continue;
-        worst_m = std::max({worst_m, number(tick, "err_tractor_m"), number(tick, "err_trailer_m")});
-      }
-      EXPECT_LE(worst_m, 0.20) << entry.path().filename().string() << " "
-                               << seed.path().filename().string();
-      ++checked;
-    }
+  for (const auto& row : table_.rows) {
+    if (row.at("scenario") != "gnss_dropout") continue;
+    EXPECT_EQ(number(row, "gnss_outages.count"), 1.0) << cell_name(row);
+    EXPECT_EQ(number(row, "gnss_outages.unrecovered"), 0.0) << cell_name(row);
+    EXPECT_LE(number(row, "gnss_outages.worst_recovery_s"), 15.0) << cell_name(row);
+    ++checked;
   }
   EXPECT_EQ(checked, 12u);
 }
@@ -162,7 +156,7 @@ TEST(EnvelopeBounds, DISABLED_EveryReachableCellMeetsTheBoundsWith3Seeds) {
   }
   {
     SCOPED_TRACE("back under 20 cm within 15 s of the GNSS fix's return");
-    expect_recovery_after_the_gnss_dropout(directory);
+    expect_recovery_after_the_gnss_dropout(table);
   }
   {
     SCOPED_TRACE("no outlier burst moves an estimate by more than 30 cm");

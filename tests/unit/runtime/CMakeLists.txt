@@ -25,7 +25,7 @@ foreach(target control_loop_test control_loop_parts_test plugin_containment_test
     target_include_directories(${target} PRIVATE "${RUNTIME_PRIVATE_INCLUDE}")
   endif()
 endforeach()
-furrow_add_test(envelope_metrics_test SOURCES envelope_metrics_test.cpp
+furrow_add_test(envelope_metrics_test SOURCES envelope_metrics_test.cpp gnss_outage_recovery_test.cpp
   LIBRARIES Furrow::runtime TIMEOUT 60)
 furrow_add_test(sweep_plan_test SOURCES sweep_plan_test.cpp LIBRARIES Furrow::runtime TIMEOUT 60)
 if(TARGET sweep_plan_test)

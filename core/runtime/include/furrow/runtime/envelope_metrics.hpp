@@ -12,6 +12,7 @@
 
 #include "furrow/model/vehicle_layout.hpp"
 #include "furrow/reference/reference.hpp"
+#include "furrow/runtime/gnss_outage_metrics.hpp"
 #include "furrow/runtime/run_metrics.hpp"
 
 namespace furrow::runtime {
@@ -27,6 +28,8 @@ struct EnvelopeSettings {
   /// Estimation counts as settled this long after the simulated traction last changed
   /// (`run.estimation_settle_s`).
   double estimation_settle_s = 10.0;
+  /// GNSS outages and their recoveries are judged apart (gnss_outage_metrics.hpp).
+  GnssOutageSettings gnss_outage{};
 };
 
 /// A command within this of its stop counts as at the stop: solvers land on a bound to within
@@ -39,6 +42,7 @@ struct EnvelopeTick {
   reference::Segment segment = reference::Segment::straight;
   double err_tractor_m = 0.0;
   double err_trailer_m = 0.0;
+  bool gnss_valid = true;  ///< Whether the tick's measurement had a GNSS fix.
   /// The command of a tick on which estimation and control ran (null on the safe-stop tick).
   const model::InputVector* command = nullptr;
   const model::ParameterVector* estimated = nullptr;  ///< Null when the estimate is unusable.
@@ -60,15 +64,19 @@ inline constexpr std::array<int, 3> kEstimatedTraction = {model::param::mu, mode
 
 class EnvelopeMetrics {
  public:
-  explicit EnvelopeMetrics(EnvelopeSettings settings = {}) noexcept : settings_(settings) {}
+  explicit EnvelopeMetrics(EnvelopeSettings settings = {}) noexcept
+      : settings_(settings), outages_(settings.gnss_outage) {}
 
   void observe(const EnvelopeTick& tick) noexcept;
 
   const EnvelopeSettings& settings() const noexcept { return settings_; }
+  const GnssOutageMetrics& gnss_outages() const noexcept { return outages_; }
+  /// After the start, outside GNSS outages and their recoveries (gnss_outages()).
   const TrackingError& tractor_after_start() const noexcept { return tractor_after_start_; }
   const TrackingError& trailer_after_start() const noexcept { return trailer_after_start_; }
   const SteeringAtLimit& steering() const noexcept { return steering_; }
   const SteeringAtLimit& steering_after_start() const noexcept { return steering_after_start_; }
+  /// Left the track after the start, outside GNSS outages and their recoveries.
   bool left_track() const noexcept { return left_track_; }
   /// Time of the first tick that left the track; NaN when none did.
   double left_track_time_s() const noexcept { return left_track_time_s_; }
@@ -88,6 +96,7 @@ class EnvelopeMetrics {
   void observe_estimation(const EnvelopeTick& tick, bool after_start) noexcept;
 
   EnvelopeSettings settings_;
+  GnssOutageMetrics outages_;
   TrackingError tractor_after_start_, trailer_after_start_;
   SteeringAtLimit steering_, steering_after_start_;
   bool left_track_ = false;
