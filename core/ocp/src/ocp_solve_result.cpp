@@ -16,6 +16,8 @@ std::string_view ocp_termination_name(OcpTermination termination) noexcept {
       return "numerical_error";
     case OcpTermination::invalid_input:
       return "invalid_input";
+    case OcpTermination::max_time_reached:
+      return "max_time_reached";
   }
   return "unknown";
 }
@@ -34,6 +36,8 @@ OcpTermination termination_from(QpStatus status) noexcept {
       return OcpTermination::numerical_error;
     case QpStatus::invalid_input:
       return OcpTermination::invalid_input;
+    case QpStatus::max_time_reached:
+      return OcpTermination::max_time_reached;
   }
   return OcpTermination::numerical_error;
 }

@@ -2,6 +2,7 @@
 // The checks every QP backend makes before it touches the data: the QP's sizes and values
 // (check_qp_data) and the solution's sizes, and the messages of what they find.
 
+#include <chrono>
 #include <string_view>
 
 #include "furrow/ocp/qp_solver.hpp"
@@ -16,6 +17,30 @@ inline constexpr std::string_view kNonFiniteDataMessage =
 inline constexpr std::string_view kNanBoundMessage = "QP bounds hold NaN";
 inline constexpr std::string_view kInconsistentBoundsMessage =
     "a lower bound exceeds its upper bound";
+inline constexpr std::string_view kTimeBudgetMessage =
+    "time budget (max_time_us) spent before the KKT residual met the tolerance";
+
+/// The wall-time budget of one solve (QpSolverOptions::max_time_us), started with the solve:
+/// spent once another iteration, at the mean pace of those done, would end past it. The first
+/// iteration always runs (a cold start's zero iterate is no answer). No clock is read without
+/// a budget.
+class QpTimeBudget {
+ public:
+  explicit QpTimeBudget(double max_time_us) noexcept
+      : max_time_us_(max_time_us), start_(max_time_us > 0.0 ? Clock::now() : Clock::time_point{}) {}
+
+  bool spent(int iterations_done) const noexcept {
+    if (!(max_time_us_ > 0.0) || iterations_done < 1) return false;
+    const double elapsed_us =
+        std::chrono::duration<double, std::micro>(Clock::now() - start_).count();
+    return elapsed_us * (1.0 + 1.0 / iterations_done) > max_time_us_;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  double max_time_us_;
+  Clock::time_point start_;
+};
 
 /// Fills `report` and returns false when `qp` or `solution` cannot be solved as set up. The
 /// checks run in check_qp_data's order: the QP's sizes, then `check_data()` (check_qp_data, or

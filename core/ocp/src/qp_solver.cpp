@@ -25,6 +25,8 @@ std::string_view qp_status_name(QpStatus status) noexcept {
       return "numerical_error";
     case QpStatus::invalid_input:
       return "invalid_input";
+    case QpStatus::max_time_reached:
+      return "max_time_reached";
   }
   return "unknown";
 }
@@ -47,6 +49,9 @@ void require_valid_setup(const OcpQpDimensions& d, const QpSolverOptions& o) {
   }
   if (!(o.regularization >= 0.0) || !std::isfinite(o.regularization)) {
     throw std::invalid_argument("QpSolverOptions::regularization must be finite and >= 0");
+  }
+  if (!(o.max_time_us >= 0.0) || !std::isfinite(o.max_time_us)) {
+    throw std::invalid_argument("QpSolverOptions::max_time_us must be finite and >= 0");
   }
 }
 

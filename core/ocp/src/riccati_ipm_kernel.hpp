@@ -174,6 +174,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     if (!accept_solve_inputs(qp, solution, dims_, report, [&] { return load(qp); })) {
       return report;
     }
+    const QpTimeBudget budget(options_.max_time_us);
     bool warm = options_.warm_start;
     start(qp, solution, warm);
 
@@ -203,6 +204,10 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       if (iteration == options_.max_iterations) {
         return finish(qp, solution, report, iteration, QpStatus::max_iterations,
                       "iteration limit reached before the KKT residual met the tolerance");
+      }
+      if (budget.spent(iteration)) {
+        return finish(qp, solution, report, iteration, QpStatus::max_time_reached,
+                      kTimeBudgetMessage);
       }
       if (!factorize()) {
         return finish(qp, solution, report, iteration, QpStatus::numerical_error,
@@ -681,10 +686,11 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       report.solution_usable = true;
       return report;
     }
-    // At the iteration limit, and when a factorisation fails after the first step (the iterate
-    // is then the last finite one: the failed factorisation has not moved it), the iterate is
-    // returned with its residual, usable when its dynamics and bounds are nearly met.
-    if (status == QpStatus::max_iterations ||
+    // At the iteration limit or the time budget, and when a factorisation fails after the first
+    // step (the iterate is then the last finite one: the failed factorisation has not moved
+    // it), the iterate is returned with its residual, usable when its dynamics and bounds are
+    // nearly met.
+    if (status == QpStatus::max_iterations || status == QpStatus::max_time_reached ||
         (status == QpStatus::numerical_error && iterations > 0)) {
       residuals();  // rx_[0] of the final iterate, for lam_initial.
       export_solution(solution);

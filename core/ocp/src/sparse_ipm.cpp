@@ -140,6 +140,7 @@ class SparseIpmSolver::Impl {
     QpSolveReport report;
     qp_ = &qp;
     load(qp);
+    const QpTimeBudget budget(options_.max_time_us);
     start(qp, solution);
     for (int iteration = 0;; ++iteration) {
       const double internal = residuals();
@@ -157,6 +158,9 @@ class SparseIpmSolver::Impl {
       if (iteration == options_.max_iterations) {
         return finish(solution, report, iteration, QpStatus::max_iterations,
                       "iteration limit reached before the KKT residual met the tolerance");
+      }
+      if (budget.spent(iteration)) {
+        return finish(solution, report, iteration, QpStatus::max_time_reached, kTimeBudgetMessage);
       }
       hessian_ = lam_lower_.cwiseQuotient(s_lower_) + lam_upper_.cwiseQuotient(s_upper_);
       assemble(false);
@@ -491,7 +495,7 @@ class SparseIpmSolver::Impl {
       report.solution_usable = true;
       return report;
     }
-    if (status == QpStatus::max_iterations) {
+    if (status == QpStatus::max_iterations || status == QpStatus::max_time_reached) {
       export_solution(solution);
       const KktResiduals parts = kkt_residuals(*qp_, solution);
       report.kkt_residual = parts.max();

@@ -79,7 +79,7 @@ TEST(NmpcController, NamesItsDiagnosticsAndFillsThemAfterATick) {
   ASSERT_TRUE(controller.configure(defaults_of(NmpcController::schema()), context_for(circle)));
   EXPECT_EQ(controller.diagnostic_names(),
             (std::vector<std::string>{"qp_iterations", "kkt_residual", "status", "cost",
-                                      "reinitialisations"}));
+                                      "reinitialisations", "qp_timeouts"}));
   runtime::Estimate estimate;
   estimate.state = circle.at(0.0).state;
   estimate.parameters = model::full_traction(0.0);
@@ -89,7 +89,7 @@ TEST(NmpcController, NamesItsDiagnosticsAndFillsThemAfterATick) {
   const runtime::TickStatus status =
       controller.feedback({0.0, &estimate, &circle, &previous}, command);
   ASSERT_TRUE(status.usable()) << status.message;
-  std::array<double, 5> values{};
+  std::array<double, 6> values{};
   controller.diagnostics(values);
   EXPECT_GE(values[0], 1.0);  // QP iterations
   EXPECT_LE(values[0], controller.settings().qp_max_iterations);
@@ -97,6 +97,7 @@ TEST(NmpcController, NamesItsDiagnosticsAndFillsThemAfterATick) {
   EXPECT_EQ(values[2], 0.0);                                 // QpStatus::converged
   EXPECT_GT(values[3], 0.0);                                 // cost
   EXPECT_EQ(values[4], 1.0);                                 // the start's rollout
+  EXPECT_EQ(values[5], 0.0);                                 // no time budget
 }
 
 TEST(NmpcController, ANonFiniteEstimateFailsAndLeavesTheCommandUntouched) {

@@ -12,3 +12,6 @@ furrow_add_test(furrow_qp_tolerance_sweep_test
 furrow_add_test(furrow_qp_recorder_test
   SOURCES qp_recorder_test.cpp
   LIBRARIES Furrow::ocp TIMEOUT 60)
+furrow_add_test(furrow_qp_time_budget_test
+  SOURCES qp_time_budget_test.cpp
+  LIBRARIES Furrow::ocp TIMEOUT 60)

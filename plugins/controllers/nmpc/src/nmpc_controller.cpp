@@ -30,6 +30,7 @@ runtime::Status NmpcController::configure(const runtime::ParameterSet& parameter
       qp_options.max_iterations = settings.qp_max_iterations;
       qp_options.tolerance = settings.qp_tolerance;
       qp_options.warm_start = settings.qp_warm_start;
+      qp_options.max_time_us = settings.qp_max_time_us;
       rti = std::make_unique<ocp::RtiSolver>(problem->ocp(), std::move(qp_solver), qp_options,
                                              ocp::RtiOptions{ocp::ShiftTail::zero_input});
     } else {
@@ -95,13 +96,16 @@ void NmpcController::cleanup() noexcept {
 }
 
 std::vector<std::string> NmpcController::diagnostic_names() const {
-  return {"qp_iterations", "kkt_residual", "status", "cost", "reinitialisations"};
+  return {"qp_iterations", "kkt_residual", "status", "cost", "reinitialisations", "qp_timeouts"};
 }
 
 void NmpcController::diagnostics(std::span<double> values) const noexcept {
-  const double row[] = {static_cast<double>(last_result_.iterations), last_result_.kkt_residual,
-                        static_cast<double>(last_status_), last_result_.cost,
-                        static_cast<double>(reinitialisations_)};
+  const double row[] = {static_cast<double>(last_result_.iterations),
+                        last_result_.kkt_residual,
+                        static_cast<double>(last_status_),
+                        last_result_.cost,
+                        static_cast<double>(reinitialisations_),
+                        static_cast<double>(qp_timeouts_)};
   for (std::size_t i = 0; i < values.size() && i < std::size(row); ++i) values[i] = row[i];
 }
 
@@ -196,6 +200,7 @@ TickStatus NmpcController::feedback(const runtime::ControlRequest& request,
     last_result_ = rti_->feedback(z0);
     last_status_ = static_cast<int>(rti_->last_qp_status());
     qp_recorder_.offer(rti_->qp(), rti_->qp_solution());
+    if (last_result_.termination == ocp::OcpTermination::max_time_reached) ++qp_timeouts_;
     if (!last_result_.usable) {
       guess_valid_ = false;
       return TickStatus::failed("nmpc: the QP failed; the guess is rebuilt next tick");
@@ -221,6 +226,9 @@ TickStatus NmpcController::feedback(const runtime::ControlRequest& request,
   command.mode = runtime::CommandMode::run;
   if (last_result_.termination == ocp::OcpTermination::max_iterations) {
     return TickStatus::degraded("nmpc: the solver hit its iteration limit");
+  }
+  if (last_result_.termination == ocp::OcpTermination::max_time_reached) {
+    return TickStatus::degraded("nmpc: the QP hit its time budget (qp.max_time_us)");
   }
   return TickStatus::ok();
 }

@@ -197,6 +197,10 @@ runtime::ParameterSchema nmpc_parameter_schema() {
                           "QP iteration limit per tick"));
   schema.add(real_spec(keys::kQpTolerance, d.qp_tolerance, 1e-14, 1.0, "",
                        "QP KKT residual tolerance (max-norm)"));
+  schema.add(real_spec(keys::kQpMaxTime, d.qp_max_time_us, 0.0, 1e7, "us",
+                       "wall-time budget of each tick's QP (0: none): when spent, the QP's "
+                       "iterate is used if its dynamics and bounds are met (a degraded tick, "
+                       "status max_time_reached), otherwise the tick fails"));
   schema.add(ParameterSpec{.key = keys::kQpWarmStart,
                            .type = ParameterType::boolean,
                            .default_value = d.qp_warm_start,
@@ -251,6 +255,7 @@ runtime::Status read_settings(const runtime::ParameterSet& parameters, double pe
     s.qp_solver = parameters.string(keys::kQpSolver);
     s.qp_max_iterations = static_cast<int>(parameters.integer(keys::kQpMaxIterations));
     s.qp_tolerance = parameters.real(keys::kQpTolerance);
+    s.qp_max_time_us = parameters.real(keys::kQpMaxTime);
     s.qp_warm_start = parameters.boolean(keys::kQpWarmStart);
     read_qp_record(parameters, s);
     s.ipopt_max_iterations = static_cast<int>(parameters.integer(keys::kIpoptMaxIterations));

@@ -10,12 +10,13 @@
 namespace furrow::ocp {
 
 enum class OcpTermination : int {
-  converged = 0,        ///< KKT residual below tolerance.
-  max_iterations = 1,   ///< Iteration limit; the iterate is finite and feasible enough to use.
-  infeasible = 2,       ///< Bounds inconsistent or no feasible point found.
-  non_finite = 3,       ///< NaN or infinity in the data, the iterate or the step.
-  numerical_error = 4,  ///< Factorisation or line search failed.
-  invalid_input = 5,    ///< Dimensions differ from setup, or the call came out of order.
+  converged = 0,         ///< KKT residual below tolerance.
+  max_iterations = 1,    ///< Iteration limit; the iterate is finite and feasible enough to use.
+  infeasible = 2,        ///< Bounds inconsistent or no feasible point found.
+  non_finite = 3,        ///< NaN or infinity in the data, the iterate or the step.
+  numerical_error = 4,   ///< Factorisation or line search failed.
+  invalid_input = 5,     ///< Dimensions differ from setup, or the call came out of order.
+  max_time_reached = 6,  ///< The QP's time budget ran out; the iterate is usable (as above).
 };
 
 std::string_view ocp_termination_name(OcpTermination termination) noexcept;

@@ -16,6 +16,8 @@ enum class QpStatus : int {
   non_finite = 3,       ///< NaN or infinity appeared in data or iterates.
   numerical_error = 4,  ///< Factorisation failed.
   invalid_input = 5,    ///< Dimensions differ from setup.
+  /// QpSolverOptions::max_time_us spent first; solution may still be usable (see report).
+  max_time_reached = 6,
 };
 
 std::string_view qp_status_name(QpStatus status) noexcept;
@@ -28,6 +30,10 @@ struct QpSolverOptions {
   /// block of sparse_ipm's KKT matrix) so that PSD Q with zero rows stays factorisable. The
   /// iterates are corrected against the unregularised residuals, so the solution is unaffected.
   double regularization = 1e-10;
+  /// Wall-time budget of one solve in microseconds (0: none), like acados' timeout: no new
+  /// iteration starts that would, at the pace of the ones before, end past it. The first
+  /// iteration always runs; the iterate is then returned with max_time_reached.
+  double max_time_us = 0.0;
 };
 
 struct QpSolveReport {
@@ -37,7 +43,8 @@ struct QpSolveReport {
   /// qp_objective() of the returned solution; RtiSolver builds the NLP cost from it.
   double objective = 0.0;
   std::string_view message{};  ///< String literal.
-  /// Usable by a controller: converged, or max_iterations with a finite, feasible iterate.
+  /// Usable by a controller: converged, or max_iterations / max_time_reached with a finite,
+  /// feasible iterate.
   bool solution_usable = false;
 };
 
@@ -84,7 +91,8 @@ struct QpDataCheck {
 QpDataCheck check_qp_data(const OcpQp& qp, const OcpQpDimensions& dimensions) noexcept;
 
 /// Throws std::invalid_argument naming the field when horizon < 1, nx < 1, nu < 0,
-/// max_iterations < 1, tolerance <= 0 or regularization < 0 (non-finite values included).
+/// max_iterations < 1, tolerance <= 0, regularization < 0 or max_time_us < 0 (non-finite values
+/// included).
 void require_valid_setup(const OcpQpDimensions& dimensions, const QpSolverOptions& options);
 
 }  // namespace furrow::ocp

@@ -48,6 +48,8 @@ class NmpcController final : public runtime::Controller {
   const ocp::OcpSolveResult& last_result() const noexcept { return last_result_; }
   /// How often the guess was rebuilt from the estimate (start, jump, failure).
   long reinitialisations() const noexcept { return reinitialisations_; }
+  /// Ticks whose QP stopped at qp.max_time_us (usable or not).
+  long qp_timeouts() const noexcept { return qp_timeouts_; }
 
  private:
   bool estimate_jumped(const AugmentedState& z0) const noexcept;
@@ -72,6 +74,7 @@ class NmpcController final : public runtime::Controller {
   ocp::OcpSolveResult last_result_{};
   int last_status_ = 0;
   long reinitialisations_ = 0;
+  long qp_timeouts_ = 0;
 };
 
 }  // namespace furrow::nmpc

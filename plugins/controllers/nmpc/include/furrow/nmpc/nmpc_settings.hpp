@@ -60,6 +60,8 @@ struct NmpcSettings {
   std::string qp_solver = "riccati_ipm";
   int qp_max_iterations = 30;
   double qp_tolerance = 1e-6;
+  /// Wall-time budget of each tick's QP (QpSolverOptions::max_time_us); 0: none.
+  double qp_max_time_us = 0.0;
   /// Start each QP from the last QP's multipliers shifted with the iterate (RtiSolver).
   bool qp_warm_start = true;
   /// Where the QP of every qp_record_every-th tick goes (docs/qp-file-format.md, a QP sequence
@@ -106,6 +108,7 @@ inline constexpr const char* kQpSolver = "qp_solver";
 inline constexpr const char* kQpMaxIterations = "qp.max_iterations";
 inline constexpr const char* kQpTolerance = "qp.tolerance";
 inline constexpr const char* kQpWarmStart = "qp.warm_start";
+inline constexpr const char* kQpMaxTime = "qp.max_time_us";
 inline constexpr const char* kQpRecordFile = "qp.record_file";
 inline constexpr const char* kQpRecordEvery = "qp.record_every";
 inline constexpr const char* kQpRecordMax = "qp.record_max";

@@ -1,0 +1,104 @@
+// QpSolverOptions::max_time_us bounds a solve: once another iteration would end past the
+// budget, both backends stop with max_time_reached and return the iterate with its residual
+// (usable when its dynamics and bounds are met). A budget too small for any second iteration
+// makes the outcome deterministic: exactly one iteration.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "furrow/ocp/qp_file.hpp"
+#include "furrow/ocp/qp_solver.hpp"
+
+namespace furrow::ocp {
+namespace {
+
+// Far below one iteration's time: the first iteration runs (always), no second.
+constexpr double kNoTimeForASecondIteration_us = 1e-3;
+
+OcpQp shared_qp() {
+  QpFileContents contents;
+  const QpFileStatus status = read_qp_file(
+      std::filesystem::path(FURROW_SOURCE_DIR) / "tests/unit/qp/data/nmpc_offset_start_n200.qp",
+      contents);
+  EXPECT_TRUE(status.ok) << status.message;
+  return contents.qp;
+}
+
+QpSolveReport solve(const std::string& backend, const OcpQp& qp, const QpSolverOptions& options,
+                    OcpQpSolution& solution) {
+  auto solver = make_qp_solver(backend);
+  solver->setup(qp.dims, options);
+  return solver->solve(qp, solution);
+}
+
+class QpTimeBudget : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(QpTimeBudget, AColdStartStopsAfterOneIterationWithTheIterateAndItsResidual) {
+  const OcpQp qp = shared_qp();
+  QpSolverOptions options;
+  options.tolerance = 1e-10;
+  options.max_time_us = kNoTimeForASecondIteration_us;
+  OcpQpSolution solution(qp.dims);
+  const QpSolveReport report = solve(GetParam(), qp, options, solution);
+  EXPECT_EQ(report.status, QpStatus::max_time_reached);
+  EXPECT_EQ(report.message,
+            "time budget (max_time_us) spent before the KKT residual met the tolerance");
+  EXPECT_EQ(report.iterations, 1);
+  EXPECT_NEAR(report.kkt_residual, kkt_residual(qp, solution), 1e-9);
+  EXPECT_GT(report.kkt_residual, 1e-3);  // one step from the cold start is far from done
+}
+
+TEST_P(QpTimeBudget, AWarmStartNearTheSolutionReturnsAUsableIterate) {
+  const OcpQp qp = shared_qp();
+  OcpQpSolution solution(qp.dims);
+  QpSolverOptions options;
+  options.tolerance = 1e-6;
+  ASSERT_EQ(solve(GetParam(), qp, options, solution).status, QpStatus::converged);
+  // Beyond round-off (the residuals stop near 1e-13): one warm step cannot converge.
+  options.tolerance = 1e-15;
+  options.warm_start = true;
+  options.max_time_us = kNoTimeForASecondIteration_us;
+  const QpSolveReport report = solve(GetParam(), qp, options, solution);
+  EXPECT_EQ(report.status, QpStatus::max_time_reached);
+  EXPECT_EQ(report.iterations, 1);
+  EXPECT_TRUE(report.solution_usable);
+  EXPECT_LE(kkt_residuals(qp, solution).dynamics, 1e-6);
+}
+
+// Negative control: with a budget of 10 s (or none) the same solve converges in 8 iterations.
+TEST_P(QpTimeBudget, AGenerousBudgetChangesNothing) {
+  const OcpQp qp = shared_qp();
+  for (const double budget_us : {0.0, 1e7}) {
+    QpSolverOptions options;
+    options.tolerance = 1e-10;
+    options.max_time_us = budget_us;
+    OcpQpSolution solution(qp.dims);
+    const QpSolveReport report = solve(GetParam(), qp, options, solution);
+    EXPECT_EQ(report.status, QpStatus::converged) << budget_us;
+    EXPECT_EQ(report.iterations, 8);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, QpTimeBudget, ::testing::Values("riccati_ipm", "sparse_ipm"));
+
+TEST(QpTimeBudgetSetup, RefusesANegativeOrNonFiniteBudget) {
+  const OcpQpDimensions dims{5, 2, 1};
+  for (const double budget_us : {-1.0, std::numeric_limits<double>::infinity()}) {
+    QpSolverOptions options;
+    options.max_time_us = budget_us;
+    auto solver = make_qp_solver("riccati_ipm");
+    try {
+      solver->setup(dims, options);
+      FAIL() << "accepted max_time_us = " << budget_us;
+    } catch (const std::invalid_argument& error) {
+      EXPECT_STREQ(error.what(), "QpSolverOptions::max_time_us must be finite and >= 0");
+    }
+  }
+  EXPECT_EQ(qp_status_name(QpStatus::max_time_reached), "max_time_reached");
+}
+
+}  // namespace
+}  // namespace furrow::ocp
