@@ -16,7 +16,8 @@ namespace {
 struct Column {
   std::string plugin;
   std::string role;  ///< "estimator" or "controller".
-  MeanMax prepare_us, feedback_us;
+  TimeDistribution prepare_us, feedback_us;
+  TimeDistribution latency_us;  ///< Sensor to command, of the run that measured the plugin.
   std::string config;
 };
 
@@ -58,12 +59,13 @@ int bench_command(const std::vector<std::string>& configs,
       std::cerr << "furrow bench: " << config << " failed (exit code " << code << ")\n";
       return code;
     }
-    auto add = [&](const std::string& plugin, const std::string& role, const MeanMax& prepare,
-                   const MeanMax& feedback) {
+    const TimeDistribution& latency = record.report.timing.feedback_latency_us;
+    auto add = [&](const std::string& plugin, const std::string& role,
+                   const TimeDistribution& prepare, const TimeDistribution& feedback) {
       for (const auto& column : columns) {
         if (column.plugin == plugin && column.role == role) return;
       }
-      columns.push_back({plugin, role, prepare, feedback, config});
+      columns.push_back({plugin, role, prepare, feedback, latency, config});
     };
     add(record.identity.estimator_type, "estimator", record.report.timing.est_prepare_us,
         record.report.timing.est_feedback_us);
@@ -73,8 +75,9 @@ int bench_command(const std::vector<std::string>& configs,
 
   constexpr int kLabel = 24;
   constexpr int kCell = 14;
-  std::cout << "\nExecution times of the installed strategies (cf. the paper's Table I), mean "
-               "over each run, in us\n\n";
+  std::cout << "\nExecution times of the installed strategies (cf. the paper's Table I), in us: "
+               "mean over each run, then its percentiles and max (the feedback latency is the "
+               "sensor-to-command time of the run that measured the plugin)\n\n";
   std::cout << "  " << std::left << std::setw(kLabel) << "" << std::right;
   for (const auto& column : columns) std::cout << std::setw(kCell) << column.plugin;
   std::cout << "\n";
@@ -87,8 +90,15 @@ int bench_command(const std::vector<std::string>& configs,
   row("Feedback step", [](const Column& c) { return fixed(c.feedback_us.mean(), 1); });
   row("Overall",
       [](const Column& c) { return fixed(c.prepare_us.mean() + c.feedback_us.mean(), 1); });
+  row("Preparation (p50)", [](const Column& c) { return fixed(c.prepare_us.p50(), 1); });
+  row("Preparation (p99)", [](const Column& c) { return fixed(c.prepare_us.p99(), 1); });
   row("Preparation (max)", [](const Column& c) { return fixed(c.prepare_us.max(), 1); });
+  row("Feedback (p50)", [](const Column& c) { return fixed(c.feedback_us.p50(), 1); });
+  row("Feedback (p99)", [](const Column& c) { return fixed(c.feedback_us.p99(), 1); });
   row("Feedback (max)", [](const Column& c) { return fixed(c.feedback_us.max(), 1); });
+  row("Feedback latency (p50)", [](const Column& c) { return fixed(c.latency_us.p50(), 1); });
+  row("Feedback latency (p99)", [](const Column& c) { return fixed(c.latency_us.p99(), 1); });
+  row("Feedback latency (max)", [](const Column& c) { return fixed(c.latency_us.max(), 1); });
   auto paper = [](const Column& c, bool prepare) {
     const auto found = paper_table().find(c.plugin);
     if (found == paper_table().end()) return std::string("");

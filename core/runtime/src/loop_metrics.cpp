@@ -6,7 +6,7 @@ namespace furrow::runtime {
 
 namespace {
 
-void add_finite(MeanMax& accumulator, double value) noexcept {
+void add_finite(TimeDistribution& accumulator, double value) noexcept {
   if (std::isfinite(value)) accumulator.add(value);
 }
 

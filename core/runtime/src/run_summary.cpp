@@ -14,8 +14,9 @@ namespace furrow::runtime {
 
 namespace {
 
-std::string phase_json(const MeanMax& phase) {
-  return "{\"mean\": " + json_number(phase.mean()) + ", \"max\": " + json_number(phase.max()) + "}";
+std::string phase_json(const TimeDistribution& phase) {
+  return "{\"mean\": " + json_number(phase.mean()) + ", \"p50\": " + json_number(phase.p50()) +
+         ", \"p99\": " + json_number(phase.p99()) + ", \"max\": " + json_number(phase.max()) + "}";
 }
 
 const char* outcome_name(RunOutcome outcome) {
@@ -143,9 +144,14 @@ void print_result_table(std::ostream& out, const RunIdentity& identity, const Ru
   row("", "estimator", "controller", "");
   row("preparation (mean)", us(t.est_prepare_us.mean()), us(t.ctl_prepare_us.mean()), "");
   row("feedback (mean)", us(t.est_feedback_us.mean()), us(t.ctl_feedback_us.mean()), "");
+  row("preparation (p50, p99)", us(t.est_prepare_us.p50()) + ", " + us(t.est_prepare_us.p99()),
+      us(t.ctl_prepare_us.p50()) + ", " + us(t.ctl_prepare_us.p99()), "");
+  row("feedback (p50, p99)", us(t.est_feedback_us.p50()) + ", " + us(t.est_feedback_us.p99()),
+      us(t.ctl_feedback_us.p50()) + ", " + us(t.ctl_feedback_us.p99()), "");
   row("preparation (max)", us(t.est_prepare_us.max()), us(t.ctl_prepare_us.max()), "");
   row("feedback (max)", us(t.est_feedback_us.max()), us(t.ctl_feedback_us.max()), "");
   out << "\n  feedback latency " << us(t.feedback_latency_us.mean()) << " us mean, "
+      << us(t.feedback_latency_us.p50()) << " p50, " << us(t.feedback_latency_us.p99()) << " p99, "
       << us(t.feedback_latency_us.max()) << " us max; deadline misses " << report.deadline_misses
       << "; overruns " << report.overruns << "; fallbacks " << report.fallbacks << "; faults "
       << report.faults << "\n";

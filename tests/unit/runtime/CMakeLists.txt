@@ -37,3 +37,5 @@ furrow_add_test(run_output_files_test SOURCES run_directory_test.cpp csv_log_wri
 if(TARGET run_output_files_test)
   target_include_directories(run_output_files_test PRIVATE "${RUNTIME_PRIVATE_INCLUDE}")
 endif()
+furrow_add_test(time_distribution_test SOURCES time_distribution_test.cpp
+  LIBRARIES Furrow::runtime TIMEOUT 60)

@@ -31,8 +31,8 @@ namespace furrow::runtime {
 enum class RunOutcome { completed, interrupted, fault, sensor_timeout, too_many_fallbacks };
 
 struct PhaseTimes {
-  MeanMax hw_read_us, est_feedback_us, ctl_feedback_us, hw_write_us, est_prepare_us, ctl_prepare_us,
-      prepare_us, feedback_latency_us, tick_compute_us, jitter_us;
+  TimeDistribution hw_read_us, est_feedback_us, ctl_feedback_us, hw_write_us, est_prepare_us,
+      ctl_prepare_us, prepare_us, feedback_latency_us, tick_compute_us, jitter_us;
 };
 
 /// The safe stop written when the run ended (whatever ended it).
