@@ -1,6 +1,5 @@
-// The LMPC's model of its actuators: one lag step in closed form against the simulated
-// vehicle's actuator ODE, and the observer that predicts from the last command and blends in
-// the measured positions.
+// The LMPC's actuator observer: it predicts from the last command (the lag step itself is
+// tests/unit/model/actuator_response_test.cpp) and blends in the measured positions.
 
 #include "furrow/lmpc/actuator_observer.hpp"
 
@@ -14,37 +13,6 @@ namespace {
 
 namespace fm = furrow::model;
 namespace fr = furrow::runtime;
-
-/// a' = clamp((target - a) / T, -R, R) (docs/sim.md) by RK4 at 0.1 ms.
-double integrate_actuator(double a, double target, const ActuatorModel& m, double period_s) {
-  auto rate = [&](double p) {
-    return std::clamp((target - p) / m.time_constant_s, -m.rate_limit, m.rate_limit);
-  };
-  constexpr int kSteps = 2000;
-  const double h = period_s / kSteps;
-  for (int i = 0; i < kSteps; ++i) {
-    const double k1 = rate(a), k2 = rate(a + 0.5 * h * k1), k3 = rate(a + 0.5 * h * k2),
-                 k4 = rate(a + h * k3);
-    a += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  }
-  return a;
-}
-
-TEST(LaggedActuatorStep, IsTheSimulatedActuatorAfterOnePeriod) {
-  const ActuatorModel steering{0.3, 0.5};
-  // A small step (pure lag), one that ramps part of the period, one that ramps all of it, and
-  // each downwards.
-  for (const double target : {0.05, 0.2, 0.6, -0.05, -0.2, -0.6}) {
-    SCOPED_TRACE(target);
-    EXPECT_NEAR(lagged_actuator_step(0.0, target, steering, 0.2),
-                integrate_actuator(0.0, target, steering, 0.2), 1e-7);
-  }
-  // Ramping the whole period moves exactly rate x period.
-  EXPECT_DOUBLE_EQ(lagged_actuator_step(0.0, 0.6, steering, 0.2), 0.1);
-  // Without a lag the actuator moves at its rate up to the target.
-  EXPECT_DOUBLE_EQ(lagged_actuator_step(0.0, 0.05, {0.0, 0.5}, 0.2), 0.05);
-  EXPECT_DOUBLE_EQ(lagged_actuator_step(0.0, 0.6, {0.0, 0.5}, 0.2), 0.1);
-}
 
 struct ObserverCase {
   ActuatorObserver observer;

@@ -5,3 +5,6 @@ furrow_add_test(adaptive_kinematic_model_test
 furrow_add_test(trigonometry_test
   SOURCES trigonometry_test.cpp
   LIBRARIES Furrow::model)
+furrow_add_test(actuator_response_test
+  SOURCES actuator_response_test.cpp
+  LIBRARIES Furrow::model)

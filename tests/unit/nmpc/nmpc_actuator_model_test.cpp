@@ -116,14 +116,6 @@ TEST(NmpcActuatorModel, ThePredictionStartsFromTheMeasuredActuatorPositions) {
 }
 
 TEST(NmpcActuatorModel, TheObserverFollowsTheLagAndTheRateLimitOfTheSimulatedActuator) {
-  const ActuatorLag steering{0.3, 0.5};
-  // A small step is a pure lag: 1 - exp(-0.2 / 0.3) of it after 0.2 s.
-  EXPECT_NEAR(advance_actuator(0.0, 0.05, steering, 0.2), 0.05 * (1.0 - std::exp(-0.2 / 0.3)),
-              1e-12);
-  // A large one ramps at 0.5 rad/s while the gap exceeds R T = 0.15 rad.
-  EXPECT_NEAR(advance_actuator(0.0, 0.5, steering, 0.2), 0.1, 1e-12);
-  // Ramp for (0.2 - 0.15) / 0.5 = 0.1 s to 0.05, then the lag for 0.1 s on the 0.15 rad gap.
-  EXPECT_NEAR(advance_actuator(0.0, 0.2, steering, 0.2), 0.2 - 0.15 * std::exp(-0.1 / 0.3), 1e-12);
   NmpcSettings settings;
   settings.actuator_measurement_gain = 0.25;
   ActuatorObserver observer(settings, 0.2);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "furrow/model/actuator_response.hpp"
+
 namespace furrow::lmpc {
 
 namespace fm = furrow::model;
@@ -13,26 +15,6 @@ namespace {
 constexpr int kOutputOf[fm::kInputSize] = {fm::output::delta_t, fm::output::delta_i,
                                            fm::output::hp};
 }  // namespace
-
-double lagged_actuator_step(double position_now, double target, const ActuatorModel& model,
-                            double period_s) noexcept {
-  const double gap = target - position_now;
-  const double side = gap < 0.0 ? -1.0 : 1.0;
-  const double rate = model.rate_limit;
-  if (model.time_constant_s <= 0.0) {
-    return position_now + side * std::min(std::abs(gap), rate * period_s);
-  }
-  // Rate-limited while |gap| > R T, then the pure lag.
-  const double ramp_s = (std::abs(gap) - rate * model.time_constant_s) / rate;
-  if (ramp_s >= period_s) return position_now + side * rate * period_s;
-  double remaining_gap = gap;
-  double lag_s = period_s;
-  if (ramp_s > 0.0) {
-    remaining_gap = side * rate * model.time_constant_s;
-    lag_s -= ramp_s;
-  }
-  return target - remaining_gap * std::exp(-lag_s / model.time_constant_s);
-}
 
 void ActuatorObserver::configure(const ActuatorModels& models, const ActuatorBounds& bounds,
                                  double period_s) {
@@ -69,7 +51,8 @@ const fm::InputVector& ActuatorObserver::update(const fr::Command* previous,
   if (initialised_ && previous != nullptr) {
     const fm::InputVector targets = targets_of(*previous);
     for (int i = 0; i < fm::kInputSize; ++i)
-      positions_(i) = lagged_actuator_step(positions_(i), targets(i), models_[i], period_s_);
+      positions_(i) = fm::lagged_actuator_position(positions_(i), targets(i), models_[i].rate_limit,
+                                                   models_[i].time_constant_s, period_s_);
   }
   for (int i = 0; i < fm::kInputSize; ++i) {
     const int output = kOutputOf[i];

@@ -1,22 +1,10 @@
 #include "furrow/nmpc/actuator_observer.hpp"
 
-#include <algorithm>
 #include <cmath>
 
-namespace furrow::nmpc {
+#include "furrow/model/actuator_response.hpp"
 
-double advance_actuator(double position, double command, const ActuatorLag& lag,
-                        double elapsed_s) noexcept {
-  const double gap = command - position;
-  const double direction = gap < 0.0 ? -1.0 : 1.0;
-  const double rate = lag.rate_limit_per_s;
-  // Rate-limited while |gap| / T > R, i.e. until the gap has shrunk to R T; a lag after that.
-  const double ramp_s = std::max(0.0, std::abs(gap) - rate * lag.time_constant_s) / rate;
-  if (ramp_s >= elapsed_s) return position + direction * rate * elapsed_s;
-  const double after_ramp = position + direction * rate * ramp_s;
-  if (!(lag.time_constant_s > 0.0)) return command;
-  return command - (command - after_ramp) * std::exp(-(elapsed_s - ramp_s) / lag.time_constant_s);
-}
+namespace furrow::nmpc {
 
 ActuatorObserver::ActuatorObserver(const NmpcSettings& settings, double period_s)
     : lags_(settings.actuators),
@@ -33,7 +21,9 @@ model::InputVector ActuatorObserver::update(const runtime::Measurement* measurem
     const bool measured = measurement != nullptr && measurement->valid[output] &&
                           std::isfinite(measurement->values(output));
     const double predicted =
-        initialised_ ? advance_actuator(held_(i), previous_command(i), lags_[i], period_s_)
+        initialised_ ? model::lagged_actuator_position(held_(i), previous_command(i),
+                                                       lags_[i].rate_limit_per_s,
+                                                       lags_[i].time_constant_s, period_s_)
                      : previous_command(i);
     if (!measured) {
       held_(i) = predicted;

@@ -2,8 +2,9 @@
 // Where the actuators are now. The simulated vehicle's actuators (docs/sim.md) follow their
 // targets with a first-order lag whose speed is capped by a rate limit, so on a big step the
 // steering sits far from its command for a second or more; the LMPC predicts from where they are.
-// The observer steps the lag model under the command written last tick and blends the result
-// with the measured positions (y's delta^t, delta^i, HP, each with its own noise).
+// The observer steps the lag model (furrow/model/actuator_response.hpp) under the command written
+// last tick and blends the result with the measured positions (y's delta^t, delta^i, HP, each with
+// its own noise).
 
 #include "furrow/lmpc/input_transform.hpp"
 #include "furrow/lmpc/lmpc_settings.hpp"
@@ -11,11 +12,6 @@
 #include "furrow/runtime/signals.hpp"
 
 namespace furrow::lmpc {
-
-/// Position of one actuator `period_s` after `position_now` under `target` (already within the
-/// actuator's range): a' = clamp((target - a) / T, -R, R), in closed form; T = 0 moves at R.
-double lagged_actuator_step(double position_now, double target, const ActuatorModel& model,
-                            double period_s) noexcept;
 
 class ActuatorObserver {
  public:

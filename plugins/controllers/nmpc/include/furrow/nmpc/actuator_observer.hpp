@@ -2,7 +2,8 @@
 // What the actuators hold at t_k, the start of every prediction. A lagged, rate-limited
 // actuator does not hold the last command: the sim's steering needs 0.2 s to cover half a
 // small step and 2.4 s from stop to stop. The observer runs the actuator model
-//   a' = clamp((c - a) / T, -R, R)    (exactly, over one control period, from the last command c)
+//   a' = clamp((c - a) / T, -R, R)    (furrow/model/actuator_response.hpp, over one control
+//                                      period, from the last command c)
 // and corrects it by the measured positions: a = a_pred + g (y - a_pred), so the prediction
 // starts from where the actuator is without taking the measurement's noise at full weight.
 
@@ -13,10 +14,6 @@
 #include "furrow/runtime/signals.hpp"
 
 namespace furrow::nmpc {
-
-/// The actuator's position after `elapsed_s` under the target `command` from `position`.
-double advance_actuator(double position, double command, const ActuatorLag& lag,
-                        double elapsed_s) noexcept;
 
 class ActuatorObserver {
  public:
