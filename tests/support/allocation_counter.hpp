@@ -56,8 +56,12 @@ inline long gated_allocations_of_an_eigen_temporary() {
 }  // namespace furrow::testing
 
 #if defined(__SANITIZE_ADDRESS__)
-// AddressSanitizer owns malloc; it calls this hook for every allocation instead.
-#include <sanitizer/allocator_interface.h>
+// AddressSanitizer owns malloc; it calls this hook for every allocation instead. The hook is
+// declared here because GCC ships no sanitizer/allocator_interface.h (clang's compiler-rt does);
+// both sanitizer runtimes define it.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
+                                                         void (*free_hook)(const volatile void*));
 
 namespace furrow::testing {
 inline void sanitizer_malloc_hook(const volatile void*, std::size_t) {
