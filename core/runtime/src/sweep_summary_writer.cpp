@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "json_text.hpp"
+#include "sweep_glance.hpp"
 #include "sweep_summary.hpp"
 
 namespace furrow::runtime {
@@ -99,7 +100,9 @@ std::string markdown(const std::vector<CellSummary>& cells, const SweepTable& ta
                      const std::string& sweep_file) {
   const std::string as = "tracking.after_start.";
   std::ostringstream md;
-  md << "# Sweep " << sweep_file << "\n\nAfter the start transient (`run.settle_s`), mean over "
+  md << "# Sweep " << sweep_file << "\n\n"
+     << glance_markdown(cells, table)
+     << "## Every cell\n\nAfter the start transient (`run.settle_s`), mean over "
      << "the seeds (worst seed): errors in cm, steering at its stop in % of ticks; GNSS outages "
      << "(`run.gnss_outage_min_s` and longer) and their recoveries are left out of the tracking "
      << "columns and judged by the last: seconds from the fix's return until both bodies are "

@@ -27,7 +27,7 @@ foreach(target control_loop_test control_loop_parts_test plugin_containment_test
 endforeach()
 furrow_add_test(envelope_metrics_test SOURCES envelope_metrics_test.cpp gnss_outage_recovery_test.cpp
   LIBRARIES Furrow::runtime TIMEOUT 60)
-furrow_add_test(sweep_plan_test SOURCES sweep_plan_test.cpp LIBRARIES Furrow::runtime TIMEOUT 60)
+furrow_add_test(sweep_plan_test SOURCES sweep_plan_test.cpp sweep_glance_test.cpp LIBRARIES Furrow::runtime TIMEOUT 60)
 if(TARGET sweep_plan_test)
   target_include_directories(sweep_plan_test PRIVATE "${RUNTIME_PRIVATE_INCLUDE}")
 endif()
