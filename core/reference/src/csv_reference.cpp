@@ -28,6 +28,10 @@ constexpr std::string_view kExpectedHeader = "t,xt,yt,psit,xi,yi,psii,v,segment"
 constexpr double kTimeQuantumS = 1e-9;
 constexpr double kMinPeriodS = 1e-6;
 constexpr double kMaxRows = 1e7;
+// Beyond these the reference is a typo, not a field: times (s), positions (m), angles (rad)
+// within 1e7 (UTM northings fit), speeds within 100 m/s.
+constexpr double kMaxMagnitude = 1e7;
+constexpr double kMaxSpeedMps = 100.0;
 
 struct Field {
   std::string_view text;  ///< Trimmed.
@@ -157,6 +161,12 @@ Result<CsvReference> CsvReference::load(const std::filesystem::path& path) {
         return R::failure(at_cell(line_number, field.column) + "column " + quoted(kColumns[c]) +
                           ": " + quoted(field.text) +
                           (value ? " is not a finite number" : " is not a number"));
+      }
+      const double limit = c == 1 + model::state::v ? kMaxSpeedMps : kMaxMagnitude;
+      if (std::abs(*value) > limit) {
+        return R::failure(at_cell(line_number, field.column) + "column " + quoted(kColumns[c]) +
+                          ": " + quoted(field.text) + " is outside [-" + shortest(limit) + ", " +
+                          shortest(limit) + "]");
       }
       if (c == kTimeColumn) {
         time_s = *value;

@@ -189,15 +189,6 @@ PluginLibrary::PluginLibrary(std::unique_ptr<Impl> impl, const PluginDescriptor*
 
 PluginLibrary::~PluginLibrary() = default;
 
-TableCheckFunction* PluginLibrary::table_check() const noexcept {
-  try {
-    if (!impl_->library.has(kTableCheckSymbol)) return nullptr;
-    return &impl_->library.get_alias<TableCheckFunction>(kTableCheckSymbol);
-  } catch (...) {
-    return nullptr;  // an unreadable symbol is no check
-  }
-}
-
 PluginInfo PluginLibrary::info() const {
   return PluginInfo{descriptor_->type_name, descriptor_->kind, descriptor_->version,
                     descriptor_->summary, path_};

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "furrow/runtime/cli.hpp"
+#include "reference_assembly.hpp"
 
 namespace furrow::runtime {
 
@@ -13,21 +14,23 @@ constexpr std::array<std::string_view, 7> kTopLevelTables = {
     "run", "vehicle", "reference", "estimator", "controller", "hardware", "plugins"};
 constexpr std::array<std::string_view, 1> kSlotReservedKeys = {"type"};
 
-/// Runs the plugin's own check of its validated table (key files, dependent keys), if any.
-void check_table(const ConfigDocument& document, const PluginSlot& slot,
-                 const std::filesystem::path& config_directory,
-                 std::vector<ConfigError>& config_errors) {
-  TableCheckFunction* check = slot.library->table_check();
-  if (check == nullptr) return;
+/// Runs the plugin's validate hook on its schema-checked table: each issue becomes a config
+/// error at its key (an absent key, or the table as a whole, at the slot's table).
+void validate_slot(const ConfigDocument& document, const AssembledRun& run, const PluginSlot& slot,
+                   std::vector<ConfigError>& config_errors) {
+  ValidateFunction* validate = slot.library->descriptor().validate;
+  if (validate == nullptr) return;
   std::vector<ParameterIssue> issues;
   try {
-    issues = check(slot.parameters, config_directory);
+    issues = validate(slot.parameters, plugin_context(run, slot));
   } catch (const std::exception& failure) {
-    issues.push_back({"type", std::string("the plugin's table check failed: ") + failure.what()});
+    issues.push_back({"", std::string("the plugin's validate hook threw: ") + failure.what()});
+  } catch (...) {
+    issues.push_back({"", "the plugin's validate hook threw an unknown exception"});
   }
   for (const ParameterIssue& issue : issues) {
-    const std::string key = slot.instance_name + "." + issue.key;
-    // An absent key (a required file not named) is reported where its table is.
+    const std::string key =
+        issue.key.empty() ? slot.instance_name : slot.instance_name + "." + issue.key;
     const SourceLocation where = document.contains(key) ? document.location_of(key)
                                                         : document.location_of(slot.instance_name);
     config_errors.push_back({where, key, issue.message});
@@ -65,10 +68,10 @@ void resolve_path_parameters(const ConfigDocument& document, PluginSlot& slot,
   }
 }
 
-/// Locates a slot's plugin and validates the slot's table against its schema. A slot whose
-/// plugin cannot be loaded still gets its load error reported with the config's location.
-void assemble_slot(const ConfigDocument& document, const PluginLoader& loader, PluginSlot& slot,
-                   const std::filesystem::path& config_directory,
+/// Locates a slot's plugin and validates the slot's table against its schema; true when the
+/// table passed it. A slot whose plugin cannot be loaded still gets its load error reported
+/// with the config's location.
+bool assemble_slot(const ConfigDocument& document, const PluginLoader& loader, PluginSlot& slot,
                    std::vector<ConfigError>& config_errors, std::vector<std::string>& load_errors) {
   const std::string type_key = slot.instance_name + ".type";
   const std::optional<std::string> type = document.string_at(type_key);
@@ -81,7 +84,7 @@ void assemble_slot(const ConfigDocument& document, const PluginLoader& loader, P
                        " plugin's type name)"
                  : "missing required key (string): the " +
                        std::string(plugin_kind_name(slot.kind)) + " plugin's type name"});
-    return;
+    return false;
   }
   slot.type = *type;
   auto opened = loader.open(slot.type, slot.kind);
@@ -89,19 +92,28 @@ void assemble_slot(const ConfigDocument& document, const PluginLoader& loader, P
     const SourceLocation where = document.location_of(type_key);
     ConfigError error{where, type_key, opened.error().message};
     load_errors.push_back(error.to_string());
-    return;
+    return false;
   }
   slot.library = opened.value();
   const std::size_t errors_before = config_errors.size();
   slot.parameters = document.validate(slot.instance_name, slot.library->descriptor().schema(),
                                       config_errors, kSlotReservedKeys);
   resolve_path_parameters(document, slot, config_errors);
-  if (config_errors.size() == errors_before) {
-    check_table(document, slot, config_directory, config_errors);
-  }
+  return config_errors.size() == errors_before;
 }
 
 }  // namespace
+
+PluginContext plugin_context(const AssembledRun& run, const PluginSlot& slot) {
+  PluginContext context;
+  context.instance_name = slot.instance_name;
+  context.vehicle = run.vehicle;
+  context.period_s = run.run.period_s;
+  context.seed = run.run.seed;
+  context.reference = run.trajectory.get();
+  context.config_directory = run.config_directory;
+  return context;
+}
 
 AssemblyResult assemble_run(const std::filesystem::path& config_path,
                             const std::vector<std::string>& overrides) {
@@ -137,8 +149,13 @@ AssemblyResult assemble_run(const std::filesystem::path& config_path,
     if (assembled->reference.type == "csv" && assembled->reference.csv_path.empty()) {
       config_errors.push_back({document.location_of("reference.type"), "reference.path",
                                "missing required key (string): a CSV reference needs a path"});
+    } else {
+      assembled->trajectory = assemble_reference(document, assembled->reference, assembled->vehicle,
+                                                 assembled->run.envelope, config_errors);
     }
   }
+  // The plugins' validate hooks see what configure() will see, so only with sound core tables.
+  const bool core_sound = config_errors.empty();
   const auto config_paths =
       core_errors == 0
           ? plugin_paths_from(plugin_values, document.directory_of("plugins.search_paths"))
@@ -148,8 +165,16 @@ AssemblyResult assemble_run(const std::filesystem::path& config_path,
   assembled->hardware = {"hardware", PluginKind::hardware, {}, {}, {}};
   assembled->estimator = {"estimator", PluginKind::estimator, {}, {}, {}};
   assembled->controller = {"controller", PluginKind::controller, {}, {}, {}};
+  std::vector<PluginSlot*> valid_slots;
   for (PluginSlot* slot : {&assembled->hardware, &assembled->estimator, &assembled->controller}) {
-    assemble_slot(document, loader, *slot, assembled->config_directory, config_errors, load_errors);
+    if (assemble_slot(document, loader, *slot, config_errors, load_errors)) {
+      valid_slots.push_back(slot);
+    }
+  }
+  if (core_sound) {
+    for (const PluginSlot* slot : valid_slots) {
+      validate_slot(document, *assembled, *slot, config_errors);
+    }
   }
 
   for (const auto& error : config_errors) result.errors.push_back(error.to_string());

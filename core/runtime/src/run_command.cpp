@@ -10,7 +10,6 @@
 #include "furrow/runtime/cli.hpp"
 #include "furrow/runtime/control_loop.hpp"
 #include "furrow/runtime/managed_plugin.hpp"
-#include "furrow/runtime/reference_factory.hpp"
 #include "furrow/runtime/run_assembly.hpp"
 #include "furrow/runtime/run_summary.hpp"
 #include "run_directory.hpp"
@@ -64,23 +63,12 @@ std::optional<RunPlugins> create_plugins(const AssembledRun& run) {
                     std::move(controller.value())};
 }
 
-PluginContext shared_context(const AssembledRun& run, const reference::Reference& reference,
-                             const std::atomic<bool>& stop_requested) {
-  PluginContext context;
-  context.vehicle = run.vehicle;
-  context.period_s = run.run.period_s;
-  context.seed = run.run.seed;
-  context.reference = &reference;
-  context.config_directory = run.config_directory;
-  context.stop_requested = &stop_requested;
-  return context;
-}
-
-bool configure_plugins(RunPlugins& plugins, const AssembledRun& run, const PluginContext& shared) {
+bool configure_plugins(RunPlugins& plugins, const AssembledRun& run,
+                       const std::atomic<bool>& stop_requested) {
   auto configure = [&](auto& managed, const PluginSlot& slot) {
-    PluginContext own = shared;
-    own.instance_name = slot.instance_name;
-    const Status status = managed.configure(slot.parameters, own);
+    PluginContext context = plugin_context(run, slot);
+    context.stop_requested = &stop_requested;
+    const Status status = managed.configure(slot.parameters, context);
     if (!status) std::cerr << "furrow: " << status.message() << "\n";
     return static_cast<bool>(status);
   };
@@ -259,21 +247,14 @@ int run_command(const RunCommandOptions& options, RunRecord* record) {
   }
   const AssembledRun& run = *assembly.assembled;
 
-  std::string reference_error;
-  std::unique_ptr<reference::Reference> reference =
-      make_reference(run.reference, run.vehicle, reference_error);
-  if (!reference) {
-    std::cerr << "furrow: reference: " << reference_error << "\n";
-    return kExitConfig;
-  }
+  const reference::Reference& reference = *run.trajectory;
   std::optional<RunPlugins> plugins = create_plugins(run);
   if (!plugins) return kExitPluginLoad;
-  if (!configure_plugins(*plugins, run, shared_context(run, *reference, stop_requested)))
-    return kExitPluginSetup;
+  if (!configure_plugins(*plugins, run, stop_requested)) return kExitPluginSetup;
 
-  ControlLoop loop(run.run, participants_of(*plugins, run, *reference));
+  ControlLoop loop(run.run, participants_of(*plugins, run, reference));
   const std::uint64_t log_bytes =
-      planned_ticks(run.run, *reference) * loop.log_columns(true).size() * kLogCellBytes;
+      planned_ticks(run.run, reference) * loop.log_columns(true).size() * kLogCellBytes;
   int exit_code = kExitOk;
   const std::optional<RunDirectory> directory = prepare_outputs(options, run, log_bytes, exit_code);
   if (!directory) return exit_code;

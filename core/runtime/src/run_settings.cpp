@@ -7,6 +7,10 @@
 namespace furrow::runtime {
 
 namespace {
+/// A start pose beyond 10,000 km is a typo (UTM northings still fit); it also keeps the
+/// reference's arithmetic far from overflow.
+constexpr double kMaxStartCoordinateM = 1e7;
+
 std::filesystem::path resolve(const std::string& text, const std::filesystem::path& base) {
   const std::filesystem::path path(text);
   return path.is_absolute() ? path : (base / path).lexically_normal();
@@ -275,12 +279,16 @@ ParameterSchema reference_schema() {
   schema.add({.key = "start_x_m",
               .type = ParameterType::real,
               .default_value = 0.0,
+              .minimum = -kMaxStartCoordinateM,
+              .maximum = kMaxStartCoordinateM,
               .unit = "m",
               .doc = "figure8, field_rows: x of the tractor at t = 0, the start of the first "
                      "straight or row."});
   schema.add({.key = "start_y_m",
               .type = ParameterType::real,
               .default_value = 0.0,
+              .minimum = -kMaxStartCoordinateM,
+              .maximum = kMaxStartCoordinateM,
               .unit = "m",
               .doc = "figure8, field_rows: y of the tractor at t = 0, the start of the first "
                      "straight or row."});

@@ -32,6 +32,12 @@ runtime::ParameterSchema ReplayEstimates::schema() {
   return replay_parameter_schema("Recorded log.csv whose est_* columns are published");
 }
 
+std::vector<runtime::ParameterIssue> ReplayEstimates::validate(
+    const runtime::ParameterSet& parameters, const runtime::PluginContext& context) {
+  (void)context;
+  return replay_log_issues(parameters, kEstimateColumns);
+}
+
 Status ReplayEstimates::configure(const runtime::ParameterSet& parameters,
                                   const runtime::PluginContext& context) {
   const std::string name = context.instance_name.empty() ? "estimator" : context.instance_name;

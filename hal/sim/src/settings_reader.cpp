@@ -13,7 +13,7 @@ using runtime::ParameterSpec;
 using runtime::ParameterValue;
 
 SettingsReader::SettingsReader(const ParameterSet& set, const ParameterSchema& schema,
-                               std::string context, std::vector<std::string>& errors)
+                               std::string context, std::vector<runtime::ParameterIssue>& errors)
     : set_(set), schema_(schema), context_(std::move(context)), errors_(errors) {}
 
 double SettingsReader::real(const std::string& key) {
@@ -88,7 +88,7 @@ void SettingsReader::reject_unknown() {
 }
 
 void SettingsReader::error(const std::string& key, const std::string& message) {
-  errors_.push_back(context_ + key + ": " + message);
+  errors_.push_back({context_ + key, message});
 }
 
 SettingsReader SettingsReader::element(const std::string& key, const ParameterSet& element,
@@ -120,12 +120,6 @@ void SettingsReader::check_range(const std::string& key, const ParameterSpec& sp
     message << number << " is above the maximum " << *spec.maximum;
     error(key, message.str());
   }
-}
-
-std::string joined_errors(const std::vector<std::string>& errors) {
-  std::string message;
-  for (std::size_t k = 0; k < errors.size(); ++k) message += (k ? "; " : "") + errors[k];
-  return message;
 }
 
 }  // namespace furrow::sim::detail

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "furrow/runtime/parameters.hpp"
+#include "furrow/runtime/plugin.hpp"
 
 namespace furrow::sim::detail {
 
@@ -15,7 +16,7 @@ class SettingsReader {
  public:
   /// `context` prefixes every key in messages ("faults.sensors[0].").
   SettingsReader(const runtime::ParameterSet& set, const runtime::ParameterSchema& schema,
-                 std::string context, std::vector<std::string>& errors);
+                 std::string context, std::vector<runtime::ParameterIssue>& errors);
 
   double real(const std::string& key);
   std::int64_t integer(const std::string& key);
@@ -39,10 +40,7 @@ class SettingsReader {
   const runtime::ParameterSet& set_;
   const runtime::ParameterSchema& schema_;
   std::string context_;
-  std::vector<std::string>& errors_;
+  std::vector<runtime::ParameterIssue>& errors_;
 };
-
-/// Joins collected errors into one message ("a; b; c"); empty when there are none.
-std::string joined_errors(const std::vector<std::string>& errors);
 
 }  // namespace furrow::sim::detail

@@ -266,9 +266,10 @@ ParameterSchema sim_parameter_schema() {
   return schema;
 }
 
-Status read_sim_settings(const ParameterSet& parameters, SimSettings& settings) {
+std::vector<runtime::ParameterIssue> sim_settings_issues(const ParameterSet& parameters,
+                                                         SimSettings& settings) {
   const ParameterSchema schema = sim_parameter_schema();
-  std::vector<std::string> errors;
+  std::vector<runtime::ParameterIssue> errors;
   SettingsReader reader(parameters, schema, "", errors);
 
   reader.reject_unknown();
@@ -389,8 +390,17 @@ Status read_sim_settings(const ParameterSet& parameters, SimSettings& settings) 
 
   read_fault_settings(reader, settings.faults);
 
-  if (errors.empty()) return Status::ok();
-  return Status::error(detail::joined_errors(errors));
+  return errors;
+}
+
+Status read_sim_settings(const ParameterSet& parameters, SimSettings& settings) {
+  const std::vector<runtime::ParameterIssue> issues = sim_settings_issues(parameters, settings);
+  if (issues.empty()) return Status::ok();
+  std::string message;
+  for (const runtime::ParameterIssue& issue : issues) {
+    message += (message.empty() ? "" : "; ") + issue.key + ": " + issue.message;
+  }
+  return Status::error(message);
 }
 
 }  // namespace furrow::sim

@@ -12,7 +12,6 @@
 
 namespace furrow::udp {
 
-using runtime::ParameterIssue;
 using runtime::ParameterSet;
 using runtime::ParameterType;
 using runtime::Status;
@@ -70,17 +69,6 @@ Status read_link_security(const ParameterSet& values, const std::filesystem::pat
   return read_link_security(key_file.empty() ? std::filesystem::path()
                                              : runtime::resolve_against(key_file, config_directory),
                             values.boolean("insecure"), prefix, security);
-}
-
-std::vector<ParameterIssue> check_link_security(const ParameterSet& values,
-                                                const std::filesystem::path& config_directory) {
-  LinkSecurity security;
-  const Status status = read_link_security(values, config_directory, "", security);
-  if (status) return {};
-  // The message starts with the key it is about ("key_file: ..." or "insecure: ...").
-  const std::string& text = status.message();
-  const std::size_t colon = text.find(": ");
-  return {ParameterIssue{text.substr(0, colon), text.substr(colon + 2)}};
 }
 
 Status generate_link_key_file(const std::filesystem::path& file) {

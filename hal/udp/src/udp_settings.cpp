@@ -5,6 +5,7 @@
 
 namespace furrow::udp {
 
+using runtime::ParameterIssue;
 using runtime::ParameterSchema;
 using runtime::ParameterSet;
 using runtime::ParameterType;
@@ -57,8 +58,9 @@ ParameterSchema udp_parameter_schema() {
   return schema;
 }
 
-Status read_udp_settings(const ParameterSet& parameters, const std::string& instance_name,
-                         const std::filesystem::path& config_directory, UdpSettings& settings) {
+std::vector<ParameterIssue> udp_settings_issues(const ParameterSet& parameters,
+                                                const std::filesystem::path& config_directory,
+                                                UdpSettings& settings) {
   // Absent keys take the schema's defaults, so tests may pass only what they change.
   ParameterSet values;
   const ParameterSchema schema = udp_parameter_schema();
@@ -67,22 +69,19 @@ Status read_udp_settings(const ParameterSet& parameters, const std::string& inst
   }
   for (const auto& [key, value] : parameters.values()) values.set(key, value);
 
-  const std::string prefix =
-      (instance_name.empty() ? std::string("hardware") : instance_name) + ".";
-  std::vector<std::string> errors;
+  std::vector<ParameterIssue> issues;
   auto address = [&](const char* key, std::uint32_t& out) {
     const std::string& text = values.string(key);
     if (const auto parsed = parse_ipv4(text)) {
       out = *parsed;
     } else {
-      errors.push_back(prefix + key + ": '" + text + "' is not an IPv4 address");
+      issues.push_back({key, "'" + text + "' is not an IPv4 address"});
     }
   };
   auto port = [&](const char* key, std::uint16_t& out) {
     const std::int64_t value = values.integer(key);
     if (value < 1 || value > 65535) {
-      errors.push_back(prefix + key + ": " + std::to_string(value) +
-                       " is not a port in [1, 65535]");
+      issues.push_back({key, std::to_string(value) + " is not a port in [1, 65535]"});
     } else {
       out = static_cast<std::uint16_t>(value);
     }
@@ -93,26 +92,40 @@ Status read_udp_settings(const ParameterSet& parameters, const std::string& inst
   port("peer_port", settings.peer.port);
   settings.startup_timeout_s = values.real("startup_timeout_s");
   settings.stale_after_s = values.real("stale_after_s");
-  if (!(settings.startup_timeout_s > 0.0)) {
-    errors.push_back(prefix + "startup_timeout_s: must be > 0");
-  }
-  if (!(settings.stale_after_s > 0.0)) errors.push_back(prefix + "stale_after_s: must be > 0");
+  if (!(settings.startup_timeout_s > 0.0)) issues.push_back({"startup_timeout_s", "must be > 0"});
+  if (!(settings.stale_after_s > 0.0)) issues.push_back({"stale_after_s", "must be > 0"});
   const std::string& fix = values.string("minimum_fix");
   if (fix == "float") {
     settings.minimum_fix = FixQuality::float_rtk;
   } else if (fix == "fixed") {
     settings.minimum_fix = FixQuality::fixed_rtk;
   } else {
-    errors.push_back(prefix + "minimum_fix: '" + fix + "' is neither \"float\" nor \"fixed\"");
+    issues.push_back({"minimum_fix", "'" + fix + "' is neither \"float\" nor \"fixed\""});
   }
   if (settings.peer.address == 0) {
-    errors.push_back(prefix + "peer_address: 0.0.0.0 names no sender; give the gateway's address");
+    issues.push_back({"peer_address", "0.0.0.0 names no sender; give the gateway's address"});
   }
-  const Status security = read_link_security(values, config_directory, prefix, settings.security);
-  if (!security) errors.push_back(security.message());
-  if (errors.empty()) return Status::ok();
-  std::string message = errors.front();
-  for (std::size_t i = 1; i < errors.size(); ++i) message += "\n" + errors[i];
+  // The message starts with the key it is about ("key_file: ..." or "insecure: ...").
+  const Status security = read_link_security(values, config_directory, "", settings.security);
+  if (!security) {
+    const std::string& text = security.message();
+    const std::size_t colon = text.find(": ");
+    issues.push_back({text.substr(0, colon), text.substr(colon + 2)});
+  }
+  return issues;
+}
+
+Status read_udp_settings(const ParameterSet& parameters, const std::string& instance_name,
+                         const std::filesystem::path& config_directory, UdpSettings& settings) {
+  const std::vector<ParameterIssue> issues =
+      udp_settings_issues(parameters, config_directory, settings);
+  if (issues.empty()) return Status::ok();
+  const std::string prefix =
+      (instance_name.empty() ? std::string("hardware") : instance_name) + ".";
+  std::string message;
+  for (const ParameterIssue& issue : issues) {
+    message += (message.empty() ? "" : "\n") + prefix + issue.key + ": " + issue.message;
+  }
   return Status::error(message);
 }
 

@@ -31,6 +31,22 @@ bool fix_at_least(FixQuality fix, FixQuality minimum) noexcept {
 }
 }  // namespace
 
+std::vector<runtime::ParameterIssue> UdpVehicle::validate(const runtime::ParameterSet& parameters,
+                                                          const runtime::PluginContext& context) {
+  UdpSettings settings;
+  std::vector<runtime::ParameterIssue> issues =
+      udp_settings_issues(parameters, context.config_directory, settings);
+  const bool address_read = std::none_of(
+      issues.begin(), issues.end(), [](const auto& issue) { return issue.key == "bind_address"; });
+  if (address_read) {
+    const SocketOpenResult probe = UdpSocket::open(Ipv4Endpoint{settings.bind.address, 0});
+    if (!probe.socket && probe.error_number == EADDRNOTAVAIL) {
+      issues.push_back({"bind_address", probe.error + " (not an address of this machine)"});
+    }
+  }
+  return issues;
+}
+
 Status UdpVehicle::configure(const runtime::ParameterSet& parameters,
                              const runtime::PluginContext& context) {
   settings_.reset();

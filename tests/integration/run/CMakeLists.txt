@@ -1,5 +1,8 @@
 # tests/integration/run: the `furrow` binary end to end (CLI contract, run outputs, signals).
 furrow_add_test(furrow_cli_test SOURCES furrow_cli_test.cpp process.cpp TIMEOUT 300)
+# `furrow check` refuses what `furrow run` refuses before the first tick, with the same words.
+furrow_add_test(furrow_check_refuses_what_run_refuses_test
+  SOURCES furrow_check_refuses_what_run_refuses_test.cpp process.cpp TIMEOUT 300)
 furrow_add_test(furrow_run_outputs_test SOURCES furrow_run_outputs_test.cpp process.cpp
   TIMEOUT 600)
 

@@ -48,7 +48,7 @@ TEST(FurrowCli, HelpDocumentsEveryCommandAndTheExitCodes) {
 TEST(FurrowCli, VersionPrintsTheVersionAndTheAbiFingerprint) {
   const ProcessResult result = run_furrow({"--version"});
   EXPECT_EQ(result.exit_code, 0);
-  EXPECT_TRUE(contains(result.out, "furrow 0.1.0 (furrow-abi-4;")) << result.out;
+  EXPECT_TRUE(contains(result.out, "furrow 0.1.0 (furrow-abi-5;")) << result.out;
 }
 
 /// A private 32-byte link key for the field configs (their key_file is made on each machine).

@@ -184,7 +184,7 @@ TEST(LmpcController, RejectsAZeroInputChangeWeight) {
   const fr::Status status = controller.configure(parameters, fr::PluginContext{});
   EXPECT_FALSE(status);
   EXPECT_EQ(status.message(),
-            "input_change_weights: every entry must be > 0 (R must be positive definite)");
+            "lmpc: input_change_weights: every entry must be > 0 (R must be positive definite)");
 }
 
 TEST(LmpcController, NonFiniteEstimateFailsAndHoldsSteeringWithHydrostatOff) {

@@ -82,8 +82,9 @@ TEST(NmheEstimatorPlugin, RejectsAWindowThatIsNotAWholeNumberOfPeriods) {
   parameters.set(keys::kHorizon, 3.1);
   const runtime::Status status = estimator.configure(parameters, context_with_period(0.2));
   ASSERT_FALSE(status.is_ok());
-  EXPECT_NE(status.message().find("nmhe: horizon_s = 3.1"), std::string::npos) << status.message();
-  EXPECT_NE(status.message().find("whole number"), std::string::npos) << status.message();
+  EXPECT_EQ(status.message(),
+            "nmhe: horizon_s: 3.1 s must be a whole number (1..200) of control periods "
+            "run.period_s = 0.2 s");
 }
 
 TEST(NmheEstimatorPlugin, RejectsANonPositiveDUpdateEntryByIndex) {
@@ -93,7 +94,7 @@ TEST(NmheEstimatorPlugin, RejectsANonPositiveDUpdateEntryByIndex) {
                  std::vector<double>{10, 10, 0.1, 10, 10, 0.1, 0.25, 0.0, 0.25, 1, 1});
   const runtime::Status status = estimator.configure(parameters, context_with_period(0.2));
   ASSERT_FALSE(status.is_ok());
-  EXPECT_EQ(status.message(), "nmhe: arrival.d_update [7] must be > 0");
+  EXPECT_EQ(status.message(), "nmhe: arrival.d_update: entry [7] must be > 0");
 }
 
 TEST(NmheEstimatorPlugin, WaitsForTheFirstGnssFixThenPublishesALearntTractionEstimate) {

@@ -58,8 +58,8 @@ TEST(NmpcSchema, RejectsAPeriodThatIsNotAWholeNumberOfIntervals) {
       read_settings(defaults_of(NmpcController::schema()), 0.3, settings);
   ASSERT_FALSE(status);
   EXPECT_EQ(status.message(),
-            "nmpc: the control period 0.300000 s must be a whole multiple of horizon_s / "
-            "intervals = 0.200000 s");
+            "nmpc: horizon_s: the control period run.period_s = 0.3 s must be a whole multiple "
+            "of horizon_s / intervals = 3.0 / 15 = 0.2 s");
 }
 
 TEST(NmpcSchema, RejectsAnEmptyHydrostatRange) {
@@ -69,8 +69,7 @@ TEST(NmpcSchema, RejectsAnEmptyHydrostatRange) {
   const runtime::Status status = read_settings(parameters, 0.2, settings);
   ASSERT_FALSE(status);
   EXPECT_EQ(status.message(),
-            "nmpc: bounds.hydrostat_min_pct = 100.000000 must be below bounds.hydrostat_max_pct "
-            "= 100.000000");
+            "nmpc: bounds.hydrostat_min_pct: 100.0 must be below bounds.hydrostat_max_pct = 100.0");
 }
 
 TEST(NmpcController, NamesItsDiagnosticsAndFillsThemAfterATick) {

@@ -77,7 +77,7 @@ TEST(NmpcQpRecord, RefusesTheIpoptMode) {
   NmpcController controller;
   const runtime::Status status = controller.configure(parameters, context_for(circle));
   ASSERT_FALSE(status);
-  EXPECT_EQ(status.message(), "nmpc: qp.record_file needs solver = \"rti\" (Ipopt solves no QPs)");
+  EXPECT_EQ(status.message(), "nmpc: qp.record_file: needs solver = \"rti\" (Ipopt solves no QPs)");
 }
 
 }  // namespace

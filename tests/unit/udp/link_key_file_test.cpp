@@ -69,14 +69,15 @@ TEST(LinkKeyFile, NoKeyNeedsAnExplicitInsecureAndBothAtOnceAreRefused) {
   EXPECT_TRUE(configure_with("", true).is_ok());
 }
 
-TEST(LinkKeyFile, TheTableCheckRefusesTheSameAndResolvesAgainstTheConfigDirectory) {
+TEST(LinkKeyFile, TheValidateHookRefusesTheSameAndResolvesAgainstTheConfigDirectory) {
   const std::string file = write_key_file(test_key(), "key-check", 0644);
   const std::filesystem::path path(file);
   runtime::ParameterSet values;
   values.set("key_file", path.filename().string());  // relative to the config's directory
   values.set("insecure", false);
-  const std::vector<runtime::ParameterIssue> issues =
-      check_link_security(values, path.parent_path());
+  runtime::PluginContext context;
+  context.config_directory = path.parent_path();
+  const std::vector<runtime::ParameterIssue> issues = UdpVehicle::validate(values, context);
   ASSERT_EQ(issues.size(), 1u);
   EXPECT_EQ(issues[0].key, "key_file");
   EXPECT_EQ(issues[0].message, file +
@@ -84,7 +85,7 @@ TEST(LinkKeyFile, TheTableCheckRefusesTheSameAndResolvesAgainstTheConfigDirector
                                    "key must be private: chmod 600 " +
                                    file);
   ::chmod(file.c_str(), 0600);
-  EXPECT_TRUE(check_link_security(values, path.parent_path()).empty());
+  EXPECT_TRUE(UdpVehicle::validate(values, context).empty());
   ::unlink(file.c_str());
 }
 

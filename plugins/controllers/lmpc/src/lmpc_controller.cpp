@@ -68,6 +68,15 @@ bool limit_step(double& value, double from, double step) noexcept {
 }
 }  // namespace
 
+std::vector<fr::ParameterIssue> LmpcController::validate(const fr::ParameterSet& parameters,
+                                                         const fr::PluginContext& context) {
+  LmpcSettings s;
+  if (fr::Status status = read_lmpc_settings(parameters, s); !status) {
+    return {{"", status.message()}};
+  }
+  return lmpc_settings_issues(s, context.period_s);
+}
+
 fr::Status LmpcController::configure(const fr::ParameterSet& parameters,
                                      const fr::PluginContext& context) {
   LmpcSettings s;
@@ -79,16 +88,11 @@ fr::Status LmpcController::configure(const fr::ParameterSet& parameters,
         "vehicle constants must be positive (tractor_wheelbase_m, trailer_length_m, "
         "speed_time_constant_s, hydrostat_gain_mps_per_pct) and hitch_offset_m non-negative");
   }
-  if (!(context.period_s > 0.0) || !std::isfinite(context.period_s)) {
-    return fr::Status::error("control period must be positive, got " +
-                             std::to_string(context.period_s) + " s");
+  if (fr::Status checked = fr::issues_status("lmpc", lmpc_settings_issues(s, context.period_s));
+      !checked) {
+    return checked;
   }
   const long horizon = std::lround(s.horizon_s / context.period_s);
-  if (horizon < 1) {
-    return fr::Status::error("horizon_s (" + std::to_string(s.horizon_s) +
-                             " s) must be at least one control period (" +
-                             std::to_string(context.period_s) + " s)");
-  }
   qp_ = nullptr;
   bank_.clear();
   bank_speeds_mps_.clear();

@@ -1,6 +1,7 @@
 #include "furrow/lmpc/lmpc_settings.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace furrow::lmpc {
 
@@ -142,10 +143,6 @@ fr::Status read_lmpc_settings(const fr::ParameterSet& parameters, LmpcSettings& 
   }
   std::copy(q.begin(), q.end(), s.state_weights.begin());
   std::copy(r.begin(), r.end(), s.input_change_weights.begin());
-  if (*std::min_element(r.begin(), r.end()) <= 0.0) {
-    return fr::Status::error(
-        "input_change_weights: every entry must be > 0 (R must be positive definite)");
-  }
   s.terminal_weight_factor = parameters.real("terminal_weight_factor");
   s.max_velocity_mps = parameters.real("max_velocity_mps");
   s.qp_solver = parameters.string("qp_solver");
@@ -170,6 +167,21 @@ fr::Status read_lmpc_settings(const fr::ParameterSet& parameters, LmpcSettings& 
   s.steering_weight_speed_mps = parameters.real("steering_weight_speed_mps");
   s.drift_gain = parameters.real("drift_gain");
   return fr::Status::ok();
+}
+
+std::vector<fr::ParameterIssue> lmpc_settings_issues(const LmpcSettings& s, double period_s) {
+  std::vector<fr::ParameterIssue> issues;
+  const auto& r = s.input_change_weights;
+  if (*std::min_element(r.begin(), r.end()) <= 0.0) {
+    issues.push_back(
+        {"input_change_weights", "every entry must be > 0 (R must be positive definite)"});
+  }
+  if (!(period_s > 0.0 && std::isfinite(period_s)) || std::lround(s.horizon_s / period_s) < 1) {
+    issues.push_back({"horizon_s", fr::to_toml_text(fr::ParameterValue(s.horizon_s)) +
+                                       " s must be at least one control period (run.period_s = " +
+                                       fr::to_toml_text(fr::ParameterValue(period_s)) + " s)"});
+  }
+  return issues;
 }
 
 }  // namespace furrow::lmpc

@@ -94,19 +94,35 @@ void read_actuators(const runtime::ParameterSet& parameters, NmpcSettings& s) {
   s.actuator_measurement_gain = parameters.real(keys::kActuatorGain);
 }
 
+std::string number(double value) {
+  return runtime::to_toml_text(runtime::ParameterValue(value));
+}
+
 /// RK4 on a' = (c - a) / T is stable for steps below 2.78 T; 2.5 T leaves a margin.
-runtime::Status check_lags_integrable(const NmpcSettings& s) {
+void check_lags_integrable(const NmpcSettings& s, std::vector<runtime::ParameterIssue>& issues) {
   const double step_s = s.interval_s() / s.integrator_steps;
   const char* names[] = {keys::kTractorSteerLag, keys::kTrailerSteerLag, keys::kHydrostatLag};
   for (int i = 0; i < 3; ++i) {
     if (s.actuators[i].time_constant_s * 2.5 < step_s) {
-      return runtime::Status::error(std::string("nmpc: ") + names[i] + " = " +
-                                    std::to_string(s.actuators[i].time_constant_s) +
-                                    " s is below the RK4 step / 2.5 = " +
-                                    std::to_string(step_s / 2.5) + " s: raise integrator_steps");
+      issues.push_back({names[i], number(s.actuators[i].time_constant_s) +
+                                      " s is below the RK4 step / 2.5 = " + number(step_s / 2.5) +
+                                      " s: raise integrator_steps"});
     }
   }
-  return runtime::Status::ok();
+}
+
+/// The warm start shifts the guess by whole shooting intervals per control period.
+void check_period_multiple(const NmpcSettings& s, double period_s,
+                           std::vector<runtime::ParameterIssue>& issues) {
+  const double ratio = period_s / s.interval_s();
+  if (period_s > 0.0 && std::round(ratio) >= 1.0 &&
+      std::abs(ratio - std::round(ratio)) <= 1e-9 * std::max(1.0, ratio)) {
+    return;
+  }
+  issues.push_back({keys::kHorizon, "the control period run.period_s = " + number(period_s) +
+                                        " s must be a whole multiple of horizon_s / intervals = " +
+                                        number(s.horizon_s) + " / " + std::to_string(s.intervals) +
+                                        " = " + number(s.interval_s()) + " s"});
 }
 
 void add_qp_record_specs(runtime::ParameterSchema& schema, const NmpcSettings& d) {
@@ -217,59 +233,67 @@ runtime::ParameterSchema nmpc_parameter_schema() {
   return schema;
 }
 
+std::vector<runtime::ParameterIssue> settings_issues(const NmpcSettings& s, double period_s) {
+  std::vector<runtime::ParameterIssue> issues;
+  for (double w : s.input_rate_weight) {
+    if (!(w > 0.0)) {
+      issues.push_back({keys::kInputRateWeight, "must be > 0 in every entry (the QP needs R > 0)"});
+      break;
+    }
+  }
+  if (!(s.hydrostat_min_pct < s.hydrostat_max_pct)) {
+    issues.push_back({keys::kHydrostatMin, number(s.hydrostat_min_pct) + " must be below " +
+                                               keys::kHydrostatMax + " = " +
+                                               number(s.hydrostat_max_pct)});
+  }
+  if (!(s.intervals >= 1) || !(s.horizon_s > 0.0)) {
+    issues.push_back({keys::kHorizon, "horizon_s and intervals must be positive"});
+    return issues;
+  }
+  check_period_multiple(s, period_s, issues);
+  check_lags_integrable(s, issues);
+  if (!s.qp_record_file.empty() && s.solver != NlpSolver::rti) {
+    issues.push_back({keys::kQpRecordFile, "needs solver = \"rti\" (Ipopt solves no QPs)"});
+  }
+  return issues;
+}
+
+NmpcSettings settings_from(const runtime::ParameterSet& parameters) {
+  NmpcSettings s;
+  copy_array(parameters.reals(keys::kStateWeight), s.state_weight);
+  copy_array(parameters.reals(keys::kTerminalWeight), s.terminal_weight);
+  copy_array(parameters.reals(keys::kInputRateWeight), s.input_rate_weight);
+  copy_array(parameters.reals(keys::kInputWeight), s.input_weight);
+  s.articulation = articulation_from(parameters.string(keys::kArticulation));
+  read_actuators(parameters, s);
+  s.trailer_from_hitch = parameters.string(keys::kTrailerStart) == "hitch";
+  s.tractor_steer_max_rad = parameters.real(keys::kTractorSteerMax);
+  s.trailer_steer_max_rad = parameters.real(keys::kTrailerSteerMax);
+  s.hydrostat_min_pct = parameters.real(keys::kHydrostatMin);
+  s.hydrostat_max_pct = parameters.real(keys::kHydrostatMax);
+  s.horizon_s = parameters.real(keys::kHorizon);
+  s.intervals = static_cast<int>(parameters.integer(keys::kIntervals));
+  s.integrator_steps = static_cast<int>(parameters.integer(keys::kIntegratorSteps));
+  s.solver = parameters.string(keys::kSolver) == "ipopt" ? NlpSolver::ipopt : NlpSolver::rti;
+  s.qp_solver = parameters.string(keys::kQpSolver);
+  s.qp_max_iterations = static_cast<int>(parameters.integer(keys::kQpMaxIterations));
+  s.qp_tolerance = parameters.real(keys::kQpTolerance);
+  s.qp_warm_start = parameters.boolean(keys::kQpWarmStart);
+  read_qp_record(parameters, s);
+  s.ipopt_max_iterations = static_cast<int>(parameters.integer(keys::kIpoptMaxIterations));
+  s.ipopt_tolerance = parameters.real(keys::kIpoptTolerance);
+  s.recovery_jump_ratio = parameters.real(keys::kRecoveryJumpRatio);
+  s.recovery_scale_m = parameters.real(keys::kRecoveryScale);
+  s.recovery_yaw_jump_rad = parameters.real(keys::kRecoveryYawJump);
+  return s;
+}
+
 runtime::Status read_settings(const runtime::ParameterSet& parameters, double period_s,
                               NmpcSettings& settings) {
   try {
-    NmpcSettings s;
-    copy_array(parameters.reals(keys::kStateWeight), s.state_weight);
-    copy_array(parameters.reals(keys::kTerminalWeight), s.terminal_weight);
-    copy_array(parameters.reals(keys::kInputRateWeight), s.input_rate_weight);
-    copy_array(parameters.reals(keys::kInputWeight), s.input_weight);
-    s.articulation = articulation_from(parameters.string(keys::kArticulation));
-    read_actuators(parameters, s);
-    s.trailer_from_hitch = parameters.string(keys::kTrailerStart) == "hitch";
-    for (double w : s.input_rate_weight) {
-      if (!(w > 0.0)) {
-        return runtime::Status::error(std::string("nmpc: ") + keys::kInputRateWeight +
-                                      " must be > 0 in every entry (the QP needs R > 0)");
-      }
-    }
-    s.tractor_steer_max_rad = parameters.real(keys::kTractorSteerMax);
-    s.trailer_steer_max_rad = parameters.real(keys::kTrailerSteerMax);
-    s.hydrostat_min_pct = parameters.real(keys::kHydrostatMin);
-    s.hydrostat_max_pct = parameters.real(keys::kHydrostatMax);
-    if (!(s.hydrostat_min_pct < s.hydrostat_max_pct)) {
-      return runtime::Status::error(std::string("nmpc: ") + keys::kHydrostatMin + " = " +
-                                    std::to_string(s.hydrostat_min_pct) + " must be below " +
-                                    keys::kHydrostatMax + " = " +
-                                    std::to_string(s.hydrostat_max_pct));
-    }
-    s.horizon_s = parameters.real(keys::kHorizon);
-    s.intervals = static_cast<int>(parameters.integer(keys::kIntervals));
-    s.integrator_steps = static_cast<int>(parameters.integer(keys::kIntegratorSteps));
-    s.solver = parameters.string(keys::kSolver) == "ipopt" ? NlpSolver::ipopt : NlpSolver::rti;
-    s.qp_solver = parameters.string(keys::kQpSolver);
-    s.qp_max_iterations = static_cast<int>(parameters.integer(keys::kQpMaxIterations));
-    s.qp_tolerance = parameters.real(keys::kQpTolerance);
-    s.qp_warm_start = parameters.boolean(keys::kQpWarmStart);
-    read_qp_record(parameters, s);
-    s.ipopt_max_iterations = static_cast<int>(parameters.integer(keys::kIpoptMaxIterations));
-    s.ipopt_tolerance = parameters.real(keys::kIpoptTolerance);
-    s.recovery_jump_ratio = parameters.real(keys::kRecoveryJumpRatio);
-    s.recovery_scale_m = parameters.real(keys::kRecoveryScale);
-    s.recovery_yaw_jump_rad = parameters.real(keys::kRecoveryYawJump);
-    if (!(s.intervals >= 1) || !(s.horizon_s > 0.0)) {
-      return runtime::Status::error("nmpc: horizon_s and intervals must be positive");
-    }
-    const double ratio = period_s / s.interval_s();
-    if (!(period_s > 0.0) || std::round(ratio) < 1.0 ||
-        std::abs(ratio - std::round(ratio)) > 1e-9 * std::max(1.0, ratio)) {
-      return runtime::Status::error("nmpc: the control period " + std::to_string(period_s) +
-                                    " s must be a whole multiple of horizon_s / intervals = " +
-                                    std::to_string(s.interval_s()) + " s");
-    }
-    runtime::Status lags = check_lags_integrable(s);
-    if (!lags) return lags;
+    NmpcSettings s = settings_from(parameters);
+    const runtime::Status checked = runtime::issues_status("nmpc", settings_issues(s, period_s));
+    if (!checked) return checked;
     settings = s;
     return runtime::Status::ok();
   } catch (const std::exception& error) {

@@ -19,6 +19,16 @@ runtime::ParameterSchema EkfEstimator::schema() {
   return ekf_parameter_schema();
 }
 
+std::vector<runtime::ParameterIssue> EkfEstimator::validate(const runtime::ParameterSet& parameters,
+                                                            const runtime::PluginContext& context) {
+  EkfOptions options;
+  const runtime::Status read = read_options(parameters, context.period_s, options);
+  if (read) return {};
+  constexpr std::string_view kPrefix = "ekf: ";
+  const std::string& text = read.message();
+  return {{"", text.rfind(kPrefix, 0) == 0 ? text.substr(kPrefix.size()) : text}};
+}
+
 runtime::Status EkfEstimator::configure(const runtime::ParameterSet& parameters,
                                         const runtime::PluginContext& context) {
   filter_.reset();

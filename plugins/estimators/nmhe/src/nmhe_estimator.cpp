@@ -30,6 +30,11 @@ runtime::ParameterSchema NmheEstimator::schema() {
   return nmhe_parameter_schema();
 }
 
+std::vector<runtime::ParameterIssue> NmheEstimator::validate(
+    const runtime::ParameterSet& parameters, const runtime::PluginContext& context) {
+  return option_issues(parameters, context.period_s);
+}
+
 runtime::Status NmheEstimator::configure(const runtime::ParameterSet& parameters,
                                          const runtime::PluginContext& context) {
   nmhe_.reset();

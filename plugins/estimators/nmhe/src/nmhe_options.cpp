@@ -1,7 +1,10 @@
 #include "furrow/nmhe/nmhe_options.hpp"
 
 #include <cmath>
+#include <optional>
 #include <string>
+
+#include "furrow/runtime/parameters.hpp"
 
 namespace furrow::nmhe {
 
@@ -14,21 +17,24 @@ int NmheOptions::intervals() const noexcept {
 }
 
 namespace {
-runtime::Status error(const std::string& key, const std::string& what) {
-  return runtime::Status::error("nmhe: " + key + " " + what);
+runtime::ParameterIssue error(const std::string& key, const std::string& what) {
+  return {key, what};
+}
+std::string number(double value) {
+  return runtime::to_toml_text(runtime::ParameterValue(value));
 }
 bool positive(double value) {
   return value > 0.0 && std::isfinite(value);
 }
 }  // namespace
 
-runtime::Status validate(const NmheOptions& o) {
+std::optional<runtime::ParameterIssue> first_issue(const NmheOptions& o) {
   if (!positive(o.period_s)) return error("period_s", "must be > 0 (the run's control period)");
   if (o.intervals() == 0) {
-    return error(keys::kHorizon, "= " + std::to_string(o.horizon_s) +
-                                     " must be a whole number (1.." +
-                                     std::to_string(kMaxIntervals) + ") of periods of " +
-                                     std::to_string(o.period_s) + " s");
+    return error(keys::kHorizon, number(o.horizon_s) + " s must be a whole number (1.." +
+                                     std::to_string(kMaxIntervals) +
+                                     ") of control periods run.period_s = " + number(o.period_s) +
+                                     " s");
   }
   if (o.rk4_steps < 1 || o.rk4_steps > kMaxRk4Steps) {
     return error(keys::kRk4Steps, "must lie in [1, " + std::to_string(kMaxRk4Steps) + "]");
@@ -51,12 +57,12 @@ runtime::Status validate(const NmheOptions& o) {
   }
   for (int i = 0; i < kDUpdateSize; ++i) {
     if (!positive(o.d_update[i])) {
-      return error(keys::kDUpdate, "[" + std::to_string(i) + "] must be > 0");
+      return error(keys::kDUpdate, "entry [" + std::to_string(i) + "] must be > 0");
     }
   }
   for (int i = 0; i < kDUpdateSize; ++i) {
     if (!positive(o.d_hold[i])) {
-      return error(keys::kDHold, "[" + std::to_string(i) + "] must be > 0");
+      return error(keys::kDHold, "entry [" + std::to_string(i) + "] must be > 0");
     }
   }
   if (!positive(o.excitation_speed_mps)) return error(keys::kExcitationSpeed, "must be > 0");
@@ -76,7 +82,12 @@ runtime::Status validate(const NmheOptions& o) {
   if (!(o.drawbar_limit_rad > 0.0 && o.drawbar_limit_rad < 1.5707963267948966)) {
     return error(keys::kDrawbarLimit, "must lie in (0, pi/2)");
   }
-  return runtime::Status::ok();
+  return std::nullopt;
+}
+
+runtime::Status validate(const NmheOptions& options) {
+  const std::optional<runtime::ParameterIssue> issue = first_issue(options);
+  return issue ? runtime::issues_status("nmhe", {*issue}) : runtime::Status::ok();
 }
 
 }  // namespace furrow::nmhe

@@ -115,15 +115,15 @@ runtime::ParameterSchema nmhe_parameter_schema() {
 
 namespace {
 /// arrival.*: D_update, d_hold and the excitation scales.
-runtime::Status read_arrival(const runtime::ParameterSet& parameters, NmheOptions& read) {
+std::optional<runtime::ParameterIssue> read_arrival(const runtime::ParameterSet& parameters,
+                                                    NmheOptions& read) {
   for (const auto& [key, target] :
        {std::pair{keys::kDUpdate, &read.d_update}, std::pair{keys::kDHold, &read.d_hold}}) {
     if (!parameters.contains(key)) continue;
     const std::vector<double>& d = parameters.reals(key);
     if (d.size() != static_cast<std::size_t>(kDUpdateSize)) {
-      return runtime::Status::error(std::string("nmhe: ") + key + " must hold " +
-                                    std::to_string(kDUpdateSize) + " values, got " +
-                                    std::to_string(d.size()));
+      return runtime::ParameterIssue{key, "must hold " + std::to_string(kDUpdateSize) +
+                                              " values, got " + std::to_string(d.size())};
     }
     for (int i = 0; i < kDUpdateSize; ++i) (*target)[i] = d[i];
   }
@@ -132,7 +132,7 @@ runtime::Status read_arrival(const runtime::ParameterSet& parameters, NmheOption
       real_or(parameters, keys::kExcitationSpeed, read.excitation_speed_mps);
   read.excitation_yaw_rate_rad_per_s =
       real_or(parameters, keys::kExcitationYawRate, read.excitation_yaw_rate_rad_per_s);
-  return runtime::Status::ok();
+  return std::nullopt;
 }
 
 /// gating.*: the innovation gate on the GNSS fixes.
@@ -143,12 +143,12 @@ void read_gating(const runtime::ParameterSet& parameters, NmheOptions& read) {
   read.gate_restart_after_rejections = static_cast<int>(
       integer_or(parameters, keys::kGatingRestart, read.gate_restart_after_rejections));
 }
-}  // namespace
 
-runtime::Status read_options(const runtime::ParameterSet& parameters, double period_s,
-                             NmheOptions& options) {
+/// The options as read, or the first issue reading or checking them.
+std::optional<runtime::ParameterIssue> read_checked(const runtime::ParameterSet& parameters,
+                                                    double period_s, NmheOptions& read) {
   try {
-    NmheOptions read;
+    read = NmheOptions{};
     read.period_s = period_s;
     read.horizon_s = real_or(parameters, keys::kHorizon, read.horizon_s);
     read.rk4_steps = static_cast<int>(integer_or(parameters, keys::kRk4Steps, read.rk4_steps));
@@ -166,8 +166,7 @@ runtime::Status read_options(const runtime::ParameterSet& parameters, double per
         real_or(parameters, keys::kSigmaTrailerSteering, read.sigma_trailer_steering_rad);
     read.sigma_hydrostat_pct = real_or(parameters, keys::kSigmaHydrostat, read.sigma_hydrostat_pct);
     read.sigma_drawbar_rad = real_or(parameters, keys::kSigmaDrawbar, read.sigma_drawbar_rad);
-    runtime::Status arrival = read_arrival(parameters, read);
-    if (!arrival) return arrival;
+    if (auto arrival = read_arrival(parameters, read)) return arrival;
     read_gating(parameters, read);
     const std::string drawbar = string_or(parameters, keys::kDrawbarModel, "link_yaw");
     if (drawbar == "per_interval") {
@@ -177,19 +176,34 @@ runtime::Status read_options(const runtime::ParameterSet& parameters, double per
     } else if (drawbar == "link_yaw") {
       read.drawbar_model = DrawbarModel::link_yaw;
     } else {
-      return runtime::Status::error(
-          std::string("nmhe: ") + keys::kDrawbarModel + " = \"" + drawbar +
-          "\" must be \"per_interval\", \"window_constant\" or \"link_yaw\"");
+      return runtime::ParameterIssue{
+          keys::kDrawbarModel,
+          "\"" + drawbar + "\" must be \"per_interval\", \"window_constant\" or \"link_yaw\""};
     }
     read.initial_traction = real_or(parameters, keys::kInitialTraction, read.initial_traction);
     read.drawbar_limit_rad = real_or(parameters, keys::kDrawbarLimit, read.drawbar_limit_rad);
-    runtime::Status valid = validate(read);
-    if (!valid) return valid;
-    options = read;
-    return runtime::Status::ok();
+    return first_issue(read);
   } catch (const std::out_of_range& error) {
-    return runtime::Status::error(std::string("nmhe: ") + error.what());
+    return runtime::ParameterIssue{"", error.what()};
   }
+}
+}  // namespace
+
+std::vector<runtime::ParameterIssue> option_issues(const runtime::ParameterSet& parameters,
+                                                   double period_s) {
+  NmheOptions read;
+  std::optional<runtime::ParameterIssue> issue = read_checked(parameters, period_s, read);
+  if (!issue) return {};
+  return {std::move(*issue)};
+}
+
+runtime::Status read_options(const runtime::ParameterSet& parameters, double period_s,
+                             NmheOptions& options) {
+  NmheOptions read;
+  const std::optional<runtime::ParameterIssue> issue = read_checked(parameters, period_s, read);
+  if (issue) return runtime::issues_status("nmhe", {*issue});
+  options = read;
+  return runtime::Status::ok();
 }
 
 }  // namespace furrow::nmhe

@@ -7,12 +7,17 @@
 //   FURROW_PLUGIN(my_ns::MyController, furrow::runtime::PluginKind::controller,
 //                 "my_controller", "1.0.0", "One-line summary")
 // where MyController derives from furrow::runtime::Controller and has a static
-// `furrow::runtime::ParameterSchema schema()`. The type name must match the library's
-// name (libfurrow_my_controller.so, which furrow_add_plugin(my_controller ...) produces).
+// `furrow::runtime::ParameterSchema schema()`, and optionally a static
+// `std::vector<furrow::runtime::ParameterIssue> validate(const ParameterSet&,
+// const PluginContext&)` for the checks a schema cannot express (see PluginDescriptor). The type
+// name must match the library's name (libfurrow_my_controller.so, which
+// furrow_add_plugin(my_controller ...) produces).
 
 #include <Eigen/Core>
 #include <boost/dll/alias.hpp>
+#include <concepts>
 #include <cstdint>
+#include <vector>
 
 #include "furrow/runtime/plugin.hpp"
 
@@ -20,8 +25,9 @@
 #define FURROW_ABI_STRINGIFY(x) FURROW_ABI_STRINGIFY_IMPL(x)
 /// Bumped whenever a public interface header changes incompatibly (2: VehicleConstants gained
 /// the hitch layout; 3: ControlRequest gained the measurement; 4: PluginContext gained the
-/// stop request).
-#define FURROW_ABI_VERSION 4
+/// stop request; 5: the descriptor gained validate, which replaced the separate table-check
+/// symbol).
+#define FURROW_ABI_VERSION 5
 
 namespace furrow::runtime {
 
@@ -42,6 +48,9 @@ inline constexpr const char* kAbiFingerprint = FURROW_ABI_FINGERPRINT;
 /// The exported alias under which every plugin library publishes its descriptor function.
 inline constexpr const char* kDescriptorSymbol = "furrow_plugin_descriptor";
 
+using ValidateFunction = std::vector<ParameterIssue>(const ParameterSet& parameters,
+                                                     const PluginContext& context);
+
 struct PluginDescriptor {
   std::uint32_t struct_size;    ///< sizeof(PluginDescriptor) as the plugin saw it.
   std::uint32_t abi_version;    ///< kAbiVersion as the plugin saw it.
@@ -53,6 +62,12 @@ struct PluginDescriptor {
   ParameterSchema (*schema)();  ///< Declared parameters.
   Plugin* (*create)();          ///< New instance of the kind above; may throw.
   void (*destroy)(Plugin*) noexcept;
+  /// The checks of a validated table that its schema cannot express (a horizon that must be a
+  /// whole number of periods, an address, a file's content); null when there are none.
+  /// `furrow check` and `furrow run` both call it after the table passed its schema, with the
+  /// context configure() will get (stop_requested null), and refuse the config (exit 3) when
+  /// it returns issues; it may throw (the core reports that as an issue of the plugin).
+  ValidateFunction* validate;
 };
 
 using DescriptorFunction = const PluginDescriptor*();
@@ -80,6 +95,18 @@ template <class T>
 void destroy_plugin(Plugin* plugin) noexcept {
   delete static_cast<T*>(plugin);
 }
+
+/// &T::validate when T declares a static validate of the ValidateFunction signature, else null.
+template <class T>
+constexpr ValidateFunction* validate_of() {
+  if constexpr (requires(const ParameterSet& parameters, const PluginContext& context) {
+                  { T::validate(parameters, context) } -> std::same_as<std::vector<ParameterIssue>>;
+                }) {
+    return &T::validate;
+  } else {
+    return nullptr;
+  }
+}
 }  // namespace detail
 
 template <class T>
@@ -95,7 +122,8 @@ PluginDescriptor make_descriptor(PluginKind kind, const char* type_name, const c
                           summary,
                           &T::schema,
                           &detail::create_plugin<T>,
-                          &detail::destroy_plugin<T>};
+                          &detail::destroy_plugin<T>,
+                          detail::validate_of<T>()};
 }
 
 }  // namespace furrow::runtime

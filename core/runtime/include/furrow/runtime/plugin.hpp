@@ -42,6 +42,18 @@ struct PluginContext {
   const std::atomic<bool>* stop_requested = nullptr;
 };
 
+/// One problem a plugin's `validate` hook found in its validated table: the key (dotted,
+/// relative to the plugin's table; "" for the table as a whole) and what is wrong with it.
+/// The core prints it at that key's file:line:col, in `furrow check` and `furrow run` alike.
+struct ParameterIssue {
+  std::string key;
+  std::string message;
+};
+
+/// The issues as one setup error, "nmpc: horizon_s: ...; intervals: ...": for a configure()
+/// that runs its own validate first (a test or a tool may configure without the core's check).
+Status issues_status(std::string_view type_name, const std::vector<ParameterIssue>& issues);
+
 class Plugin {
  public:
   virtual ~Plugin() = default;

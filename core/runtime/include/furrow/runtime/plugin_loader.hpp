@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "furrow/runtime/abi.hpp"
-#include "furrow/runtime/table_check.hpp"
 
 namespace furrow::runtime {
 
@@ -83,8 +82,6 @@ class PluginLibrary {
   const PluginDescriptor& descriptor() const noexcept { return *descriptor_; }
   const std::filesystem::path& path() const noexcept { return path_; }
   PluginInfo info() const;
-  /// The plugin's table check (FURROW_PLUGIN_TABLE_CHECK), or null when it exports none.
-  TableCheckFunction* table_check() const noexcept;
 
  private:
   struct Impl;

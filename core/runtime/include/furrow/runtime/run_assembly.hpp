@@ -1,7 +1,9 @@
 #pragma once
 // Turns a config file into everything a run needs, validating all of it first: the core's
-// tables, each slot's plugin (found, opened, right kind) and its parameters against the
-// plugin's own schema. All problems of a file are collected before anything is created.
+// tables, the reference (built, so a bad CSV or an unreachable curve is found here), each
+// slot's plugin (found, opened, right kind), its parameters against the plugin's own schema
+// and then its validate hook. All problems of a file are collected before any plugin is
+// created; `furrow check` and `furrow run` both start here, so they refuse the same configs.
 
 #include <filesystem>
 #include <memory>
@@ -27,6 +29,8 @@ struct AssembledRun {
   RunSettings run;
   model::VehicleConstants vehicle;
   ReferenceSettings reference;
+  /// Built from `reference`; the plugins' context points at it.
+  std::unique_ptr<const reference::Reference> trajectory;
   std::filesystem::path config_directory;
   PluginSlot estimator, controller, hardware;
 };
@@ -36,6 +40,9 @@ struct AssemblyResult {
   std::vector<std::string> errors;          ///< One line each, ready to print.
   int exit_code = 0;                        ///< kExitConfig or kExitPluginLoad when failed.
 };
+
+/// The context a slot's plugin gets in validate and configure (stop_requested left null).
+PluginContext plugin_context(const AssembledRun& run, const PluginSlot& slot);
 
 AssemblyResult assemble_run(const std::filesystem::path& config_path,
                             const std::vector<std::string>& overrides);

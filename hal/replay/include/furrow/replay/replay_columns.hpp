@@ -6,10 +6,12 @@
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "furrow/model/vehicle_layout.hpp"
 #include "furrow/replay/recorded_log.hpp"
 #include "furrow/runtime/parameters.hpp"
+#include "furrow/runtime/plugin.hpp"
 
 namespace furrow::replay {
 
@@ -50,6 +52,18 @@ runtime::Status read_replay_log(const runtime::ParameterSet& parameters,
       RecordedLog::read(parameters.string("log_path"), std::span(columns), log);
   if (!status) return runtime::Status::error(instance_name + ".log_path: " + status.message());
   return status;
+}
+
+/// The validate hook of every replay plugin: the log named by `log_path` must read with `t`
+/// and `columns` (a malformed log is refused by `furrow check`, at its line and column).
+template <std::size_t N>
+std::vector<runtime::ParameterIssue> replay_log_issues(
+    const runtime::ParameterSet& parameters, const std::array<std::string_view, N>& columns) {
+  RecordedLog log;
+  const runtime::Status status =
+      RecordedLog::read(parameters.string("log_path"), std::span(columns), log);
+  if (status) return {};
+  return {{"log_path", status.message()}};
 }
 
 }  // namespace furrow::replay

@@ -7,6 +7,7 @@
 #include <cstddef>
 
 #include "furrow/replay/recorded_log.hpp"
+#include "furrow/replay/replay_columns.hpp"
 #include "furrow/runtime/plugin.hpp"
 
 namespace furrow::replay {
@@ -14,6 +15,12 @@ namespace furrow::replay {
 class ReplayCommands final : public runtime::Controller {
  public:
   static runtime::ParameterSchema schema();
+  /// The log must read with the columns configure() needs.
+  static std::vector<runtime::ParameterIssue> validate(const runtime::ParameterSet& parameters,
+                                                       const runtime::PluginContext& context) {
+    (void)context;
+    return replay_log_issues(parameters, kCommandColumns);
+  }
 
   runtime::Status configure(const runtime::ParameterSet& parameters,
                             const runtime::PluginContext& context) override;

@@ -6,6 +6,7 @@
 #include <cstddef>
 
 #include "furrow/replay/recorded_log.hpp"
+#include "furrow/replay/replay_columns.hpp"
 #include "furrow/runtime/plugin.hpp"
 
 namespace furrow::replay {
@@ -13,6 +14,9 @@ namespace furrow::replay {
 class ReplayEstimates final : public runtime::Estimator {
  public:
   static runtime::ParameterSchema schema();
+  /// The log must read with the columns configure() needs.
+  static std::vector<runtime::ParameterIssue> validate(const runtime::ParameterSet& parameters,
+                                                       const runtime::PluginContext& context);
 
   runtime::Status configure(const runtime::ParameterSet& parameters,
                             const runtime::PluginContext& context) override;

@@ -8,6 +8,7 @@
 #include <cstddef>
 
 #include "furrow/replay/recorded_log.hpp"
+#include "furrow/replay/replay_columns.hpp"
 #include "furrow/runtime/plugin.hpp"
 
 namespace furrow::replay {
@@ -15,6 +16,12 @@ namespace furrow::replay {
 class ReplayHardware final : public runtime::Hardware {
  public:
   static runtime::ParameterSchema schema();
+  /// The log must read with the columns configure() needs.
+  static std::vector<runtime::ParameterIssue> validate(const runtime::ParameterSet& parameters,
+                                                       const runtime::PluginContext& context) {
+    (void)context;
+    return replay_log_issues(parameters, kMeasurementColumns);
+  }
 
   runtime::Status configure(const runtime::ParameterSet& parameters,
                             const runtime::PluginContext& context) override;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "furrow/runtime/parameters.hpp"
+#include "furrow/runtime/plugin.hpp"
 #include "furrow/runtime/status.hpp"
 #include "furrow/sim/fault_settings.hpp"
 #include "furrow/sim/gnss_schedule.hpp"
@@ -33,8 +34,12 @@ struct SimSettings {
 
 runtime::ParameterSchema sim_parameter_schema();
 
-/// Fills `settings` from `parameters`; on error names every offending key and leaves
-/// `settings` unspecified.
+/// Fills `settings` from `parameters`; returns every problem (relations between keys, fault
+/// settings), each naming its key, and leaves `settings` unspecified when there are any.
+std::vector<runtime::ParameterIssue> sim_settings_issues(const runtime::ParameterSet& parameters,
+                                                         SimSettings& settings);
+
+/// sim_settings_issues as one error ("key: message; key: message").
 runtime::Status read_sim_settings(const runtime::ParameterSet& parameters, SimSettings& settings);
 
 }  // namespace furrow::sim

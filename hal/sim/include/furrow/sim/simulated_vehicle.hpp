@@ -21,6 +21,13 @@ namespace furrow::sim {
 class SimulatedVehicle final : public runtime::Hardware {
  public:
   static runtime::ParameterSchema schema() { return sim_parameter_schema(); }
+  /// sim_settings_issues: what configure() refuses in the table.
+  static std::vector<runtime::ParameterIssue> validate(const runtime::ParameterSet& parameters,
+                                                       const runtime::PluginContext& context) {
+    (void)context;
+    SimSettings settings;
+    return sim_settings_issues(parameters, settings);
+  }
 
   runtime::Status configure(const runtime::ParameterSet& parameters,
                             const runtime::PluginContext& context) override;

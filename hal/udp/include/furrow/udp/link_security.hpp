@@ -10,7 +10,6 @@
 
 #include "furrow/runtime/parameters.hpp"
 #include "furrow/runtime/status.hpp"
-#include "furrow/runtime/table_check.hpp"
 #include "furrow/udp/link_key.hpp"
 
 namespace furrow::udp {
@@ -23,11 +22,6 @@ struct LinkSecurity {
 
 /// Adds `key_file` (string, default "") and `insecure` (boolean, default false) to `schema`.
 void add_link_security_parameters(runtime::ParameterSchema& schema);
-
-/// The udp plugin's table check (a runtime::TableCheckFunction): exactly one of a private key
-/// file and `insecure = true`.
-std::vector<runtime::ParameterIssue> check_link_security(
-    const runtime::ParameterSet& values, const std::filesystem::path& config_directory);
 
 /// Loads the key (or selects v1); the error names `<prefix>key_file` or `<prefix>insecure`.
 runtime::Status read_link_security(const std::filesystem::path& key_file, bool insecure,

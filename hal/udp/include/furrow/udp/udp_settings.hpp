@@ -5,8 +5,10 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "furrow/runtime/parameters.hpp"
+#include "furrow/runtime/plugin.hpp"
 #include "furrow/runtime/status.hpp"
 #include "furrow/udp/link_security.hpp"
 #include "furrow/udp/udp_socket.hpp"
@@ -25,8 +27,13 @@ struct UdpSettings {
 
 runtime::ParameterSchema udp_parameter_schema();
 
-/// Fills `settings` and loads the key file (relative to `config_directory`); errors read
-/// "<instance>.<key>: message", all of them at once, one a line.
+/// Fills `settings` and loads the key file (relative to `config_directory`); returns every
+/// problem at once, each naming its key (addresses, ports, timeouts, the key file).
+std::vector<runtime::ParameterIssue> udp_settings_issues(
+    const runtime::ParameterSet& parameters, const std::filesystem::path& config_directory,
+    UdpSettings& settings);
+
+/// udp_settings_issues as one error: "<instance>.<key>: message", one a line.
 runtime::Status read_udp_settings(const runtime::ParameterSet& parameters,
                                   const std::string& instance_name,
                                   const std::filesystem::path& config_directory,

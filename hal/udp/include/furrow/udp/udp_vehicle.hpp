@@ -45,6 +45,10 @@ struct LinkCounters {
 class UdpVehicle final : public runtime::Hardware {
  public:
   static runtime::ParameterSchema schema() { return udp_parameter_schema(); }
+  /// udp_settings_issues, and a bind_address that is not an address of this machine (tried
+  /// on port 0, so a running vehicle's port stays free).
+  static std::vector<runtime::ParameterIssue> validate(const runtime::ParameterSet& parameters,
+                                                       const runtime::PluginContext& context);
 
   /// Validates the parameters and binds the socket.
   runtime::Status configure(const runtime::ParameterSet& parameters,

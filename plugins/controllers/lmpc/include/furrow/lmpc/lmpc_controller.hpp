@@ -22,6 +22,9 @@ namespace furrow::lmpc {
 class LmpcController final : public runtime::Controller {
  public:
   static runtime::ParameterSchema schema() { return lmpc_schema(); }
+  /// lmpc_settings_issues of the table for the run's period (what configure() refuses).
+  static std::vector<runtime::ParameterIssue> validate(const runtime::ParameterSet& parameters,
+                                                       const runtime::PluginContext& context);
 
   runtime::Status configure(const runtime::ParameterSet& parameters,
                             const runtime::PluginContext& context) override;

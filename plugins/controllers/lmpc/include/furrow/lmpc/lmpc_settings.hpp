@@ -3,8 +3,10 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "furrow/runtime/parameters.hpp"
+#include "furrow/runtime/plugin.hpp"
 #include "furrow/runtime/status.hpp"
 
 namespace furrow::lmpc {
@@ -78,5 +80,10 @@ runtime::ParameterSchema lmpc_schema();
 
 /// Reads validated parameters; the error names the parameter and the violated relation.
 runtime::Status read_lmpc_settings(const runtime::ParameterSet& parameters, LmpcSettings& settings);
+
+/// What the schema cannot express, each issue naming its key: R > 0, a horizon of at least one
+/// control period.
+std::vector<runtime::ParameterIssue> lmpc_settings_issues(const LmpcSettings& settings,
+                                                          double period_s);
 
 }  // namespace furrow::lmpc

@@ -27,6 +27,11 @@ namespace furrow::nmpc {
 class NmpcController final : public runtime::Controller {
  public:
   static runtime::ParameterSchema schema() { return nmpc_parameter_schema(); }
+  /// settings_issues of the table for the run's period (what configure() refuses).
+  static std::vector<runtime::ParameterIssue> validate(const runtime::ParameterSet& parameters,
+                                                       const runtime::PluginContext& context) {
+    return settings_issues(settings_from(parameters), context.period_s);
+  }
 
   runtime::Status configure(const runtime::ParameterSet& parameters,
                             const runtime::PluginContext& context) override;

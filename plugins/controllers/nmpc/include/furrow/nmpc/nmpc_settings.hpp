@@ -4,9 +4,11 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "furrow/ocp/vehicle_kinematics.hpp"
 #include "furrow/runtime/parameters.hpp"
+#include "furrow/runtime/plugin.hpp"
 #include "furrow/runtime/status.hpp"
 
 namespace furrow::nmpc {
@@ -118,9 +120,16 @@ inline constexpr const char* kRecoveryYawJump = "recovery.yaw_jump_rad";
 
 runtime::ParameterSchema nmpc_parameter_schema();
 
-/// Reads `parameters` (validated against the schema) into `settings`; the message of an error
-/// names the key and the violated condition. The control period must be a whole number of
-/// shooting intervals so that the warm start shifts by whole intervals.
+/// The settings read from `parameters` (validated against the schema), unchecked; throws
+/// std::out_of_range naming a key the set lacks.
+NmpcSettings settings_from(const runtime::ParameterSet& parameters);
+
+/// What the schema cannot express, each issue naming its key: R > 0, the hydrostat bounds in
+/// order, the control period a whole number of shooting intervals (the warm start shifts by
+/// whole intervals), lags the RK4 step can integrate, a QP record only with the RTI.
+std::vector<runtime::ParameterIssue> settings_issues(const NmpcSettings& settings, double period_s);
+
+/// settings_from, then settings_issues as one error ("nmpc: key: message; ...").
 runtime::Status read_settings(const runtime::ParameterSet& parameters, double period_s,
                               NmpcSettings& settings);
 

@@ -14,6 +14,9 @@ namespace furrow::ekf {
 class EkfEstimator final : public runtime::Estimator {
  public:
   static runtime::ParameterSchema schema();
+  /// read_options' refusal, at the [estimator] table (what configure() refuses).
+  static std::vector<runtime::ParameterIssue> validate(const runtime::ParameterSet& parameters,
+                                                       const runtime::PluginContext& context);
 
   runtime::Status configure(const runtime::ParameterSet& parameters,
                             const runtime::PluginContext& context) override;

@@ -14,6 +14,9 @@ namespace furrow::nmhe {
 class NmheEstimator final : public runtime::Estimator {
  public:
   static runtime::ParameterSchema schema();
+  /// option_issues of the table for the run's period (what configure() refuses).
+  static std::vector<runtime::ParameterIssue> validate(const runtime::ParameterSet& parameters,
+                                                       const runtime::PluginContext& context);
 
   runtime::Status configure(const runtime::ParameterSet& parameters,
                             const runtime::PluginContext& context) override;

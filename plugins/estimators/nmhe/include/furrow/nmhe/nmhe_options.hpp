@@ -3,8 +3,10 @@
 // Messages name the plugin's parameter keys (see keys below and docs/nmhe.md).
 
 #include <array>
+#include <optional>
 #include <string>
 
+#include "furrow/runtime/plugin.hpp"
 #include "furrow/runtime/status.hpp"
 
 namespace furrow::nmhe {
@@ -105,8 +107,11 @@ struct NmheOptions {
 inline constexpr int kMaxIntervals = 200;
 inline constexpr int kMaxRk4Steps = 64;
 
-/// Names the first offending key: horizon not a whole number (1..200) of periods, a
-/// non-positive sigma or D_update entry, an unknown QP solver, and so on.
+/// The first offending key and what is wrong with it: horizon not a whole number (1..200) of
+/// periods, a non-positive sigma or D_update entry, an unknown QP solver, and so on.
+std::optional<runtime::ParameterIssue> first_issue(const NmheOptions& options);
+
+/// first_issue as a Status ("nmhe: key: message").
 runtime::Status validate(const NmheOptions& options);
 
 }  // namespace furrow::nmhe
