@@ -114,7 +114,7 @@ TEST(ReplayRun, TruncatedLogIsRefusedWithItsLineNumber) {
   // copy that ran out of space would.
   std::ofstream(root + "/cut/log.csv") << text.substr(0, text.size() - 300);
   const ProcessResult result = replay("ekf", root + "/cut", root + "/replayed");
-  EXPECT_EQ(result.exit_code, 5) << result.err;
+  EXPECT_EQ(result.exit_code, 3) << result.err;  // The replay plugins' validate reads the log.
   EXPECT_TRUE(contains(result.err, "hardware.log_path: " + root +
                                        "/cut/log.csv:22: last line has no newline: the log is "
                                        "truncated"))
