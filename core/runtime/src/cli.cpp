@@ -183,8 +183,14 @@ std::string range_text(const ParameterSpec& spec) {
     return text.str();
   }
   if (!spec.minimum && !spec.maximum) return "";
-  text << "[" << (spec.minimum ? to_toml_text(*spec.minimum) : "-inf") << ", "
-       << (spec.maximum ? to_toml_text(*spec.maximum) : "inf") << "]";
+  // An integer parameter's bounds are whole numbers: "[1, 200]", not "[1.0, 200.0]".
+  auto bound = [&spec](double value) {
+    return spec.type == ParameterType::integer
+               ? to_toml_text(ParameterValue(static_cast<std::int64_t>(value)))
+               : to_toml_text(ParameterValue(value));
+  };
+  text << "[" << (spec.minimum ? bound(*spec.minimum) : "-inf") << ", "
+       << (spec.maximum ? bound(*spec.maximum) : "inf") << "]";
   if (spec.array_size) text << " x" << *spec.array_size;
   return text.str();
 }

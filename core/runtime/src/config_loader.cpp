@@ -115,6 +115,11 @@ class ScenarioLoader {
     };
     std::error_code error;
     if (fs::is_directory(display, error)) return fail(" (it is a directory)");
+    // Opening a FIFO blocks until a writer comes, and a device may never end: only files.
+    const fs::file_status status = fs::status(display, error);
+    if (fs::exists(status) && !fs::is_regular_file(status)) {
+      return fail(" (not a regular file: a FIFO, socket or device)");
+    }
     const std::uintmax_t size = fs::file_size(display, error);
     if (!error && size > kMaxFileBytes) return fail(" (larger than 16 MiB)");
     std::ifstream stream(display, std::ios::binary);

@@ -142,7 +142,13 @@ std::optional<ConfigError> apply_override(ConfigNode& root, ParsedOverride&& ove
     table = next;
   }
   if (ConfigNode* existing = table->find(keys.back())) {
-    *existing = std::move(override_value.value);
+    // A table given with --set ('run={period_s=0.1}') extends the existing one key by key, as a
+    // file extends its scenario: replacing it would silently drop the keys it does not name.
+    if (existing->is_table() && override_value.value.is_table()) {
+      merge_into(*existing, std::move(override_value.value));
+    } else {
+      *existing = std::move(override_value.value);
+    }
   } else {
     table->children.push_back(std::move(override_value.value));
   }

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -127,6 +128,42 @@ TEST(FurrowCli, DescribeDocumentsEachParameterWithTypeDefaultRangeAndUnit) {
   EXPECT_TRUE(contains(result.out, "(hardware)")) << result.out;
   EXPECT_TRUE(contains(result.out, "default: ")) << result.out;
   EXPECT_TRUE(contains(result.out, "range: ")) << result.out;
+}
+
+TEST(FurrowCli, DescribePrintsIntegerRangesAsIntegersAndRealRangesAsReals) {
+  const ProcessResult result = run_furrow({"describe", "nmpc"});
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_TRUE(
+      contains(result.out, "  intervals  (integer)\n      default: 15    range: [1, 200]\n"))
+      << result.out;
+  EXPECT_TRUE(
+      contains(result.out, "  horizon_s  (real, s)\n      default: 3.0    range: [0.01, 60.0]"))
+      << result.out;
+  EXPECT_FALSE(contains(result.out, "range: [1.0, 200.0]")) << result.out;
+}
+
+TEST(FurrowCli, SetOfATableExtendsTheConfigsTable) {
+  // The scenario's seed 7 and mode stay; only period_s changes.
+  const std::string out = temporary_directory("set-table-merge") + "/run";
+  const ProcessResult result =
+      run_furrow({"run", "configs/ekf_pure_pursuit.toml", "--set",
+                  "run={period_s=0.1, duration_s=0.5}", "--quiet", "--out", out});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string config = read_file(out + "/config.toml");
+  EXPECT_TRUE(
+      contains(config, "[run]\nperiod_s = 0.1\nmode = \"fast\"\nseed = 7\nduration_s = 0.5\n"))
+      << config;
+}
+
+TEST(FurrowCli, CheckOfAFifoIsRefusedInsteadOfWaitingForAWriter) {
+  const std::string fifo = temporary_directory("check-fifo") + "/config.toml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const ProcessResult result = run_furrow({"check", fifo});
+  EXPECT_EQ(result.exit_code, 3);
+  EXPECT_EQ(result.err, fifo +
+                            ": cannot open config file (not a regular file: a FIFO, socket or "
+                            "device)\n" +
+                            fifo + ": 1 error\n");
 }
 
 TEST(FurrowCli, DescribeOfAnUnknownPluginIsALoadError) {

@@ -1,6 +1,7 @@
 // ConfigDocument::load: scenario includes (merge, precedence, locations, cycles), parse and
 // file errors, accessors, the merged TOML text, and robustness against hostile input.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <random>
@@ -34,10 +35,25 @@ TEST(ConfigLoading, MissingFileIsOneErrorNamingThePath) {
             (Strings{data_dir().string() + ": cannot open config file (it is a directory)"}));
 }
 
-TEST(ConfigLoading, EndlessInputIsReadOnlyUpToTheSizeLimit) {
-  if (!std::filesystem::exists("/dev/zero")) GTEST_SKIP() << "no /dev/zero";
-  EXPECT_EQ(texts(ConfigDocument::load("/dev/zero").errors),
-            (Strings{"/dev/zero: cannot open config file (larger than 16 MiB)"}));
+TEST(ConfigLoading, FifosAndDevicesAreRefusedWithoutBeingOpened) {
+  // Opening a FIFO blocks until a writer comes (`furrow check` hung on one); /dev/zero never ends.
+  const std::string fifo = write_temp("fifo-placeholder", "");
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(texts(ConfigDocument::load(fifo).errors),
+            (Strings{fifo + ": cannot open config file (not a regular file: a FIFO, socket or "
+                            "device)"}));
+  const std::string including =
+      write_temp("includes-fifo.toml", "scenario = \"fifo-placeholder\"\n");
+  EXPECT_EQ(texts(ConfigDocument::load(including).errors),
+            (Strings{including + ":1:12: scenario: cannot open scenario file \"" + fifo +
+                     "\" (not a regular file: a FIFO, socket or device)"}));
+  std::filesystem::remove(fifo);
+  if (std::filesystem::exists("/dev/zero")) {
+    EXPECT_EQ(texts(ConfigDocument::load("/dev/zero").errors),
+              (Strings{"/dev/zero: cannot open config file (not a regular file: a FIFO, socket "
+                       "or device)"}));
+  }
 }
 
 TEST(ConfigLoading, ParseErrorNamesFileLineAndColumn) {

@@ -54,6 +54,26 @@ TEST(ConfigOverrides, OverrideBeatsTheIncludingFileAndItsScenarios) {
             fixture("common/vehicle.toml") + ":7:1");
 }
 
+TEST(ConfigOverrides, ATableGivenWithSetExtendsTheExistingTableKeyByKey) {
+  // 'run={period_s=0.05}' once replaced the whole [run] table: the files' other keys vanished.
+  const auto document = load_ok(fixture("include_main.toml"), {"run={period_s=0.05}"});
+  ParameterSchema run;
+  run.add({.key = "duration_s", .type = ParameterType::real, .default_value = 0.0});
+  run.add({.key = "period_s", .type = ParameterType::real, .default_value = 0.2});
+  run.add({.key = "reference_csv", .type = ParameterType::string, .default_value = std::string()});
+  std::vector<ConfigError> errors;
+  const ParameterSet values = document->validate("run", run, errors);
+  EXPECT_TRUE(errors.empty());
+  EXPECT_EQ(values.real("period_s"), 0.05);
+  EXPECT_EQ(values.real("duration_s"), 60.0);  // field.toml's, kept.
+  EXPECT_EQ(location_text(document->location_of("run.period_s")), "<command line>:1:6");
+  EXPECT_EQ(location_text(document->location_of("run.reference_csv")),
+            fixture("common/vehicle.toml") + ":7:1");
+  // A value that is not a table still replaces: the last word is the override's.
+  const auto replaced = load_ok(fixture("include_main.toml"), {"run={period_s=0.05}", "run=3"});
+  EXPECT_FALSE(replaced->contains("run.duration_s"));
+}
+
 TEST(ConfigOverrides, ValidationErrorsPointAtTheOverrideAndTheColumnOfItsValue) {
   // Columns count from the start of each override: "controller.horizon_s=" is 21 characters.
   const auto document = load_ok(fixture("valid.toml"), {"run.x=1", "controller.horizon_s=abc",
