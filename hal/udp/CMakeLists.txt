@@ -10,11 +10,6 @@ add_library(furrow_udp_protocol STATIC src/codec.cpp src/packet_layout.cpp
   src/authenticated_codec.cpp src/link_key.cpp)
 target_include_directories(furrow_udp_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(furrow_udp_protocol PUBLIC Furrow::model PkgConfig::SODIUM)
-# The decoders' sources for fuzz targets that compile them with their own instrumentation.
-set(FURROW_UDP_DECODER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/codec.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/packet_layout.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/authenticated_codec.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/link_key.cpp CACHE INTERNAL "")
 
 # Key files and the key_file / insecure parameters, shared by the driver and the emulator.
 add_library(furrow_udp_security STATIC src/link_security.cpp)

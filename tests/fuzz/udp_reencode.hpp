@@ -31,10 +31,11 @@ void require_reencodes(const udp::Decoded<Packet>& decoded, std::span<const std:
   require(std::memcmp(buffer.data(), input.data(), input.size()) == 0);
 }
 
+/// The v2 seed packets are signed with this key: bytes 0, 1, ..., 31.
 inline const udp::LinkKey& fuzz_link_key() {
   static const udp::LinkKey key([] {
     std::array<std::uint8_t, udp::kLinkKeySize> bytes{};
-    for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<std::uint8_t>(7 * i + 1);
+    for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<std::uint8_t>(i);
     return bytes;
   }());
   return key;

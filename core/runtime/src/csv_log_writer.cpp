@@ -107,7 +107,8 @@ bool CsvLogWriter::commit() noexcept {
     switch (columns_[i].kind) {
       case ColumnKind::text: {
         const std::size_t size = std::min(texts_[i].size(), kTextWidth);
-        std::memcpy(cursor, texts_[i].data(), size);
+        // An empty text may have no storage at all: memcpy from null is undefined even for 0.
+        if (size != 0) std::memcpy(cursor, texts_[i].data(), size);
         cursor += size;
         break;
       }
