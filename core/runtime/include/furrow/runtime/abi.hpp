@@ -35,12 +35,16 @@ inline constexpr std::uint32_t kAbiVersion = FURROW_ABI_VERSION;
 
 #ifndef FURROW_ABI_FINGERPRINT
 /// What must match between core and plugin for C++ objects to cross the boundary:
-/// ABI version, compiler and its version, C++ standard, Eigen version and alignment.
+/// ABI version, compiler and its version, C++ standard, Eigen version, and the two alignments
+/// that the instruction set (-march, the `native` preset) changes: that of fixed-size Eigen
+/// members (align-, the layout of every struct holding one) and that of Eigen's heap blocks
+/// (heap-align-, which must match for memory allocated on one side and freed on the other).
 #define FURROW_ABI_FINGERPRINT \
   "furrow-abi-" FURROW_ABI_STRINGIFY(FURROW_ABI_VERSION) ";gcc-" FURROW_ABI_STRINGIFY(__GNUC__) "." FURROW_ABI_STRINGIFY( \
       __GNUC_MINOR__) ";cxx-" FURROW_ABI_STRINGIFY(__cplusplus) ";eigen-" FURROW_ABI_STRINGIFY(    \
       EIGEN_WORLD_VERSION) "." FURROW_ABI_STRINGIFY(EIGEN_MAJOR_VERSION) "." FURROW_ABI_STRINGIFY(  \
-      EIGEN_MINOR_VERSION) ";align-" FURROW_ABI_STRINGIFY(EIGEN_MAX_STATIC_ALIGN_BYTES)
+      EIGEN_MINOR_VERSION) ";align-" FURROW_ABI_STRINGIFY(EIGEN_MAX_STATIC_ALIGN_BYTES)            \
+      ";heap-align-" FURROW_ABI_STRINGIFY(EIGEN_MAX_ALIGN_BYTES)
 #endif
 
 inline constexpr const char* kAbiFingerprint = FURROW_ABI_FINGERPRINT;
