@@ -48,6 +48,11 @@ bool ConfigDocument::contains(std::string_view dotted_key) const {
   return impl_->find(dotted_key) != nullptr;
 }
 
+bool ConfigDocument::is_table(std::string_view dotted_key) const {
+  const ConfigNode* node = impl_->find(dotted_key);
+  return node != nullptr && node->is_table();
+}
+
 std::optional<std::string> ConfigDocument::string_at(std::string_view dotted_key) const {
   const ConfigNode* node = impl_->find(dotted_key);
   if (node == nullptr || node->kind != config_detail::NodeKind::string) return std::nullopt;

@@ -38,6 +38,24 @@ struct SlotLabels {
   std::string hardware, estimator, controller;
 };
 
+/// The chain's fallbacks as the tick executor takes them, each with its label.
+std::vector<ChainMember> fallback_members(const LoopParticipants& parts) {
+  std::vector<ChainMember> members;
+  for (const FallbackParticipant& fallback : parts.controller_fallbacks) {
+    members.push_back(
+        {fallback.controller, fallback.instance, label_of(fallback.instance, fallback.type)});
+  }
+  return members;
+}
+
+/// The report's per-fallback tick counts, sized before the first tick.
+void size_fallback_counts(const LoopParticipants& parts, RunReport& report) {
+  report.fallback_controllers.clear();
+  for (const FallbackParticipant& fallback : parts.controller_fallbacks) {
+    report.fallback_controllers.push_back({fallback.instance, fallback.type, 0});
+  }
+}
+
 /// Each slot's diagnostic values, sized at setup and refilled (guarded) after every tick.
 class DiagnosticValues {
  public:
@@ -92,10 +110,11 @@ class LoopRun {
         labels_(parts),
         worker_(make_worker(settings, report)),
         realtime_threads_(settings, worker_.get(), report),
-        executor_(settings,
-                  {parts.hardware, parts.estimator, parts.controller, parts.reference,
-                   labels_.hardware, labels_.estimator, labels_.controller},
-                  worker_.get()),
+        executor_(
+            settings,
+            {parts.hardware, parts.estimator, parts.controller, parts.reference, labels_.hardware,
+             labels_.estimator, labels_.controller, fallback_members(parts)},
+            worker_.get()),
         last_resort_(*parts.hardware, executor_.command(), labels_.hardware),
         schedule_(settings.mode == ClockMode::realtime, stop_requested),
         watchdog_(settings.sensor_timeout_s, 0.0),
@@ -106,7 +125,9 @@ class LoopRun {
         diagnostics_(parts, labels_),
         truth_guard_(labels_.hardware, "truth"),
         tick_count_(tick_count_of(settings, *parts.reference)),
-        progress_(settings.progress, tick_count_) {}
+        progress_(settings.progress, tick_count_) {
+    size_fallback_counts(parts, report);
+  }
 
   void run() {
     if (open_events()) run_ticks();
@@ -201,7 +222,8 @@ class LoopRun {
     const bool logged = log_.write(
         {sample, diagnostics_.estimator, diagnostics_.controller, diagnostics_.hardware});
     if (!logged) return fail("cannot write " + files_.log.string());
-    if (!events_.record_tick(tick, kPlugins)) return fail("cannot write " + files_.events.string());
+    if (!events_.record_tick(tick, kPlugins, executor_.fallback_statuses()))
+      return fail("cannot write " + files_.events.string());
     return true;
   }
 

@@ -103,6 +103,11 @@ constexpr std::array kColumns = {
     ColumnEntry{"hw_result", Names::one, ColumnKind::integer, false, &hardware_result},
     ColumnEntry{"fallback", Names::one, ColumnKind::integer, false,
                 &tick_flag<&TickRecord::fell_back>},
+    ColumnEntry{"cmd_source", Names::one, ColumnKind::integer, false,
+                [](const LogRow& row, const Cells& cells) noexcept {
+                  const TickRecord& tick = row.sample.tick;
+                  if (tick.control_ran) cells.set(0, static_cast<double>(tick.command_source));
+                }},
     ColumnEntry{"est_prepare_us", Names::one, ColumnKind::real, false,
                 &tick_value<&TickRecord::est_prepare_us>},
     ColumnEntry{"est_feedback_us", Names::one, ColumnKind::real, false,

@@ -27,6 +27,13 @@ void LoopMetrics::count_statuses(const TickRecord& tick) noexcept {
     if (!tick.est_prepare_status.usable()) ++r.estimator_prepare_failures;
     if (!tick.ctl_prepare_status.usable()) ++r.controller_prepare_failures;
     if (tick.fell_back) ++r.fallbacks;
+    if (tick.command_source == 0) ++r.primary_ticks;
+    if (tick.held) ++r.hold_ticks;
+    if (tick.controller_switch.code != TickCode::ok) ++r.controller_switches;
+    const auto fallback = static_cast<std::size_t>(tick.command_source - 1);
+    if (tick.command_source > 0 && fallback < r.fallback_controllers.size()) {
+      ++r.fallback_controllers[fallback].ticks;
+    }
     if (tick.phase_deadline_missed) ++r.phase_deadline_misses;
   }
   if (!tick.read_status.usable()) ++r.faults;

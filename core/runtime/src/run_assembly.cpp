@@ -2,6 +2,7 @@
 
 #include <array>
 #include <fstream>
+#include <span>
 
 #include "furrow/runtime/cli.hpp"
 
@@ -12,6 +13,8 @@ namespace {
 constexpr std::array<std::string_view, 7> kTopLevelTables = {
     "run", "vehicle", "reference", "estimator", "controller", "hardware", "plugins"};
 constexpr std::array<std::string_view, 1> kSlotReservedKeys = {"type"};
+/// A controller's table may also name its fallback controller.
+constexpr std::array<std::string_view, 2> kControllerReservedKeys = {"type", "fallback"};
 
 /// Runs the plugin's own check of its validated table (key files, dependent keys), if any.
 void check_table(const ConfigDocument& document, const PluginSlot& slot,
@@ -93,12 +96,41 @@ void assemble_slot(const ConfigDocument& document, const PluginLoader& loader, P
   }
   slot.library = opened.value();
   const std::size_t errors_before = config_errors.size();
+  const std::span<const std::string_view> reserved =
+      slot.kind == PluginKind::controller
+          ? std::span<const std::string_view>(kControllerReservedKeys)
+          : std::span<const std::string_view>(kSlotReservedKeys);
   slot.parameters = document.validate(slot.instance_name, slot.library->descriptor().schema(),
-                                      config_errors, kSlotReservedKeys);
+                                      config_errors, reserved);
   resolve_path_parameters(document, slot, config_errors);
   if (config_errors.size() == errors_before) {
     check_table(document, slot, config_directory, config_errors);
   }
+}
+
+/// The controller's fallback chain: each `fallback` table a controller slot of its own, found,
+/// opened and validated like the primary, its keys reported as `controller.fallback.<key>`.
+std::vector<PluginSlot> assemble_fallbacks(const ConfigDocument& document,
+                                           const PluginLoader& loader,
+                                           const std::filesystem::path& config_directory,
+                                           std::vector<ConfigError>& config_errors,
+                                           std::vector<std::string>& load_errors) {
+  std::vector<PluginSlot> fallbacks;
+  for (std::string instance = "controller.fallback"; document.contains(instance);
+       instance += ".fallback") {
+    if (!document.is_table(instance)) {
+      config_errors.push_back(
+          {document.location_of(instance), instance,
+           "expected table: the fallback controller's type and its parameters, e.g. "
+           "fallback = { type = \"lmpc\" }"});
+      break;
+    }
+    PluginSlot& slot = fallbacks.emplace_back();
+    slot.instance_name = instance;
+    slot.kind = PluginKind::controller;
+    assemble_slot(document, loader, slot, config_directory, config_errors, load_errors);
+  }
+  return fallbacks;
 }
 
 }  // namespace
@@ -132,6 +164,7 @@ AssemblyResult assemble_run(const std::filesystem::path& config_path,
     assembled->run = run_settings_from(run_values);
     assembled->vehicle = vehicle_constants_from(vehicle_values);
     steering_limits_from(vehicle_values, assembled->run.envelope);
+    assembled->run.command_bounds = command_bounds_from(vehicle_values);
     assembled->reference =
         reference_settings_from(reference_values, document.directory_of("reference.path"));
     if (assembled->reference.type == "csv" && assembled->reference.csv_path.empty()) {
@@ -151,6 +184,8 @@ AssemblyResult assemble_run(const std::filesystem::path& config_path,
   for (PluginSlot* slot : {&assembled->hardware, &assembled->estimator, &assembled->controller}) {
     assemble_slot(document, loader, *slot, assembled->config_directory, config_errors, load_errors);
   }
+  assembled->controller_fallbacks =
+      assemble_fallbacks(document, loader, assembled->config_directory, config_errors, load_errors);
 
   for (const auto& error : config_errors) result.errors.push_back(error.to_string());
   for (const auto& error : load_errors) result.errors.push_back(error);

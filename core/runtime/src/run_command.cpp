@@ -13,6 +13,7 @@
 #include "furrow/runtime/reference_factory.hpp"
 #include "furrow/runtime/run_assembly.hpp"
 #include "furrow/runtime/run_summary.hpp"
+#include "hook_guard.hpp"
 #include "run_directory.hpp"
 #include "stop_signals.hpp"
 
@@ -38,15 +39,36 @@ struct RunPlugins {
   ManagedPlugin<Hardware> hardware;
   ManagedPlugin<Estimator> estimator;
   ManagedPlugin<Controller> controller;
+  std::vector<ManagedPlugin<Controller>> controller_fallbacks;  ///< In chain order.
 
   /// A deactivate or cleanup that threw or failed is contained there and only warned about.
   void shutdown() {
+    auto warn = [](const Status& stopped) {
+      if (!stopped) std::cerr << "furrow: warning: " << stopped.message() << "\n";
+    };
+    for (auto fallback = controller_fallbacks.rbegin(); fallback != controller_fallbacks.rend();
+         ++fallback) {
+      warn(fallback->shutdown());
+    }
     for (const Status& stopped :
          {controller.shutdown(), estimator.shutdown(), hardware.shutdown()}) {
-      if (!stopped) std::cerr << "furrow: warning: " << stopped.message() << "\n";
+      warn(stopped);
     }
   }
 };
+
+/// The fallback controllers, created in chain order; false (and says why) when one fails.
+bool create_fallbacks(const AssembledRun& run, RunPlugins& plugins) {
+  for (const PluginSlot& slot : run.controller_fallbacks) {
+    auto created = instantiate<Controller>(slot);
+    if (!created) {
+      std::cerr << "furrow: " << created.error().message << "\n";
+      return false;
+    }
+    plugins.controller_fallbacks.push_back(std::move(created.value()));
+  }
+  return true;
+}
 
 std::optional<RunPlugins> create_plugins(const AssembledRun& run) {
   auto hardware = instantiate<Hardware>(run.hardware);
@@ -60,8 +82,10 @@ std::optional<RunPlugins> create_plugins(const AssembledRun& run) {
       return std::nullopt;
     }
   }
-  return RunPlugins{std::move(hardware.value()), std::move(estimator.value()),
-                    std::move(controller.value())};
+  RunPlugins plugins{
+      std::move(hardware.value()), std::move(estimator.value()), std::move(controller.value()), {}};
+  if (!create_fallbacks(run, plugins)) return std::nullopt;
+  return plugins;
 }
 
 PluginContext shared_context(const AssembledRun& run, const reference::Reference& reference,
@@ -84,8 +108,14 @@ bool configure_plugins(RunPlugins& plugins, const AssembledRun& run, const Plugi
     if (!status) std::cerr << "furrow: " << status.message() << "\n";
     return static_cast<bool>(status);
   };
-  return configure(plugins.hardware, run.hardware) && configure(plugins.estimator, run.estimator) &&
-         configure(plugins.controller, run.controller);
+  if (!configure(plugins.hardware, run.hardware) || !configure(plugins.estimator, run.estimator) ||
+      !configure(plugins.controller, run.controller)) {
+    return false;
+  }
+  for (std::size_t i = 0; i < run.controller_fallbacks.size(); ++i) {
+    if (!configure(plugins.controller_fallbacks[i], run.controller_fallbacks[i])) return false;
+  }
+  return true;
 }
 
 /// In order, stopping at the first that fails (or at a stop request).
@@ -93,6 +123,9 @@ Status activate_plugins(RunPlugins& plugins, const std::atomic<bool>& stop_reque
   Status status = plugins.hardware.activate();
   if (status && !stop_requested.load()) status = plugins.estimator.activate();
   if (status && !stop_requested.load()) status = plugins.controller.activate();
+  for (auto& fallback : plugins.controller_fallbacks) {
+    if (status && !stop_requested.load()) status = fallback.activate();
+  }
   return status;
 }
 
@@ -102,6 +135,11 @@ LoopParticipants participants_of(RunPlugins& plugins, const AssembledRun& run,
   participants.hardware = &plugins.hardware.get();
   participants.estimator = &plugins.estimator.get();
   participants.controller = &plugins.controller.get();
+  for (std::size_t i = 0; i < run.controller_fallbacks.size(); ++i) {
+    participants.controller_fallbacks.push_back({&plugins.controller_fallbacks[i].get(),
+                                                 run.controller_fallbacks[i].instance_name,
+                                                 run.controller_fallbacks[i].type});
+  }
   participants.reference = &reference;
   participants.hardware_name = run.hardware.type;
   participants.estimator_type = run.estimator.type;
@@ -204,7 +242,8 @@ int exit_code_of(const RunReport& report) {
 
 /// A signal before the first tick (during a driver's wait for the vehicle, say): the vehicle
 /// has had no command from this run; it still gets the safe stop when its driver is set up.
-RunReport interrupted_before_first_tick(RunPlugins& plugins) {
+/// `guard` holds the text of a contained exception, so it outlives the report.
+RunReport interrupted_before_first_tick(RunPlugins& plugins, HookGuard& guard) {
   RunReport report;
   report.outcome = RunOutcome::interrupted;
   std::string stop_text = "no command was sent";
@@ -212,7 +251,8 @@ RunReport interrupted_before_first_tick(RunPlugins& plugins) {
   if (driver == LifecycleState::active || driver == LifecycleState::inactive) {
     Command stop;
     stop.mode = CommandMode::safe_stop;
-    report.safe_stop = {true, plugins.hardware.get().write(stop)};
+    // Guarded like every tick hook: a driver that throws here still leaves a summary.
+    report.safe_stop = {true, guard.call([&] { return plugins.hardware.get().write(stop); })};
     stop_text = report.safe_stop.result.usable()
                     ? std::string("safe stop sent")
                     : "safe stop failed: " + std::string(report.safe_stop.result.message);
@@ -280,9 +320,10 @@ int run_command(const RunCommandOptions& options, RunRecord* record) {
   const RunIdentity identity = identity_of(options, run);
 
   const Status activated = activate_plugins(*plugins, stop_requested);
+  HookGuard start_up_stop_guard("hardware (" + run.hardware.type + ")", "write");
   RunReport report;
   if (stop_requested.load()) {
-    report = interrupted_before_first_tick(*plugins);
+    report = interrupted_before_first_tick(*plugins, start_up_stop_guard);
   } else if (!activated) {
     std::cerr << "furrow: " << activated.message() << "\n";
     directory->discard();

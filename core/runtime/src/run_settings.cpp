@@ -71,6 +71,15 @@ ParameterSchema run_schema() {
               .maximum = 1.0,
               .doc = "A run that completes with a larger share of its ticks on the fallback "
                      "command exits with code 12 (too_many_fallbacks) instead of 0."});
+  schema.add({.key = "estimator_unhealthy_ticks",
+              .type = ParameterType::integer,
+              .default_value = std::int64_t{25},
+              .minimum = 0.0,
+              .maximum = 100000.0,
+              .doc = "Consecutive ticks on which the estimator reports itself unhealthy (feedback "
+                     "failed or non-finite, or degraded with a valid GNSS fix in the measurement: "
+                     "its innovation test rejected it) after which the run stops with a safe stop "
+                     "(exit code 6); 0 never stops for this."});
   schema.add({.key = "parallel_prepare",
               .type = ParameterType::boolean,
               .default_value = false,
@@ -198,6 +207,22 @@ ParameterSchema vehicle_schema() {
               .maximum = 1.5,
               .unit = "rad",
               .doc = "Trailer steering stop (the sim's default); counted likewise."});
+  const CommandBounds bounds;
+  schema.add({.key = "tractor_steer_rate_limit_rad_per_s",
+              .type = ParameterType::real,
+              .default_value = bounds.tractor_steer_rate_rad_per_s,
+              .minimum = 0.001,
+              .maximum = 100.0,
+              .unit = "rad/s",
+              .doc = "Tractor steering rate limit (the sim's default): after a switch between "
+                     "controllers the core ramps the steering command at this rate."});
+  schema.add({.key = "trailer_steer_rate_limit_rad_per_s",
+              .type = ParameterType::real,
+              .default_value = bounds.trailer_steer_rate_rad_per_s,
+              .minimum = 0.001,
+              .maximum = 100.0,
+              .unit = "rad/s",
+              .doc = "Trailer steering rate limit (the sim's default); ramped likewise."});
   return schema;
 }
 
@@ -320,6 +345,8 @@ RunSettings run_settings_from(const ParameterSet& values) {
   settings.max_consecutive_failures =
       static_cast<std::uint64_t>(values.integer("max_consecutive_failures"));
   settings.max_fallback_share = values.real("max_fallback_share");
+  settings.estimator_unhealthy_ticks =
+      static_cast<std::uint64_t>(values.integer("estimator_unhealthy_ticks"));
   settings.parallel_prepare = values.boolean("parallel_prepare");
   settings.sensor_timeout_s = values.real("sensor_timeout_s");
   settings.phase_deadline_action = values.string("phase_deadline_action") == "log"
@@ -349,6 +376,15 @@ model::VehicleConstants vehicle_constants_from(const ParameterSet& values) {
 void steering_limits_from(const ParameterSet& vehicle_values, EnvelopeSettings& settings) {
   settings.tractor_steer_limit_rad = vehicle_values.real("tractor_steer_limit_rad");
   settings.trailer_steer_limit_rad = vehicle_values.real("trailer_steer_limit_rad");
+}
+
+CommandBounds command_bounds_from(const ParameterSet& vehicle_values) {
+  CommandBounds bounds;
+  bounds.tractor_steer_limit_rad = vehicle_values.real("tractor_steer_limit_rad");
+  bounds.trailer_steer_limit_rad = vehicle_values.real("trailer_steer_limit_rad");
+  bounds.tractor_steer_rate_rad_per_s = vehicle_values.real("tractor_steer_rate_limit_rad_per_s");
+  bounds.trailer_steer_rate_rad_per_s = vehicle_values.real("trailer_steer_rate_limit_rad_per_s");
+  return bounds;
 }
 
 ReferenceSettings reference_settings_from(const ParameterSet& values,

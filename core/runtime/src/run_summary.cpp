@@ -34,6 +34,21 @@ const char* outcome_name(RunOutcome outcome) {
   return "unknown";
 }
 
+/// The fallback chain's switches and the ticks each source's command was written.
+std::string chain_json(const RunReport& report) {
+  std::string text = "{\"switches\": " + std::to_string(report.controller_switches) +
+                     ", \"primary_ticks\": " + std::to_string(report.primary_ticks) +
+                     ", \"hold_ticks\": " + std::to_string(report.hold_ticks) +
+                     ", \"fallbacks\": [";
+  for (std::size_t i = 0; i < report.fallback_controllers.size(); ++i) {
+    const FallbackTicks& link = report.fallback_controllers[i];
+    text += (i ? ", " : "") + std::string("{\"instance\": ") + json_string(link.instance) +
+            ", \"type\": " + json_string(link.type) + ", \"ticks\": " + std::to_string(link.ticks) +
+            "}";
+  }
+  return text + "]}";
+}
+
 }  // namespace
 
 Status write_summary_json(const std::filesystem::path& path, const RunIdentity& identity,
@@ -77,6 +92,9 @@ Status write_summary_json(const std::filesystem::path& path, const RunIdentity& 
        << "  \"overruns\": " << report.overruns << ",\n"
        << "  \"phase_deadline_misses\": " << report.phase_deadline_misses << ",\n"
        << "  \"fallbacks\": " << report.fallbacks << ",\n"
+       << "  \"controller_chain\": " << chain_json(report) << ",\n"
+       << "  \"estimator_health\": {\"longest_unhealthy_ticks\": "
+       << report.longest_estimator_unhealthy_ticks << "},\n"
        << "  \"faults\": " << report.faults << ",\n"
        << "  \"estimator_failures\": " << report.estimator_failures << ",\n"
        << "  \"controller_failures\": " << report.controller_failures << ",\n"
@@ -149,6 +167,14 @@ void print_result_table(std::ostream& out, const RunIdentity& identity, const Ru
       << us(t.feedback_latency_us.max()) << " us max; deadline misses " << report.deadline_misses
       << "; overruns " << report.overruns << "; fallbacks " << report.fallbacks << "; faults "
       << report.faults << "\n";
+  if (report.controller_switches > 0) {
+    out << "  controller switches " << report.controller_switches << "; hold ticks "
+        << report.hold_ticks;
+    for (const FallbackTicks& link : report.fallback_controllers) {
+      out << "; " << link.instance << " (" << link.type << ") " << link.ticks << " ticks";
+    }
+    out << "\n";
+  }
   if (report.phase_deadline_misses > 0) {
     out << "  feedback phases past the deadline " << report.phase_deadline_misses << "\n";
   }

@@ -1,5 +1,6 @@
 #include "run_termination.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace furrow::runtime {
@@ -26,6 +27,7 @@ bool RunTermination::ends_after(const TickRecord& tick, RunReport& report) {
   consecutive_write_faults_ = tick.write_status.usable() ? 0 : consecutive_write_faults_ + 1;
   if (report.safe_stop.sent) return true;  // The final tick.
   if (ends_without_command(tick, report)) return true;
+  if (ends_on_unhealthy_estimator(tick, report)) return true;
   if (consecutive_write_faults_ < fault_tolerance_ticks_) return false;
   report.outcome = RunOutcome::fault;
   report.message = "hardware write failed on " + std::to_string(consecutive_write_faults_) +
@@ -35,7 +37,7 @@ bool RunTermination::ends_after(const TickRecord& tick, RunReport& report) {
 
 bool RunTermination::ends_without_command(const TickRecord& tick, RunReport& report) {
   // Ticks without fresh data belong to the sensor watchdog (run.sensor_timeout_s).
-  const bool failed = tick.control_ran && tick.read_status.usable() && tick.fell_back;
+  const bool failed = tick.control_ran && tick.read_status.usable() && tick.held;
   consecutive_failures_ = failed ? consecutive_failures_ + 1 : 0;
   if (consecutive_failures_ < max_consecutive_failures_) return false;
   const bool estimator_failed = !tick.est_status.usable();
@@ -46,6 +48,22 @@ bool RunTermination::ends_without_command(const TickRecord& tick, RunReport& rep
   report.message = "no usable command on " + std::to_string(consecutive_failures_) +
                    " consecutive ticks (run.max_consecutive_failures; last: " +
                    (estimator_failed ? "estimator: " : "controller: ") + why + ")";
+  return true;
+}
+
+bool RunTermination::ends_on_unhealthy_estimator(const TickRecord& tick, RunReport& report) {
+  // A tick without fresh data did not ask the estimator: it neither counts nor resets.
+  if (!tick.control_ran || !tick.read_status.usable()) return false;
+  consecutive_unhealthy_ = tick.estimator_unhealthy ? consecutive_unhealthy_ + 1 : 0;
+  report.longest_estimator_unhealthy_ticks =
+      std::max(report.longest_estimator_unhealthy_ticks, consecutive_unhealthy_);
+  if (estimator_unhealthy_ticks_ == 0 || consecutive_unhealthy_ < estimator_unhealthy_ticks_) {
+    return false;
+  }
+  report.outcome = RunOutcome::fault;
+  report.message = "estimator unhealthy on " + std::to_string(consecutive_unhealthy_) +
+                   " consecutive ticks (run.estimator_unhealthy_ticks; last: " +
+                   std::string(tick.est_status.message) + ")";
   return true;
 }
 

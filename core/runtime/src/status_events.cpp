@@ -83,7 +83,8 @@ bool StatusEvents::record(double time_s, std::string_view plugin, std::string_vi
   return writer_.commit();
 }
 
-bool StatusEvents::record_tick(const TickRecord& tick, const EventPlugins& plugins) noexcept {
+bool StatusEvents::record_tick(const TickRecord& tick, const EventPlugins& plugins,
+                               std::span<const ChainLinkStatus> fallbacks) noexcept {
   const double t = tick.time_s;
   bool written = record(t, plugins.hardware, "read", tick.read_status);
   if (tick.control_ran) {
@@ -99,11 +100,18 @@ bool StatusEvents::record_tick(const TickRecord& tick, const EventPlugins& plugi
                                   : TickStatus::degraded("feedback phase past its deadline");
       written &= record(t, plugins.controller, "deadline", late);
     }
+    for (const ChainLinkStatus& link : fallbacks) {
+      written &= record(t, link.instance, "feedback", link.feedback);
+    }
+    written &= record(t, plugins.controller, "switch", tick.controller_switch);
   }
   written &= record(t, plugins.hardware, "write", tick.write_status);
   if (tick.control_ran) {
     written &= record(t, plugins.estimator, "prepare", tick.est_prepare_status);
     written &= record(t, plugins.controller, "prepare", tick.ctl_prepare_status);
+    for (const ChainLinkStatus& link : fallbacks) {
+      written &= record(t, link.instance, "prepare", link.prepare);
+    }
   }
   written &= record(t, plugins.estimator, "diagnostics", tick.est_diagnostics_status);
   written &= record(t, plugins.controller, "diagnostics", tick.ctl_diagnostics_status);

@@ -6,6 +6,7 @@
 // open().
 
 #include <filesystem>
+#include <span>
 #include <string_view>
 
 #include "furrow/runtime/csv_log_writer.hpp"
@@ -31,8 +32,10 @@ class StatusEvents {
   /// Records `status` unless it is ok. Returns false when the events file cannot be written.
   bool record(double time_s, std::string_view plugin, std::string_view phase,
               const TickStatus& status) noexcept;
-  /// Every non-ok status of a finished tick.
-  bool record_tick(const TickRecord& tick, const EventPlugins& plugins) noexcept;
+  /// Every non-ok status of a finished tick: its own, the controller switch, and those of the
+  /// fallback controllers (`fallbacks`, recorded under their instance names).
+  bool record_tick(const TickRecord& tick, const EventPlugins& plugins,
+                   std::span<const ChainLinkStatus> fallbacks = {}) noexcept;
 
  private:
   void count(double time_s, std::string_view plugin, std::string_view phase,

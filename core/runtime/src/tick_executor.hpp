@@ -1,13 +1,20 @@
 #pragma once
 // One tick of the real-time-iteration split (DESIGN.md), phase by phase:
-//   read -> [feedback half: estimator feedback -> controller feedback -> write]
-//        -> [preparation half: both preparations, serial or on the worker thread]
-// or, on the final tick, read -> safe stop. Each phase is timed into the TickRecord; a failed
-// or non-finite phase, or (realtime) a feedback phase past its deadline, is replaced by the
-// fallback command (hydrostat to 0, steering held). Never throws, never allocates.
+//   read -> [feedback half: estimator feedback -> the controller chain's feedback -> write]
+//        -> [preparation half: the estimator's preparation, and the chain's (the primary's,
+//            then each fallback's warm feedback and preparation), serial or on the worker]
+// or, on the final tick, read -> safe stop. Each phase is timed into the TickRecord. A
+// controller whose feedback fails, gives a non-finite or out-of-range command or (realtime)
+// ends past its deadline is passed over for the next of the chain (controller_chain.hpp); when
+// none is left, or the estimate is unusable, the hold command (hydrostat to 0, steering held)
+// is written. A switch of source is ramped (bumpless_transfer.hpp). Never throws, never
+// allocates.
 
 #include <chrono>
+#include <vector>
 
+#include "bumpless_transfer.hpp"
+#include "controller_chain.hpp"
 #include "furrow/runtime/plugin.hpp"
 #include "furrow/runtime/run_settings.hpp"
 #include "hook_guard.hpp"
@@ -31,13 +38,15 @@ struct TickPlugins {
   /// "hardware (sim)", "estimator (ekf)", "controller (nmpc)": for contained exceptions.
   std::string_view hardware_label = "hardware", estimator_label = "estimator",
                    controller_label = "controller";
+  /// The controller's fallbacks, in order (`[controller] fallback = {...}`); may be empty.
+  std::vector<ChainMember> controller_fallbacks{};
 };
 
 class TickExecutor {
  public:
-  /// `worker`: runs the controller's preparation when given; null runs both in turn.
-  TickExecutor(const RunSettings& settings, TickPlugins plugins,
-               PreparationWorker* worker) noexcept;
+  /// `worker`: runs the chain's preparation when given; null runs it after the estimator's.
+  /// Sizes the chain: the only allocation, at setup.
+  TickExecutor(const RunSettings& settings, TickPlugins plugins, PreparationWorker* worker);
   TickExecutor(const TickExecutor&) = delete;
   TickExecutor& operator=(const TickExecutor&) = delete;
 
@@ -59,12 +68,17 @@ class TickExecutor {
   const Estimate& estimate() const noexcept { return estimate_; }
   /// u_{k-1} before the feedback half, u_k after it.
   const Command& command() const noexcept { return command_; }
+  /// The chain's fallbacks' statuses of the last tick (for events.csv).
+  std::span<const ChainLinkStatus> fallback_statuses() const noexcept {
+    return chain_.fallback_statuses();
+  }
+  std::size_t chain_size() const noexcept { return chain_.size(); }
 
  private:
-  /// The controller's preparation as a worker job; it times itself on the worker's thread.
-  struct ControllerPreparation {
-    Controller* controller = nullptr;
-    HookGuard* guard = nullptr;
+  /// The chain's preparation as a worker job; it times itself on the worker's thread.
+  struct ChainPreparation {
+    ControllerChain* chain = nullptr;
+    const ControlRequest* request = nullptr;  ///< Null: no usable estimate this tick.
     double next_time_s = 0.0;
     TickStatus status = TickStatus::ok();
     LoopClock::time_point begin{}, end{};
@@ -73,7 +87,12 @@ class TickExecutor {
 
   TickStatus write(const Command& command) noexcept;
   void estimate_phase(TickRecord& tick) noexcept;
-  void control_phase(TickRecord& tick, const Command& previous) noexcept;
+  void control_phase(TickRecord& tick) noexcept;
+  /// Whether link `link`'s command, computed between `begin` and `end`, is used.
+  bool accept(TickRecord& tick, std::size_t link, LoopClock::time_point begin,
+              LoopClock::time_point end) noexcept;
+  /// Sets the tick's source, its command (link or hold, ramped) and the switch event.
+  void use_source(TickRecord& tick, int source) noexcept;
   /// Returns when the estimator's preparation ended.
   LoopClock::time_point prepare_serial(TickRecord& tick) noexcept;
   LoopClock::time_point prepare_parallel(TickRecord& tick) noexcept;
@@ -84,9 +103,13 @@ class TickExecutor {
   PhaseDeadlineAction deadline_action_;
   TickPlugins plugins_;
   PreparationWorker* worker_;
-  ControllerPreparation controller_preparation_;
-  HookGuard read_guard_, write_guard_, est_feedback_guard_, est_prepare_guard_, ctl_feedback_guard_,
-      ctl_prepare_guard_;
+  ControllerChain chain_;
+  BumplessTransfer transfer_;
+  ChainPreparation chain_preparation_;
+  HookGuard read_guard_, write_guard_, est_feedback_guard_, est_prepare_guard_;
+  int source_ = 0;  ///< The link whose command was written last tick (kHold: the hold).
+  ControlRequest request_{};
+  Command previous_command_;
 
   LoopClock::time_point start_{};
   LoopClock::time_point read_begin_{}, feedback_begin_{}, write_end_{};

@@ -4,6 +4,7 @@
 // Fixed-size: passing them around never allocates.
 
 #include <limits>
+#include <string_view>
 
 #include "furrow/reference/reference.hpp"
 #include "furrow/runtime/signals.hpp"
@@ -28,7 +29,15 @@ struct TickRecord {
   TickStatus ctl_diagnostics_status = TickStatus::ok();
   TickStatus hw_diagnostics_status = TickStatus::ok();
   TickStatus truth_status = TickStatus::ok();
-  bool fell_back = false;
+  /// The command's source: 0 the primary controller, k its k-th fallback, -1 the hold command.
+  int command_source = 0;
+  bool fell_back = false;       ///< Not the primary's command (a fallback's or the hold).
+  bool held = false;            ///< The hold command: no controller of the chain gave one.
+  bool command_ramped = false;  ///< The steering was ramped after a switch (bumpless).
+  /// Degraded with the switch's text when the source changed this tick, else ok.
+  TickStatus controller_switch = TickStatus::ok();
+  /// The estimator reported itself unhealthy (run.estimator_unhealthy_ticks).
+  bool estimator_unhealthy = false;
   bool overran = false;
   bool deadline_missed = false;
   bool phase_deadline_missed = false;
@@ -39,6 +48,14 @@ struct TickRecord {
          write_us = kNotRun, est_prepare_us = kNotRun, ctl_prepare_us = kNotRun,
          prepare_us = kNotRun, latency_us = kNotRun, compute_us = kNotRun, jitter_us = kNotRun,
          sensor_age_s = kNotRun;
+};
+
+/// What one fallback controller's hooks returned on a tick (ok: not run, or fine), for
+/// events.csv.
+struct ChainLinkStatus {
+  std::string_view instance;  ///< "controller.fallback", "controller.fallback.fallback", ...
+  TickStatus feedback = TickStatus::ok();
+  TickStatus prepare = TickStatus::ok();
 };
 
 /// Euclidean distance of each body to its reference at the same time (paper Sec. V); NaN when

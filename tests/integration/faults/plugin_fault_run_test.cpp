@@ -2,10 +2,7 @@
 // (tests/support/plugins: faulty_controller, faulty_estimator), end to end through `furrow
 // run`: the failed tick gets the fallback, no unsafe command reaches the vehicle, and the run
 // completes. EKF / pure pursuit alongside, default scenario, 20 s at 0.2 s; faults at tick 50
-// (t = 10 s) unless said otherwise.
-//
-// The DISABLED_ cases wait for the `[controller] fallback` chain (docs/plugin-guide.md) and for
-// the core to refuse out-of-range commands; each says what it waits for.
+// (t = 10 s) unless said otherwise. The fallback chain itself: fallback_chain_run_test.cpp.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -112,10 +109,9 @@ TEST(PluginFaultRun, AFailedStatusMessageIsLogged) {
   EXPECT_TRUE(contains(everything_written(run), "injected failure in feedback"));
 }
 
-// Waits for the fallback chain (issue 13, deliverable 2): `[controller.fallback]` names the
-// next controller, which computes the failed tick's command instead of the hold command
-// (hydrostat 0).
-TEST(PluginFaultRun, DISABLED_TheFallbackControllerComputesTheFailedTicksCommand) {
+// `[controller.fallback]` names the next controller, which computes the failed tick's command
+// instead of the hold command (hydrostat 0).
+TEST(PluginFaultRun, TheFallbackControllerComputesTheFailedTicksCommand) {
   const FaultRun run = run_fault_config(
       "controller_chain", faulty_controller("fault = \"nan\"\nstart_tick = 50\n"
                                             "[controller.fallback]\ntype = \"pure_pursuit\""));
@@ -125,14 +121,18 @@ TEST(PluginFaultRun, DISABLED_TheFallbackControllerComputesTheFailedTicksCommand
   EXPECT_GT(run.column("cmd_hp")[50], 10.0);
 }
 
-// Waits for the core to keep a controller's out-of-range command from the vehicle (issue
-// 13, deliverable 3: "no out-of-bound command is ever written"): today a command of 1000 rad
-// with an ok status is written and the sim counts it in hw_bad_commands.
-TEST(PluginFaultRun, DISABLED_AnOutOfRangeCommandNeverReachesTheVehicle) {
+// The core refuses a controller's out-of-range command with an ok status (1000 rad) like a
+// non-finite one: the hold command is written, the vehicle never sees it (hw_bad_commands 0),
+// and the refusal is logged with the value.
+TEST(PluginFaultRun, AnOutOfRangeCommandNeverReachesTheVehicle) {
   const FaultRun run = run_fault_config(
       "controller_out_of_range", faulty_controller("fault = \"out_of_range\"\nstart_tick = 50"));
   ASSERT_EQ(run.process.exit_code, 0) << run.process.err;
   EXPECT_EQ(unsafe_commands(run), std::vector<std::string>{});
+  EXPECT_EQ(run.times_where("fallback"), std::vector<double>{50 * 0.2});
+  EXPECT_EQ(run.column("ctl_result")[50], 2.0);
+  EXPECT_TRUE(contains(everything_written(run),
+                       "command out of range: delta_t = 1000 outside [-0.6109, 0.6109] rad"));
 }
 
 }  // namespace

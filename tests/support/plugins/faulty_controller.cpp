@@ -60,6 +60,7 @@ class FaultyController final : public runtime::Controller {
     command.input = input_;
     command.mode = runtime::CommandMode::run;
     if (hit) trigger_.corrupt(command.input);
+    if (hit && trigger_.degrades()) return TickStatus::degraded("injected degraded feedback");
     return TickStatus::ok();
   }
   TickStatus prepare(double next_time_s) noexcept(kPrepareNoexcept) override {

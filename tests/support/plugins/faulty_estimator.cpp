@@ -54,6 +54,7 @@ class FaultyEstimator final : public runtime::Estimator {
     estimate.parameters << 1.0, 1.0, 1.0, y(out::beta);
     estimate.traction_estimated = false;
     if (hit) trigger_.corrupt(estimate.state);
+    if (hit && trigger_.degrades()) return TickStatus::degraded("injected degraded feedback");
     return TickStatus::ok();
   }
   TickStatus prepare() noexcept(kPrepareNoexcept) override {

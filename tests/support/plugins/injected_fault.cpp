@@ -21,6 +21,7 @@ constexpr const char* kHookNames[] = {"feedback", "prepare", "configure", "activ
 InjectedFault fault_named(const std::string& name) {
   if (name == "throw") return InjectedFault::throw_exception;
   if (name == "fail") return InjectedFault::fail;
+  if (name == "degrade") return InjectedFault::degrade;
   if (name == "nan") return InjectedFault::nan;
   if (name == "inf") return InjectedFault::inf;
   if (name == "out_of_range") return InjectedFault::out_of_range;
@@ -53,7 +54,7 @@ void sleep_for_s(double seconds) noexcept {
 }  // namespace
 
 void add_fault_plan_specs(ParameterSchema& schema, bool controller) {
-  std::vector<std::string> faults = {"none", "throw", "fail", "nan", "inf", "sleep"};
+  std::vector<std::string> faults = {"none", "throw", "fail", "degrade", "nan", "inf", "sleep"};
   if (controller) faults.emplace_back("out_of_range");
   schema.add({.key = "fault",
               .type = ParameterType::string,

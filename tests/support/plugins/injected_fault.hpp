@@ -1,7 +1,8 @@
 #pragma once
 // Test-only: the misbehaviour a faulty test plugin shows on chosen calls, read from its TOML
 // table (`fault`, `hook`, `start_tick`, `tick_count`, `sleep_s`), so end-to-end tests can make
-// a plugin throw, fail, return NaN or Inf with an ok status, or overrun its deadline.
+// a plugin throw, fail, report itself degraded, return NaN or Inf with an ok status, or overrun
+// its deadline.
 
 #include <array>
 #include <cstdint>
@@ -13,7 +14,7 @@
 
 namespace furrow::testing {
 
-enum class InjectedFault { none, throw_exception, fail, nan, inf, out_of_range, sleep };
+enum class InjectedFault { none, throw_exception, fail, degrade, nan, inf, out_of_range, sleep };
 enum class FaultHook { feedback = 0, prepare, configure, activate };
 
 struct FaultPlan {
@@ -40,6 +41,8 @@ class FaultTrigger {
   bool on_call(FaultHook hook);
   /// True when the hit is a failed status the hook must return.
   bool fails() const noexcept { return plan_.fault == InjectedFault::fail; }
+  /// True when the hit is a degraded status the hook returns with its (good) result.
+  bool degrades() const noexcept { return plan_.fault == InjectedFault::degrade; }
   /// Overwrites `values` with NaN / Inf / an out-of-range number for value faults.
   template <class Vector>
   void corrupt(Vector& values) const noexcept {

@@ -9,7 +9,8 @@ furrow_add_test(control_loop_test
   TIMEOUT 120)
 furrow_add_test(control_loop_parts_test
   SOURCES tick_executor_test.cpp loop_log_test.cpp loop_metrics_test.cpp
-          run_termination_test.cpp
+          run_termination_test.cpp controller_chain_test.cpp bumpless_transfer_test.cpp
+          command_check_test.cpp
   LIBRARIES Furrow::runtime Threads::Threads
   TIMEOUT 60)
 furrow_add_test(plugin_containment_test

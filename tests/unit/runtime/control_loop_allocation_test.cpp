@@ -1,5 +1,6 @@
 // The loop's tick path allocates nothing after the first tick (which opens the log), in the
-// serial and the parallel preparation order, so a realtime tick never waits on the heap.
+// serial and the parallel preparation order, and on ticks that switch to a fallback controller
+// and back, so a realtime tick never waits on the heap.
 
 #include <gtest/gtest.h>
 
@@ -35,9 +36,12 @@ void count_ticks_and_allocate(int read_number) noexcept {
   ::operator delete(::operator new(sizeof(double) * static_cast<std::size_t>(read_number)));
 }
 
+/// With `chain`, the primary fails on its calls 20 .. 29 and a fallback controller takes over:
+/// switches to it and back, its warm feedback and preparation on every tick.
 long allocations_in_ticks(bool parallel_prepare, rt::ClockMode mode, const std::string& name,
-                          void (*on_read)(int) noexcept = &count_ticks) {
+                          void (*on_read)(int) noexcept = &count_ticks, bool chain = false) {
   LoopDoubles doubles(10.0);
+  PreparingController fallback;
   doubles.hardware.on_read = on_read;
   // Stale reads in the middle exercise the watchdog and the fallback path too.
   doubles.hardware.fresh_until_s = 4.0;
@@ -47,7 +51,14 @@ long allocations_in_ticks(bool parallel_prepare, rt::ClockMode mode, const std::
                                             mode == rt::ClockMode::realtime ? 0.5 : 10.0);
   settings.parallel_prepare = parallel_prepare;
   settings.mode = mode;
-  rt::ControlLoop loop(settings, doubles.participants());
+  rt::LoopParticipants parts = doubles.participants();
+  if (chain) {
+    doubles.controller.fault_from_tick = 20;
+    doubles.controller.fault_until_tick = 30;
+    settings.max_fallback_share = 1.0;  // 13 of 51 ticks off the primary: the point here.
+    parts.controller_fallbacks.push_back({&fallback, "controller.fallback", "test_fb"});
+  }
+  rt::ControlLoop loop(settings, std::move(parts));
   const std::atomic<bool> stop{false};
   allocations = 0;
   counted_reads = 0;
@@ -56,6 +67,13 @@ long allocations_in_ticks(bool parallel_prepare, rt::ClockMode mode, const std::
   EXPECT_EQ(report.outcome, rt::RunOutcome::completed) << report.message;
   EXPECT_EQ(report.ticks, static_cast<std::uint64_t>(kTicks));
   EXPECT_EQ(counted_reads.load(), kTicks - 2);  // Reads 2 .. 50 ran inside the window.
+  if (chain) {
+    // To the hold on the stale reads (ticks 20 .. 22), to the fallback on the primary's failed
+    // calls 20 .. 29 (ticks 23 .. 32), back to the primary.
+    EXPECT_EQ(report.controller_switches, 3u);
+    EXPECT_EQ(report.fallback_controllers.at(0).ticks, 10u);
+    EXPECT_EQ(fallback.feedbacks, doubles.controller.feedbacks);
+  }
   return allocations.load();
 }
 
@@ -76,6 +94,15 @@ TEST(ControlLoopTickPath, ParallelPreparationsAllocateNothingAfterTheFirstTick) 
 
 TEST(ControlLoopTickPath, RealtimeTicksAllocateNothingAfterTheFirstTick) {
   EXPECT_EQ(allocations_in_ticks(true, rt::ClockMode::realtime, "alloc_realtime"), 0);
+}
+
+TEST(ControlLoopTickPath, TicksThatSwitchToAFallbackControllerAndBackAllocateNothing) {
+  EXPECT_EQ(
+      allocations_in_ticks(false, rt::ClockMode::fast, "alloc_chain_serial", &count_ticks, true),
+      0);
+  EXPECT_EQ(
+      allocations_in_ticks(true, rt::ClockMode::fast, "alloc_chain_parallel", &count_ticks, true),
+      0);
 }
 
 // Negative control: the counter this file relies on sees a dynamic Eigen temporary, the

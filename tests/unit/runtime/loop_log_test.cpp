@@ -22,7 +22,7 @@ TEST(LoopLog, TheHeaderIsTheColumnTableInOrder) {
       "t,segment,ref_xt,ref_yt,ref_psit,ref_xi,ref_yi,ref_psii,ref_v,"
       "meas_xt,meas_yt,meas_xi,meas_yi,meas_v,meas_delta_t,meas_delta_i,meas_hp,meas_beta,"
       "est_xt,est_yt,est_psit,est_xi,est_yi,est_psii,est_v,est_mu,est_kappa,est_eta,est_beta,"
-      "cmd_delta_t,cmd_delta_i,cmd_hp,cmd_mode,est_result,ctl_result,hw_result,fallback,"
+      "cmd_delta_t,cmd_delta_i,cmd_hp,cmd_mode,est_result,ctl_result,hw_result,fallback,cmd_source,"
       "est_prepare_us,est_feedback_us,ctl_prepare_us,ctl_feedback_us,hw_read_us,hw_write_us,"
       "prepare_us,feedback_latency_us,tick_compute_us,jitter_us,overrun,deadline_miss,"
       "phase_deadline_miss,sensor_age_s,err_tractor_m,err_trailer_m";

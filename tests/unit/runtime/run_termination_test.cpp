@@ -21,12 +21,14 @@ rt::RunSettings settings_with(std::uint64_t fault_tolerance_ticks,
   return settings;
 }
 
-/// A tick that read fresh data and whose controller failed, so the fallback drove.
+/// A tick that read fresh data and whose controller failed, so the hold command drove.
 rt::TickRecord failed_control(std::string_view message = "qp infeasible") {
   rt::TickRecord tick;
   tick.control_ran = true;
   tick.ctl_status = rt::TickStatus::failed(message);
   tick.fell_back = true;
+  tick.held = true;
+  tick.command_source = -1;
   return tick;
 }
 

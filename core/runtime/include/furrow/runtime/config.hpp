@@ -57,6 +57,8 @@ class ConfigDocument {
 
   /// True when the dotted key exists (table or value).
   bool contains(std::string_view dotted_key) const;
+  /// True when the dotted key exists and is a table.
+  bool is_table(std::string_view dotted_key) const;
   /// The string at `dotted_key`, or nullopt when absent or not a string.
   std::optional<std::string> string_at(std::string_view dotted_key) const;
   /// Where the key `dotted_key` was written (for --set: the override); the main file at 1:1

@@ -3,10 +3,12 @@
 //   read -> estimator feedback -> controller feedback -> write, then both preparations
 // (one after the other, or concurrently on a persistent worker thread).
 // `fast` mode steps time deterministically as fast as the CPU allows; `realtime` mode ticks
-// on the monotonic clock and measures jitter and overruns. Every phase is timed; a failed or
-// non-finite phase, or (realtime) a feedback phase past its deadline, is handled by the
-// fallback (hydrostat to 0, steering held). Stale sensor data beyond the timeout and a stop
-// request end the run with a safe stop written to the hardware. The loop never throws.
+// on the monotonic clock and measures jitter and overruns. Every phase is timed; a controller
+// that fails, gives a non-finite or out-of-range command or (realtime) misses the phase
+// deadline is replaced by the next of its fallback chain, and after the last by the hold
+// command (hydrostat to 0, steering held). Stale sensor data beyond the timeout, a stop
+// request, too many ticks without a command and an unhealthy estimator end the run with a
+// safe stop written to the hardware. The loop never throws.
 // Its parts live in core/runtime/src: tick_executor (the phases of one tick), loop_log (log.csv
 // from one column table), loop_metrics (summary figures), run_termination (how a run ends).
 
@@ -41,6 +43,13 @@ struct SafeStopReport {
   TickStatus result = TickStatus::failed("not sent");
 };
 
+/// One fallback controller of the chain and the ticks its command was written.
+struct FallbackTicks {
+  std::string instance;  ///< "controller.fallback", "controller.fallback.fallback", ...
+  std::string type;      ///< "lmpc".
+  std::uint64_t ticks = 0;
+};
+
 struct RunReport {
   RunOutcome outcome = RunOutcome::completed;
   std::string message;  ///< Why the run ended, for the user.
@@ -54,8 +63,14 @@ struct RunReport {
   std::uint64_t overruns = 0;         ///< Ticks whose compute exceeded the whole period.
   /// Realtime ticks whose feedback phase (estimator + controller) exceeded the deadline.
   std::uint64_t phase_deadline_misses = 0;
-  std::uint64_t fallbacks = 0;  ///< Ticks whose command came from the fallback (any cause).
-  std::uint64_t faults = 0;     ///< Failed hardware calls.
+  std::uint64_t fallbacks = 0;            ///< Ticks whose command was not the primary controller's.
+  std::uint64_t primary_ticks = 0;        ///< Ticks on the primary controller's command.
+  std::uint64_t hold_ticks = 0;           ///< Ticks on the hold command (no controller gave one).
+  std::uint64_t controller_switches = 0;  ///< Changes of the command's source.
+  std::vector<FallbackTicks> fallback_controllers;  ///< Per fallback, in chain order.
+  /// Longest run of consecutive ticks the estimator reported itself unhealthy.
+  std::uint64_t longest_estimator_unhealthy_ticks = 0;
+  std::uint64_t faults = 0;  ///< Failed hardware calls.
   std::uint64_t estimator_failures = 0;
   std::uint64_t controller_failures = 0;
   std::uint64_t estimator_prepare_failures = 0;
@@ -69,10 +84,19 @@ struct RunReport {
   EventSummary events;  ///< Non-ok statuses (events.csv), counted by kind.
 };
 
+/// A controller of the fallback chain after the primary.
+struct FallbackParticipant {
+  Controller* controller = nullptr;
+  std::string instance;  ///< "controller.fallback", "controller.fallback.fallback", ...
+  std::string type;
+};
+
 struct LoopParticipants {
   Hardware* hardware = nullptr;
   Estimator* estimator = nullptr;
   Controller* controller = nullptr;
+  /// The controller's fallbacks, in order; empty without `[controller] fallback`.
+  std::vector<FallbackParticipant> controller_fallbacks;
   const reference::Reference* reference = nullptr;
   std::string hardware_name = "hardware";          ///< The driver's type, for messages ("udp").
   std::string estimator_type, controller_type;     ///< For messages ("controller (nmpc)").

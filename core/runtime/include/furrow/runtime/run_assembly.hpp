@@ -15,7 +15,7 @@
 namespace furrow::runtime {
 
 struct PluginSlot {
-  std::string instance_name;  ///< "estimator", "controller", "hardware".
+  std::string instance_name;  ///< "estimator", "controller", "hardware", "controller.fallback".
   PluginKind kind = PluginKind::estimator;
   std::string type;  ///< As written in the config.
   std::shared_ptr<const PluginLibrary> library;
@@ -29,6 +29,9 @@ struct AssembledRun {
   ReferenceSettings reference;
   std::filesystem::path config_directory;
   PluginSlot estimator, controller, hardware;
+  /// `[controller] fallback = {...}`, its own `fallback`, ...: instance names
+  /// "controller.fallback", "controller.fallback.fallback", ..., in chain order.
+  std::vector<PluginSlot> controller_fallbacks;
 };
 
 struct AssemblyResult {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,17 @@ enum class ClockMode { fast, realtime };
 
 /// What a realtime feedback phase past its deadline does.
 enum class PhaseDeadlineAction { fallback, log };
+
+/// The actuator ranges every command the core writes lies in, and the steering rate limits a
+/// switch between controllers is ramped at ([vehicle] table; defaults are the sim's).
+struct CommandBounds {
+  double tractor_steer_limit_rad = 35.0 * std::numbers::pi / 180.0;
+  double trailer_steer_limit_rad = 25.0 * std::numbers::pi / 180.0;
+  double hydrostat_min_pct = 0.0;
+  double hydrostat_max_pct = 100.0;
+  double tractor_steer_rate_rad_per_s = 0.5;
+  double trailer_steer_rate_rad_per_s = 0.5;
+};
 
 struct RunSettings {
   double period_s = 0.2;
@@ -38,6 +50,11 @@ struct RunSettings {
   /// A run that completes with a larger share of its ticks on the fallback command ends with
   /// outcome too_many_fallbacks (exit code 12) instead of 0.
   double max_fallback_share = 0.25;
+  /// The run ends with a safe stop (a fault) after this many consecutive ticks on which the
+  /// estimator reported itself unhealthy: its feedback failed (failed status, exception,
+  /// non-finite estimate), or it returned degraded although the measurement carried a valid
+  /// GNSS fix (its innovation test rejected the fix). 0 never stops for this.
+  std::uint64_t estimator_unhealthy_ticks = 25;
   /// Estimator and controller preparations run concurrently (a worker thread runs the
   /// controller's) instead of one after the other. The log is the same either way.
   bool parallel_prepare = false;
@@ -55,6 +72,9 @@ struct RunSettings {
   int worker_cpu = -1;
   /// What the envelope figures of summary.json count (settle time, track limit, steering stops).
   EnvelopeSettings envelope{};
+  /// Commands outside these ranges are refused (the next controller's, or the hold command,
+  /// is written instead).
+  CommandBounds command_bounds{};
 };
 
 struct ReferenceSettings {
@@ -83,6 +103,8 @@ RunSettings run_settings_from(const ParameterSet& values);
 model::VehicleConstants vehicle_constants_from(const ParameterSet& values);
 /// The steering stops from [vehicle] into `settings` (the rest of it comes from [run]).
 void steering_limits_from(const ParameterSet& vehicle_values, EnvelopeSettings& settings);
+/// The actuator ranges and steering rate limits from [vehicle].
+CommandBounds command_bounds_from(const ParameterSet& vehicle_values);
 ReferenceSettings reference_settings_from(const ParameterSet& values,
                                           const std::filesystem::path& base_directory);
 std::vector<std::filesystem::path> plugin_paths_from(const ParameterSet& values,
