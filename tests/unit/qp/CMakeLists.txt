@@ -6,3 +6,12 @@ furrow_add_test(furrow_qp_test
 furrow_add_test(furrow_qp_allocation_test
   SOURCES qp_solve_allocation_test.cpp
   LIBRARIES Furrow::ocp Furrow::cholmod TIMEOUT 60)
+furrow_add_test(furrow_qp_tolerance_sweep_test
+  SOURCES qp_tolerance_sweep_test.cpp
+  LIBRARIES Furrow::ocp TIMEOUT 120)
+furrow_add_test(furrow_qp_recorder_test
+  SOURCES qp_recorder_test.cpp
+  LIBRARIES Furrow::ocp TIMEOUT 60)
+furrow_add_test(furrow_qp_time_budget_test
+  SOURCES qp_time_budget_test.cpp
+  LIBRARIES Furrow::ocp TIMEOUT 60)
