@@ -111,11 +111,12 @@ bool assemble_slot(const ConfigDocument& document, const PluginLoader& loader, P
 
 /// The controller's fallback chain: each `fallback` table a controller slot of its own, found,
 /// opened and validated like the primary, its keys reported as `controller.fallback.<key>`.
+/// `passed[i]`: whether fallback i's table passed its schema (so its validate hook may run).
 std::vector<PluginSlot> assemble_fallbacks(const ConfigDocument& document,
                                            const PluginLoader& loader,
-                                           const std::filesystem::path& config_directory,
                                            std::vector<ConfigError>& config_errors,
-                                           std::vector<std::string>& load_errors) {
+                                           std::vector<std::string>& load_errors,
+                                           std::vector<bool>& passed) {
   std::vector<PluginSlot> fallbacks;
   for (std::string instance = "controller.fallback"; document.contains(instance);
        instance += ".fallback") {
@@ -129,7 +130,7 @@ std::vector<PluginSlot> assemble_fallbacks(const ConfigDocument& document,
     PluginSlot& slot = fallbacks.emplace_back();
     slot.instance_name = instance;
     slot.kind = PluginKind::controller;
-    assemble_slot(document, loader, slot, config_directory, config_errors, load_errors);
+    passed.push_back(assemble_slot(document, loader, slot, config_errors, load_errors));
   }
   return fallbacks;
 }
@@ -204,13 +205,17 @@ AssemblyResult assemble_run(const std::filesystem::path& config_path,
       valid_slots.push_back(slot);
     }
   }
+  std::vector<bool> fallback_passed;
+  assembled->controller_fallbacks =
+      assemble_fallbacks(document, loader, config_errors, load_errors, fallback_passed);
+  for (std::size_t i = 0; i < assembled->controller_fallbacks.size(); ++i) {
+    if (fallback_passed[i]) valid_slots.push_back(&assembled->controller_fallbacks[i]);
+  }
   if (core_sound) {
     for (const PluginSlot* slot : valid_slots) {
       validate_slot(document, *assembled, *slot, config_errors);
     }
   }
-  assembled->controller_fallbacks =
-      assemble_fallbacks(document, loader, assembled->config_directory, config_errors, load_errors);
 
   for (const auto& error : config_errors) result.errors.push_back(error.to_string());
   for (const auto& error : load_errors) result.errors.push_back(error);
