@@ -6,7 +6,9 @@ foreach(contract
     dead_reckons_through_dropout
     measurement_handling
     estimator_plugin
-    tick_path)
+    tick_path
+    estimates_traction
+    traction_projection)
   furrow_add_test(ekf_${contract}_test
     SOURCES ekf_${contract}_test.cpp
     LIBRARIES furrow_ekf_core

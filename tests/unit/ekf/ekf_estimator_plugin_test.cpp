@@ -32,7 +32,7 @@ runtime::PluginContext context() {
 
 TEST(EkfEstimatorPlugin, SchemaDeclaresEveryKeyWithUnitsRangesAndThePapersSigmas) {
   const runtime::ParameterSchema schema = EkfEstimator::schema();
-  ASSERT_EQ(schema.specs().size(), 13u);
+  ASSERT_EQ(schema.specs().size(), 25u);
   for (const runtime::ParameterSpec& spec : schema.specs()) {
     EXPECT_FALSE(spec.doc.empty()) << spec.key;
   }
@@ -55,6 +55,28 @@ TEST(EkfEstimatorPlugin, SchemaDeclaresEveryKeyWithUnitsRangesAndThePapersSigmas
   ASSERT_NE(input, nullptr);
   EXPECT_EQ(std::get<std::string>(*input->default_value), "measured");
   EXPECT_EQ(input->choices, (std::vector<std::string>{"measured", "commanded"}));
+  const runtime::ParameterSpec* traction = schema.find("traction");
+  ASSERT_NE(traction, nullptr);
+  EXPECT_EQ(std::get<std::string>(*traction->default_value), "estimated");
+  EXPECT_EQ(traction->choices, (std::vector<std::string>{"estimated", "fixed"}));
+  for (const char* key : {"bounds.traction_min", "bounds.traction_max", "initial.traction"}) {
+    const runtime::ParameterSpec* spec = schema.find(key);
+    ASSERT_NE(spec, nullptr) << key;
+    EXPECT_EQ(spec->maximum, 1.0) << key;
+  }
+}
+
+TEST(EkfEstimatorPlugin, RejectsTractionBoundsThatLeaveNoRoomAndAStartOutsideThem) {
+  runtime::ParameterSet parameters = defaults_of(EkfEstimator::schema());
+  parameters.set("bounds.traction_min", 0.8);
+  parameters.set("bounds.traction_max", 0.6);
+  EkfEstimator estimator;
+  EXPECT_EQ(estimator.configure(parameters, context()).message(),
+            "ekf: bounds.traction_min = 0.8 must be < bounds.traction_max = 0.6; "
+            "initial.traction = 1.0 must lie in [0.8, 0.6]");
+  parameters.set("traction", std::string("learnt"));
+  EXPECT_EQ(estimator.configure(parameters, context()).message(),
+            "ekf: traction = \"learnt\" must be \"estimated\" or \"fixed\"");
 }
 
 TEST(EkfEstimatorPlugin, RejectsANegativeNoiseWithAMessageNamingKeyValueAndBound) {
@@ -79,6 +101,14 @@ TEST(EkfEstimatorPlugin, RejectsAnUnknownPredictionInputAndAMissingKey) {
 
   runtime::ParameterSet incomplete;
   incomplete.set("prediction_input", std::string("measured"));
+  incomplete.set("traction", std::string("fixed"));
+  EXPECT_EQ(estimator.configure(incomplete, context()).message(),
+            "ekf: parameter 'noise.process_mu_per_sqrt_s' is not set");
+  incomplete = runtime::ParameterSet();
+  const runtime::ParameterSchema schema = EkfEstimator::schema();
+  for (const runtime::ParameterSpec& spec : schema.specs()) {
+    if (spec.key != "integration.rk4_substeps") incomplete.set(spec.key, *spec.default_value);
+  }
   EXPECT_EQ(estimator.configure(incomplete, context()).message(),
             "ekf: parameter 'integration.rk4_substeps' is not set");
 }
@@ -91,14 +121,17 @@ TEST(EkfEstimatorPlugin, RejectsANonPositiveControlPeriod) {
             "ekf: control period = 0.0 s must be > 0 s");
 }
 
-TEST(EkfEstimatorPlugin, FeedbackPublishesTheCommonEstimateWithFullTractionAndMeasuredBeta) {
+TEST(EkfEstimatorPlugin, FeedbackPublishesTheCommonEstimateWithFixedTractionAndMeasuredBeta) {
   EkfEstimator estimator;
-  ASSERT_TRUE(estimator.configure(defaults_of(EkfEstimator::schema()), context()).is_ok());
+  runtime::ParameterSet parameters = defaults_of(EkfEstimator::schema());
+  parameters.set("traction", std::string("fixed"));
+  ASSERT_TRUE(estimator.configure(parameters, context()).is_ok());
   ASSERT_TRUE(estimator.activate().is_ok());
   const std::vector<std::string> names = estimator.diagnostic_names();
-  ASSERT_EQ(names, (std::vector<std::string>{"rejected_gnss", "rejected_speed", "nis", "nis_speed",
-                                             "gnss_used", "speed_used", "resets",
-                                             "reinitialisations", "heading_std_rad"}));
+  ASSERT_EQ(names,
+            (std::vector<std::string>{"rejected_gnss", "rejected_speed", "nis", "nis_speed",
+                                      "gnss_used", "speed_used", "resets", "reinitialisations",
+                                      "heading_std_rad", "traction_projections"}));
 
   testing::SyntheticVehicle vehicle(testing::SyntheticVehicleOptions{.seed = 71});
   runtime::Measurement no_fix = vehicle.measurement();
@@ -138,6 +171,7 @@ TEST(EkfEstimatorPlugin, FeedbackPublishesTheCommonEstimateWithFullTractionAndMe
                                                                          model::state::psit)));
   EXPECT_GT(values[8], 0.0);
   EXPECT_LT(values[8], 0.2);
+  EXPECT_EQ(values[9], 0.0);  // Fixed traction: nothing to project.
 
   // activate() starts over: the next fix initialises again.
   ASSERT_TRUE(estimator.activate().is_ok());

@@ -66,7 +66,7 @@ TEST(EkfMeasurements, InitialisesHeadingFromTheAntennaVectorOfAnAlignedVehicle) 
 }
 
 TEST(EkfMeasurements, InitialTractorYawAddsTheMeasuredArticulationToTheTrailerYaw) {
-  Ekf filter(EkfOptions{}, model::VehicleConstants{});
+  Ekf filter(EkfOptions{.traction = TractionMode::fixed}, model::VehicleConstants{});
   runtime::Estimate estimate;
   // beta + delta^i = psi^t - psi^i.
   ASSERT_TRUE(
@@ -74,6 +74,14 @@ TEST(EkfMeasurements, InitialTractorYawAddsTheMeasuredArticulationToTheTrailerYa
   EXPECT_NEAR(estimate.state(st::psit) - estimate.state(st::psii), 0.25, 1e-12);
   EXPECT_EQ(estimate.parameters, model::full_traction(0.1));
   EXPECT_FALSE(estimate.traction_estimated);
+
+  // Estimated traction starts at initial.traction with its standard deviation.
+  Ekf estimating(EkfOptions{.initial_traction = 0.9}, model::VehicleConstants{});
+  ASSERT_TRUE(
+      estimating.feedback(noise_free_fix(-1.0, 0.1, 0.15), runtime::Command{}, estimate).usable());
+  EXPECT_EQ(estimate.parameters, (model::ParameterVector(0.9, 0.9, 0.9, 0.1)));
+  EXPECT_TRUE(estimate.traction_estimated);
+  EXPECT_DOUBLE_EQ(estimating.augmented_covariance()(augmented::kappa, augmented::kappa), 0.01);
 }
 
 TEST(EkfMeasurements, SkipsAMissingSpeedMeasurementAndKeepsTrackingSpeedFromPositions) {

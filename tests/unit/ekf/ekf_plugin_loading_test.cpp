@@ -41,7 +41,9 @@ TEST(EkfPluginLoading, LoadsAsAnEkfEstimatorAndEstimatesThroughItsHandle) {
   }
   // Converged to the GNSS level after 12 s (bound as in the dropout test).
   EXPECT_LT(testing::position_error_m(estimate.state, vehicle.truth()), 0.08);
-  EXPECT_EQ(estimate.parameters(model::param::mu), 1.0);
+  // Estimated traction (the default) on truth at full traction: within 0.05 of it.
+  EXPECT_TRUE(estimate.traction_estimated);
+  EXPECT_NEAR(estimate.parameters(model::param::mu), 1.0, 0.05);
   estimator.deactivate();
   estimator.cleanup();
 }

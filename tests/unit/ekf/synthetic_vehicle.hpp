@@ -1,10 +1,10 @@
 #pragma once
-// Synthetic truth for the EKF tests: the paper's model with full traction, integrated by the
-// same discrete map the filter predicts with, plus known Gaussian process noise, observed
-// through GNSS and wheel speed with the paper's measurement noise. Actuator positions and beta
-// are reported exactly (they are inputs to the filter, not fused measurements).
+// Synthetic truth for the EKF tests: the paper's model (full traction unless set otherwise),
+// integrated by the same discrete map the filter predicts with, plus known Gaussian process noise,
+// observed through GNSS and wheel speed with the paper's measurement noise. Actuator positions and
+// beta are reported exactly (they are inputs to the filter, not fused measurements).
 //
-// beta is the geometric articulation of the truth, beta = psi^t - psi^i - delta^i, taken at the
+// beta is the geometric articulation of the truth, beta = psi^t - psi^i - eta delta^i, taken at the
 // start of each period and held over it: with it, eq. (1)'s trailer yaw rate is restoring and
 // the trailer follows the tractor as a towed trailer does.
 //
@@ -35,6 +35,12 @@ struct SyntheticVehicleOptions {
   double initial_yaw_rad = 0.3;
   double initial_speed_mps = 0.9;
   std::uint64_t seed = 1;
+  /// The truth's traction (set_traction changes it on the way).
+  double mu = 1.0;
+  double kappa = 1.0;
+  double eta = 1.0;
+  /// Added to the reported tractor steering: an actuator sensor's offset.
+  double steering_bias_rad = 0.0;
 };
 
 /// Inputs as functions of time: slow sinusoids that keep the vehicle turning.
@@ -74,8 +80,9 @@ class SyntheticVehicle {
   /// Applies `input` as u_k over one period, then samples y_{k+1}.
   void advance_with(const model::InputVector& input) {
     const double beta = articulation_rad(input);
-    truth_ = integrate_rk4<double>(truth_, input, model::full_traction(beta), vehicle_,
-                                   options_.period_s, options_.rk4_substeps);
+    const model::ParameterVector p(options_.mu, options_.kappa, options_.eta, beta);
+    truth_ =
+        integrate_rk4<double>(truth_, input, p, vehicle_, options_.period_s, options_.rk4_substeps);
     const double root_period = std::sqrt(options_.period_s);
     const double position_std = options_.process_position_m_per_sqrt_s * root_period;
     const double yaw_std = options_.process_yaw_rad_per_sqrt_s * root_period;
@@ -91,6 +98,14 @@ class SyntheticVehicle {
     sample();
   }
 
+  void set_traction(double mu, double kappa, double eta) {
+    options_.mu = mu;
+    options_.kappa = kappa;
+    options_.eta = eta;
+  }
+
+  void set_steering_bias(double bias_rad) { options_.steering_bias_rad = bias_rad; }
+
   double time_s() const { return time_s_; }
   const model::StateVector& truth() const { return truth_; }
   const runtime::Measurement& measurement() const { return measurement_; }
@@ -102,7 +117,8 @@ class SyntheticVehicle {
   double gaussian() { return normal_(random_); }
 
   double articulation_rad(const model::InputVector& input) const {
-    return truth_(model::state::psit) - truth_(model::state::psii) - input(model::input::delta_i);
+    return truth_(model::state::psit) - truth_(model::state::psii) -
+           options_.eta * input(model::input::delta_i);
   }
 
   void sample() {
@@ -113,7 +129,8 @@ class SyntheticVehicle {
     measurement_.values(out::xi) = truth_(model::state::xi) + options_.gnss_std_m * gaussian();
     measurement_.values(out::yi) = truth_(model::state::yi) + options_.gnss_std_m * gaussian();
     measurement_.values(out::v) = truth_(model::state::v) + options_.speed_std_mps * gaussian();
-    measurement_.values(out::delta_t) = previous_command_.input(model::input::delta_t);
+    measurement_.values(out::delta_t) =
+        previous_command_.input(model::input::delta_t) + options_.steering_bias_rad;
     measurement_.values(out::delta_i) = previous_command_.input(model::input::delta_i);
     measurement_.values(out::hp) = previous_command_.input(model::input::hp);
     measurement_.values(out::beta) = previous_beta_rad_;

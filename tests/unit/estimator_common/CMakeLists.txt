@@ -4,3 +4,8 @@ furrow_add_test(estimator_common_chi_square_gate_test
   LIBRARIES furrow_estimator_common
   LABELS ekf nmhe
   TIMEOUT 60)
+furrow_add_test(estimator_common_traction_excitation_test
+  SOURCES traction_excitation_test.cpp
+  LIBRARIES furrow_estimator_common
+  LABELS ekf nmhe
+  TIMEOUT 60)

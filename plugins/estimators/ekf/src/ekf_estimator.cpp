@@ -10,8 +10,9 @@ namespace furrow::ekf {
 
 namespace {
 constexpr const char* kDiagnosticNames[] = {
-    "rejected_gnss",     "rejected_speed", "nis", "nis_speed", "gnss_used", "speed_used", "resets",
-    "reinitialisations", "heading_std_rad"};
+    "rejected_gnss",   "rejected_speed",      "nis",    "nis_speed",
+    "gnss_used",       "speed_used",          "resets", "reinitialisations",
+    "heading_std_rad", "traction_projections"};
 constexpr std::size_t kDiagnosticCount = std::size(kDiagnosticNames);
 }  // namespace
 
@@ -69,7 +70,8 @@ void EkfEstimator::diagnostics(std::span<double> values) const noexcept {
                                         counters.speed_used ? 1.0 : 0.0,
                                         static_cast<double>(counters.resets),
                                         static_cast<double>(counters.reinitialisations),
-                                        heading_std_rad()};
+                                        heading_std_rad(),
+                                        static_cast<double>(counters.projections)};
   for (std::size_t i = 0; i < values.size() && i < kDiagnosticCount; ++i) values[i] = all[i];
 }
 

@@ -34,6 +34,29 @@ class Violations {
  private:
   std::string text_;
 };
+
+void validate_traction(const EkfOptions& options, Violations& violations) {
+  violations.require_at_least(keys::kProcessMu, options.process_mu_per_sqrt_s, 0.0, " /sqrt(s)");
+  violations.require_at_least(keys::kProcessKappa, options.process_kappa_per_sqrt_s, 0.0,
+                              " /sqrt(s)");
+  violations.require_at_least(keys::kProcessEta, options.process_eta_per_sqrt_s, 0.0, " /sqrt(s)");
+  violations.require_within(keys::kTractionMin, options.traction_min, kMinTractionBound, 1.0, "");
+  violations.require_within(keys::kTractionMax, options.traction_max, kMinTractionBound, 1.0, "");
+  if (options.traction_min >= options.traction_max) {
+    violations.add(std::string(keys::kTractionMin) + " = " + number(options.traction_min) +
+                   " must be < " + keys::kTractionMax + " = " + number(options.traction_max));
+  }
+  violations.require_within(keys::kInitialTraction, options.initial_traction, options.traction_min,
+                            options.traction_max, "");
+  violations.require_at_least(keys::kInitialTractionStd, options.initial_traction_std, kMinStd, "");
+  violations.require_within(keys::kHoldBelow, options.hold_below_excitation, 0.0, 1.0, "");
+  violations.require_at_least(keys::kExcitationSpeed, options.excitation_speed_mps, kMinStd,
+                              " m/s");
+  violations.require_at_least(keys::kExcitationYawRate, options.excitation_yaw_rate_rad_per_s,
+                              kMinStd, " rad/s");
+  violations.require_at_least(keys::kExcitationSteeringTime,
+                              options.excitation_steering_time_constant_s, 0.0, " s");
+}
 }  // namespace
 
 runtime::Status validate(const EkfOptions& options) {
@@ -63,6 +86,7 @@ runtime::Status validate(const EkfOptions& options) {
                    std::to_string(options.reinitialise_after_rejections) + " must lie in [0, " +
                    std::to_string(kMaxReinitialiseAfterRejections) + "]");
   }
+  validate_traction(options, violations);
   violations.require_within(keys::kGateProbability, options.gate_probability, kMinGateProbability,
                             kMaxGateProbability, "");
   return violations.status();

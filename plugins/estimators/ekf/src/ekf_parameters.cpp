@@ -10,6 +10,73 @@ namespace furrow::ekf {
 using estimators::real_spec;
 using estimators::sigma_spec;
 
+namespace {
+/// The traction's keys: mode, random walk, start, bounds and excitation.
+void add_traction_specs(const EkfOptions& d, runtime::ParameterSchema& schema) {
+  schema.add(
+      {.key = keys::kTraction,
+       .type = runtime::ParameterType::string,
+       .default_value = std::string("estimated"),
+       .choices = {"estimated", "fixed"},
+       .doc = "mu, kappa, eta: bounded random-walk states, or fixed at 1 (the paper's EKF)"});
+  schema.add(real_spec(keys::kProcessMu, d.process_mu_per_sqrt_s, 0.0, std::nullopt, "1/sqrt(s)",
+                       "random-walk intensity of mu at full excitation"));
+  schema.add(real_spec(keys::kProcessKappa, d.process_kappa_per_sqrt_s, 0.0, std::nullopt,
+                       "1/sqrt(s)", "random-walk intensity of kappa at full excitation"));
+  schema.add(real_spec(keys::kProcessEta, d.process_eta_per_sqrt_s, 0.0, std::nullopt, "1/sqrt(s)",
+                       "random-walk intensity of eta at full excitation"));
+  schema.add(real_spec(keys::kInitialTraction, d.initial_traction, kMinTractionBound, 1.0, "",
+                       "mu, kappa and eta at the first fix"));
+  schema.add(real_spec(keys::kInitialTractionStd, d.initial_traction_std, kMinStd, std::nullopt, "",
+                       "initial standard deviation of mu, kappa and eta"));
+  schema.add(real_spec(keys::kTractionMin, d.traction_min, kMinTractionBound, 1.0, "",
+                       "lower bound of mu, kappa and eta (kept by projection)"));
+  schema.add(real_spec(keys::kTractionMax, d.traction_max, kMinTractionBound, 1.0, "",
+                       "upper bound of mu, kappa and eta (kept by projection)"));
+  schema.add({.key = keys::kHoldUnexcited,
+              .type = runtime::ParameterType::boolean,
+              .default_value = d.hold_unexcited,
+              .doc = "random walk of each traction coefficient only as far as the data excite it"});
+  schema.add(real_spec(keys::kHoldBelow, d.hold_below_excitation, 0.0, 1.0, "",
+                       "excitation below which a coefficient is also held against the updates"));
+  schema.add(real_spec(keys::kExcitationSpeed, d.excitation_speed_mps, kMinStd, std::nullopt, "m/s",
+                       "ground speed from which mu is fully excited"));
+  schema.add(real_spec(keys::kExcitationYawRate, d.excitation_yaw_rate_rad_per_s, kMinStd,
+                       std::nullopt, "rad/s",
+                       "yaw rate per unit kappa (eta) from which kappa (eta) is fully excited"));
+  schema.add(real_spec(keys::kExcitationSteeringTime, d.excitation_steering_time_constant_s, 0.0,
+                       std::nullopt, "s",
+                       "time constant of the mean steering the excitation sees"));
+}
+
+/// traction: "estimated" or "fixed" into `mode`; false for any other text.
+bool read_traction_mode(const std::string& text, TractionMode& mode) {
+  if (text == "estimated") {
+    mode = TractionMode::estimated;
+  } else if (text == "fixed") {
+    mode = TractionMode::fixed;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void read_traction(const runtime::ParameterSet& parameters, EkfOptions& read) {
+  read.process_mu_per_sqrt_s = parameters.real(keys::kProcessMu);
+  read.process_kappa_per_sqrt_s = parameters.real(keys::kProcessKappa);
+  read.process_eta_per_sqrt_s = parameters.real(keys::kProcessEta);
+  read.initial_traction = parameters.real(keys::kInitialTraction);
+  read.initial_traction_std = parameters.real(keys::kInitialTractionStd);
+  read.traction_min = parameters.real(keys::kTractionMin);
+  read.traction_max = parameters.real(keys::kTractionMax);
+  read.hold_unexcited = parameters.boolean(keys::kHoldUnexcited);
+  read.hold_below_excitation = parameters.real(keys::kHoldBelow);
+  read.excitation_speed_mps = parameters.real(keys::kExcitationSpeed);
+  read.excitation_yaw_rate_rad_per_s = parameters.real(keys::kExcitationYawRate);
+  read.excitation_steering_time_constant_s = parameters.real(keys::kExcitationSteeringTime);
+}
+}  // namespace
+
 runtime::ParameterSchema ekf_parameter_schema() {
   const EkfOptions defaults;
   runtime::ParameterSchema schema;
@@ -18,6 +85,7 @@ runtime::ParameterSchema ekf_parameter_schema() {
               .default_value = std::string("measured"),
               .choices = {"measured", "commanded"},
               .doc = "input of the prediction: actuator positions in y_k, or the command u_{k-1}"});
+  add_traction_specs(defaults, schema);
   schema.add({.key = keys::kRk4Substeps,
               .type = runtime::ParameterType::integer,
               .default_value = std::int64_t{defaults.rk4_substeps},
@@ -73,6 +141,12 @@ runtime::Status read_options(const runtime::ParameterSet& parameters, double per
       return runtime::Status::error(std::string("ekf: ") + keys::kPredictionInput + " = \"" +
                                     input + "\" must be \"measured\" or \"commanded\"");
     }
+    const std::string& traction = parameters.string(keys::kTraction);
+    if (!read_traction_mode(traction, read.traction)) {
+      return runtime::Status::error(std::string("ekf: ") + keys::kTraction + " = \"" + traction +
+                                    "\" must be \"estimated\" or \"fixed\"");
+    }
+    read_traction(parameters, read);
     const std::int64_t substeps = parameters.integer(keys::kRk4Substeps);
     if (substeps < 1 || substeps > kMaxRk4Substeps) {
       return runtime::Status::error(std::string("ekf: ") + keys::kRk4Substeps + " = " +

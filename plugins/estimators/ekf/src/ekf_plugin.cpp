@@ -3,5 +3,5 @@
 #include "furrow/runtime/abi.hpp"
 
 FURROW_PLUGIN(furrow::ekf::EkfEstimator, furrow::runtime::PluginKind::estimator, "ekf", "1.0.0",
-              "Extended Kalman filter of the paper's ISL-LMPC (traction fixed at 1, gated GNSS "
-              "and speed updates)")
+              "Extended Kalman filter of the paper's ISL-LMPC (gated GNSS and speed updates; "
+              "traction estimated as bounded random walks, or fixed at 1)")

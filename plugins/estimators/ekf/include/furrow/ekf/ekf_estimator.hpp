@@ -27,7 +27,8 @@ class EkfEstimator final : public runtime::Estimator {
 
   /// rejected_gnss, rejected_speed (cumulative counts), nis (GNSS group, last tick),
   /// nis_speed, gnss_used, speed_used (0/1, last tick), resets (cumulative non-finite resets),
-  /// reinitialisations (cumulative restarts after repeated GNSS rejections).
+  /// reinitialisations (cumulative restarts after repeated GNSS rejections), heading_std_rad,
+  /// traction_projections (cumulative updates whose traction the bounds projected back).
   std::vector<std::string> diagnostic_names() const override;
   void diagnostics(std::span<double> values) const noexcept override;
 

@@ -5,31 +5,21 @@
 // cost"). Without it, D_update's large entries forget in one period what the window cannot
 // re-learn: the positions and headings during a GNSS dropout, kappa and eta on a straight.
 //
-// Excitation e in [0, 1] per state, from the leaving node z_0, the window's mean steering and
-// whether the window left behind re-measures the vehicle (g = 1 while at least half of its nodes
-// hold a GNSS fix, else 0), with the ground speed s = mu v:
-//   positions  g                     (the window re-measures them)
-//   headings   g min(1, (s / s_ref)^2)   (the track shows the heading only while moving)
-//   mu         g min(1, (s / s_ref)^2)
-//   kappa      g min(1, (s |delta^t| / L^t / r_ref)^2)   (yaw rate per unit kappa)
-//   eta        g min(1, (s |delta^i| / L^i / r_ref)^2)
-//   speed, beta  1 (measured at every node)
-// and the variance added is hold + e (full - hold).
+// The excitation e in [0, 1] per state is the estimators' shared rule
+// (furrow/estimators/traction_excitation.hpp) applied to the leaving node z_0, the window's mean
+// steering and whether the window left behind re-measures the vehicle (g = 1 while at least half
+// of its nodes hold a GNSS fix, else 0); speed and beta are measured at every node (e = 1). The
+// variance added is hold + e (full - hold).
 
 #include <Eigen/Core>
 
+#include "furrow/estimators/traction_excitation.hpp"
 #include "furrow/model/vehicle_constants.hpp"
 #include "furrow/nmhe/nmhe_options.hpp"
 
 namespace furrow::nmhe {
 
-struct Excitation {
-  double position = 1.0;
-  double heading = 1.0;
-  double mu = 1.0;
-  double kappa = 1.0;
-  double eta = 1.0;
-};
+using estimators::Excitation;
 
 class ArrivalForgetting {
  public:
@@ -47,10 +37,7 @@ class ArrivalForgetting {
   const Eigen::VectorXd& full() const noexcept { return full_; }
 
  private:
-  double speed_reference_mps_;
-  double yaw_rate_reference_;
-  double tractor_wheelbase_m_;
-  double trailer_length_m_;
+  estimators::TractionExcitation rule_;
   Eigen::VectorXd full_;
   Eigen::VectorXd hold_;
   int mu_;
