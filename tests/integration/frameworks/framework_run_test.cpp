@@ -27,18 +27,24 @@ struct FrameworkRun {
 };
 
 /// Each (config, override) runs once per test process, whichever test asks first.
-const FrameworkRun& run_of(const std::string& config, const std::string& override_setting = "") {
+const FrameworkRun& run_of(const std::string& config, const std::string& override_setting = "",
+                           const std::string& second_setting = "") {
   static std::map<std::string, FrameworkRun> runs;
-  const std::string key = config + " " + override_setting;
+  const std::string key = config + " " + override_setting + " " + second_setting;
   auto found = runs.find(key);
   if (found != runs.end()) return found->second;
   FrameworkRun run;
-  run.directory = temporary_directory(config + (override_setting.empty() ? "" : "_set") + "_run");
+  run.directory = temporary_directory(config + (override_setting.empty() ? "" : "_set") +
+                                      (second_setting.empty() ? "" : "_set2") + "_run");
   std::vector<std::string> arguments = {"run", "configs/" + config + ".toml", "--out",
                                         run.directory};
   if (!override_setting.empty()) {
     arguments.push_back("--set");
     arguments.push_back(override_setting);
+  }
+  if (!second_setting.empty()) {
+    arguments.push_back("--set");
+    arguments.push_back(second_setting);
   }
   run.result = run_furrow(arguments);
   if (run.result.exit_code == 0) run.summary = read_file(run.directory + "/summary.json");
@@ -137,17 +143,17 @@ void expect_tracking_within(const std::string& config, const char* label,
 
 TEST(EkfNmpcRun, TracksTheCurvesBetterThanThePapersFieldFigure) {
   // The paper's NMHE + NMPC on the field: tractor 33.09 cm on curves. Measured here (seeds 7,
-  // 3, 11): tractor 24.7 / 24.3 / 24.4 cm straight, 24.4 / 25.2 / 24.2 cm on curves; trailer
-  // 24.6 / 24.0 / 24.2 and 19.4 / 20.0 / 19.3 cm. The straight mean holds the standing start
-  // (the reference leaves at 1 m/s while the vehicle accelerates with tau = 2.05 s: the 1.93 to
-  // 1.96 m maximum); after t = 20 s the straights are 10.9 cm. The curves carry the EKF's full
-  // traction against the wet patches' kappa = 0.7.
+  // 3, 11): tractor 22.4 / 22.6 / 21.7 cm straight, 11.2 / 11.2 / 11.1 cm on curves; trailer
+  // 21.8 / 21.8 / 21.1 and 8.2 / 8.4 / 8.4 cm. The straight mean holds the standing start (the
+  // reference leaves at 1 m/s while the vehicle accelerates with tau = 2.05 s: the 1.93 to
+  // 1.94 m maximum). The curves were 24-25 cm with the EKF's traction fixed at 1 against the wet
+  // patches' kappa = 0.7 (the comparison test below); the curve bounds guard the estimated one.
   expect_tracking_within("ekf_nmpc", "EKF + NMPC",
                          {.tractor_straight = 0.30,
-                          .tractor_curve = 0.3309,
+                          .tractor_curve = 0.15,
                           .tractor_max = 2.3,
                           .trailer_straight = 0.30,
-                          .trailer_curve = 0.25});
+                          .trailer_curve = 0.12});
 }
 
 /// Tracking after t = 20 s (summary.json's after_start), m.
@@ -204,7 +210,7 @@ TEST(NmpcDefaults, ANmpcWithNoKeyButItsTypeTracksTheDefaultScenario) {
 
 TEST(EkfLmpcRun, StaysOnTheTrackWithinThePapersErrorRange) {
   // The paper's ISL-LMPC on the real vehicle: tractor 19 / 37 cm, trailer 15 / 33 cm (straight /
-  // curve). Measured here (seed 7, whole run): tractor 22.0 / 16.6 cm, trailer 22.3 / 17.2 cm,
+  // curve). Measured here (seed 7, whole run): tractor 21.8 / 14.7 cm, trailer 21.8 / 15.7 cm,
   // max 1.93 m (the standing start). Bounds: measured plus ~25 %; a controller that loses the
   // track is metres off.
   expect_tracking_within("ekf_lmpc", "EKF + LMPC",
@@ -308,9 +314,15 @@ TEST(FrameworkComparison, WheelHeadingTrailerSteeringHalvesTheTrailerErrorOfTheP
   EXPECT_LT(h.tractor_curve, p.tractor_curve + 0.02);
 }
 
-TEST(FrameworkComparison, NmheLearntTractionMakesTheNmpcTrackBetterThanWithTheEkf) {
+/// EKF + NMPC with the paper's EKF: traction fixed at 1, its yaw process noise as tuned for it.
+const FrameworkRun& papers_ekf_nmpc_run() {
+  return run_of("ekf_nmpc", "estimator.traction=\"fixed\"",
+                "estimator.noise.process_yaw_rad_per_sqrt_s=0.1");
+}
+
+TEST(FrameworkComparison, NmheLearntTractionMakesTheNmpcTrackBetterThanThePapersEkf) {
   const FrameworkRun& nmhe = run_of("nmhe_nmpc");
-  const FrameworkRun& ekf = run_of("ekf_nmpc");
+  const FrameworkRun& ekf = papers_ekf_nmpc_run();
   ASSERT_EQ(nmhe.result.exit_code, 0) << nmhe.result.err;
   ASSERT_EQ(ekf.result.exit_code, 0) << ekf.result.err;
   const Tracking n = tracking_of(nmhe), e = tracking_of(ekf);
@@ -318,9 +330,9 @@ TEST(FrameworkComparison, NmheLearntTractionMakesTheNmpcTrackBetterThanWithTheEk
               n.tractor_straight, n.tractor_curve, n.tractor_mean, n.trailer_straight,
               n.trailer_curve, n.trailer_mean);
   // Same scenario (wet patches: mu 0.8, kappa and eta 0.7), seed and controller; only the
-  // estimator differs. Measured (seeds 7, 3, 11): tractor mean 13.4 / 14.3 / 13.8 cm against the
-  // EKF's 24.5 / 24.8 / 24.3 cm; on curves 6.9 / 8.5 / 8.2 against 24.4 / 25.2 / 24.2 cm. On the
-  // wet patches the EKF's full-traction model leaves 0.3 m of error that the NMHE's mu, kappa,
+  // estimator differs. Measured (seeds 7, 3, 11): tractor mean 14.6 / 14.7 / 14.6 cm against the
+  // paper's EKF's 24.5 / 24.8 / 24.3 cm; on curves 9.7 / 9.9 / 9.9 against 24.4 / 25.2 / 24.2 cm.
+  // On the wet patches the full-traction model leaves 0.15 m of error that the NMHE's mu, kappa,
   // eta remove. Margins: 15 % on the whole run, 30 % on the curves, both sides of the hitch.
   EXPECT_LT(n.tractor_mean, 0.85 * e.tractor_mean);
   EXPECT_LT(n.trailer_mean, 0.85 * e.trailer_mean);
@@ -329,15 +341,35 @@ TEST(FrameworkComparison, NmheLearntTractionMakesTheNmpcTrackBetterThanWithTheEk
   EXPECT_LT(n.tractor_curve, 0.3309);  // The paper's field figure for NMHE + NMPC.
 }
 
+TEST(FrameworkComparison, TheEkfsEstimatedTractionHalvesItsCurveErrorAndTheNmheStaysAhead) {
+  const FrameworkRun& nmhe = run_of("nmhe_nmpc");
+  const FrameworkRun& estimated = run_of("ekf_nmpc");
+  const FrameworkRun& fixed = papers_ekf_nmpc_run();
+  ASSERT_EQ(nmhe.result.exit_code, 0) << nmhe.result.err;
+  ASSERT_EQ(estimated.result.exit_code, 0) << estimated.result.err;
+  ASSERT_EQ(fixed.result.exit_code, 0) << fixed.result.err;
+  const Tracking n = tracking_of(nmhe), e = tracking_of(estimated), f = tracking_of(fixed);
+  // Measured (seeds 7, 3, 11), tractor on curves: the EKF with its traction states 11.2 / 11.2 /
+  // 11.1 cm, the paper's EKF 24.4 / 25.2 / 24.2 cm, the NMHE 9.7 / 9.9 / 9.9 cm; whole-run means
+  // 16.1 / 16.2 / 15.8 against the NMHE's 14.6 / 14.7 / 14.6 cm. The fixed traction is the
+  // negative control.
+  EXPECT_LT(e.tractor_curve, 0.6 * f.tractor_curve);
+  EXPECT_LT(e.trailer_curve, 0.6 * f.trailer_curve);
+  EXPECT_LT(n.tractor_curve, e.tractor_curve);
+  EXPECT_LT(n.trailer_curve, e.trailer_curve);
+  EXPECT_LT(n.tractor_mean, e.tractor_mean);
+  EXPECT_LT(n.trailer_mean, e.trailer_mean);
+}
+
 TEST(FrameworkComparison, NmheNmpcTracksBetterThanEkfIslLmpc) {
   const FrameworkRun& nmhe_nmpc = run_of("nmhe_nmpc");
   const FrameworkRun& ekf_lmpc = run_of("ekf_lmpc");
   ASSERT_EQ(nmhe_nmpc.result.exit_code, 0) << nmhe_nmpc.result.err;
   ASSERT_EQ(ekf_lmpc.result.exit_code, 0) << ekf_lmpc.result.err;
   const Tracking n = tracking_of(nmhe_nmpc), l = tracking_of(ekf_lmpc);
-  // The paper's finding (Sec. V) on the curves, both bodies. Measured: tractor 21.7 / 6.9 cm
-  // against 22.0 / 16.6 cm, trailer 21.1 / 5.6 cm against 22.3 / 17.2 cm: alike on the
-  // straights, whose means both carry the standing start, under half on the curves.
+  // The paper's finding (Sec. V) on the curves, both bodies. Measured: tractor 20.8 / 9.7 cm
+  // against 21.8 / 14.7 cm, trailer 20.7 / 7.4 cm against 21.8 / 15.7 cm: alike on the
+  // straights, whose means both carry the standing start, under 0.7 times on the curves.
   EXPECT_LT(n.tractor_curve, 0.7 * l.tractor_curve);
   EXPECT_LT(n.trailer_curve, 0.7 * l.trailer_curve);
 }
