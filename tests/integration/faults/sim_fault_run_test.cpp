@@ -154,9 +154,10 @@ TEST(SimFaultRun, ASaturatedSteeringShowsInTheMeasurementAndTheTrackingError) {
   const std::vector<double> error = run.column("err_tractor_m");
   // Rate limit 0.5 rad/s: at the 0.61 rad stop within 2 s; the measurement noise is 0.0175.
   for (std::size_t k = 62; k < 75; ++k) EXPECT_NEAR(measured[k], 0.6109, 0.08) << k;
-  // Steering hard left on the straight takes the tractor off the path (0.23 m at 10 s).
+  // Steering hard left on the straight takes the tractor off the path (0.31 m at 10 s, in the
+  // standing start's last swing; 0.23 m with the EKF's traction fixed at 1).
   EXPECT_GT(error[74], 1.5);
-  EXPECT_LT(error[50], 0.3);
+  EXPECT_LT(error[50], 0.4);
 }
 
 TEST(SimFaultRun, ATractionLossShowsInTheTruthAndTheRunCompletes) {

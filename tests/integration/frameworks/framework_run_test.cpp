@@ -270,8 +270,8 @@ AfterStart after_start_means(const std::string& directory) {
 
 TEST(LmpcDefaults, ALmpcWithNoKeyButItsTypeTracksTheDefaultScenario) {
   // `type = "lmpc"` alone (its defaults are the simulated vehicle's actuators) behind the EKF on
-  // the paper's wet figure-8. Measured after the start (seed 7): tractor 9.3 / 16.6 cm, trailer
-  // 9.7 / 17.2 cm (seeds 1, 3, 11, 19 within 1 cm of that); the envelope asks for 20 cm.
+  // the paper's wet figure-8. Measured after the start (seed 7): tractor 9.0 / 14.7 cm, trailer
+  // 9.0 / 15.7 cm; the envelope asks for 20 cm.
   const std::string directory = temporary_directory("lmpc_defaults");
   const std::string config = directory + "/lmpc_defaults.toml";
   std::ofstream(config) << "scenario = \"" << FURROW_SOURCE_DIR
@@ -280,15 +280,16 @@ TEST(LmpcDefaults, ALmpcWithNoKeyButItsTypeTracksTheDefaultScenario) {
   const ProcessResult result = run_furrow({"run", config, "--out", directory + "/run"});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   // Negative control: the same controller predicting with actuators that follow their commands
-  // at once (no lag states) weaves: measured 42.2 / 22.3 cm.
+  // at once (no lag states) weaves: measured 24.1 cm on the straights (42.2 with the EKF's
+  // traction fixed at 1), against 9.0 cm with the lag states.
   const ProcessResult lag_free =
       run_furrow({"run", config, "--out", directory + "/lag_free", "--set",
                   "controller.actuators.tractor_steering.time_constant_s=0.0", "--set",
                   "controller.actuators.trailer_steering.time_constant_s=0.0", "--set",
                   "controller.actuators.hydrostat.time_constant_s=0.0"});
   ASSERT_EQ(lag_free.exit_code, 0) << lag_free.err;
-  EXPECT_GT(after_start_means(directory + "/lag_free").tractor_straight, 0.30);
   const AfterStart m = after_start_means(directory + "/run");
+  EXPECT_GT(after_start_means(directory + "/lag_free").tractor_straight, 2.0 * m.tractor_straight);
   std::printf("lmpc defaults after the start: tractor %.3f / %.3f, trailer %.3f / %.3f m\n",
               m.tractor_straight, m.tractor_curve, m.trailer_straight, m.trailer_curve);
   EXPECT_LT(m.tractor_straight, 0.20);
