@@ -58,8 +58,8 @@ TEST(NmpcSchema, RejectsAPeriodThatIsNotAWholeNumberOfIntervals) {
       read_settings(defaults_of(NmpcController::schema()), 0.3, settings);
   ASSERT_FALSE(status);
   EXPECT_EQ(status.message(),
-            "nmpc: the control period 0.300000 s must be a whole multiple of horizon_s / "
-            "intervals = 0.200000 s");
+            "nmpc: horizon_s: the control period run.period_s = 0.3 s must be a whole multiple "
+            "of horizon_s / intervals = 3.0 / 15 = 0.2 s");
 }
 
 TEST(NmpcSchema, RejectsAnEmptyHydrostatRange) {
@@ -69,8 +69,7 @@ TEST(NmpcSchema, RejectsAnEmptyHydrostatRange) {
   const runtime::Status status = read_settings(parameters, 0.2, settings);
   ASSERT_FALSE(status);
   EXPECT_EQ(status.message(),
-            "nmpc: bounds.hydrostat_min_pct = 100.000000 must be below bounds.hydrostat_max_pct "
-            "= 100.000000");
+            "nmpc: bounds.hydrostat_min_pct: 100.0 must be below bounds.hydrostat_max_pct = 100.0");
 }
 
 TEST(NmpcController, NamesItsDiagnosticsAndFillsThemAfterATick) {
@@ -79,7 +78,7 @@ TEST(NmpcController, NamesItsDiagnosticsAndFillsThemAfterATick) {
   ASSERT_TRUE(controller.configure(defaults_of(NmpcController::schema()), context_for(circle)));
   EXPECT_EQ(controller.diagnostic_names(),
             (std::vector<std::string>{"qp_iterations", "kkt_residual", "status", "cost",
-                                      "reinitialisations"}));
+                                      "reinitialisations", "qp_timeouts"}));
   runtime::Estimate estimate;
   estimate.state = circle.at(0.0).state;
   estimate.parameters = model::full_traction(0.0);
@@ -89,7 +88,7 @@ TEST(NmpcController, NamesItsDiagnosticsAndFillsThemAfterATick) {
   const runtime::TickStatus status =
       controller.feedback({0.0, &estimate, &circle, &previous}, command);
   ASSERT_TRUE(status.usable()) << status.message;
-  std::array<double, 5> values{};
+  std::array<double, 6> values{};
   controller.diagnostics(values);
   EXPECT_GE(values[0], 1.0);  // QP iterations
   EXPECT_LE(values[0], controller.settings().qp_max_iterations);
@@ -97,6 +96,7 @@ TEST(NmpcController, NamesItsDiagnosticsAndFillsThemAfterATick) {
   EXPECT_EQ(values[2], 0.0);                                 // QpStatus::converged
   EXPECT_GT(values[3], 0.0);                                 // cost
   EXPECT_EQ(values[4], 1.0);                                 // the start's rollout
+  EXPECT_EQ(values[5], 0.0);                                 // no time budget
 }
 
 TEST(NmpcController, ANonFiniteEstimateFailsAndLeavesTheCommandUntouched) {

@@ -4,9 +4,11 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "furrow/ocp/vehicle_kinematics.hpp"
 #include "furrow/runtime/parameters.hpp"
+#include "furrow/runtime/plugin.hpp"
 #include "furrow/runtime/status.hpp"
 
 namespace furrow::nmpc {
@@ -60,6 +62,8 @@ struct NmpcSettings {
   std::string qp_solver = "riccati_ipm";
   int qp_max_iterations = 30;
   double qp_tolerance = 1e-6;
+  /// Wall-time budget of each tick's QP (QpSolverOptions::max_time_us); 0: none.
+  double qp_max_time_us = 0.0;
   /// Start each QP from the last QP's multipliers shifted with the iterate (RtiSolver).
   bool qp_warm_start = true;
   /// Where the QP of every qp_record_every-th tick goes (docs/qp-file-format.md, a QP sequence
@@ -106,6 +110,7 @@ inline constexpr const char* kQpSolver = "qp_solver";
 inline constexpr const char* kQpMaxIterations = "qp.max_iterations";
 inline constexpr const char* kQpTolerance = "qp.tolerance";
 inline constexpr const char* kQpWarmStart = "qp.warm_start";
+inline constexpr const char* kQpMaxTime = "qp.max_time_us";
 inline constexpr const char* kQpRecordFile = "qp.record_file";
 inline constexpr const char* kQpRecordEvery = "qp.record_every";
 inline constexpr const char* kQpRecordMax = "qp.record_max";
@@ -118,9 +123,16 @@ inline constexpr const char* kRecoveryYawJump = "recovery.yaw_jump_rad";
 
 runtime::ParameterSchema nmpc_parameter_schema();
 
-/// Reads `parameters` (validated against the schema) into `settings`; the message of an error
-/// names the key and the violated condition. The control period must be a whole number of
-/// shooting intervals so that the warm start shifts by whole intervals.
+/// The settings read from `parameters` (validated against the schema), unchecked; throws
+/// std::out_of_range naming a key the set lacks.
+NmpcSettings settings_from(const runtime::ParameterSet& parameters);
+
+/// What the schema cannot express, each issue naming its key: R > 0, the hydrostat bounds in
+/// order, the control period a whole number of shooting intervals (the warm start shifts by
+/// whole intervals), lags the RK4 step can integrate, a QP record only with the RTI.
+std::vector<runtime::ParameterIssue> settings_issues(const NmpcSettings& settings, double period_s);
+
+/// settings_from, then settings_issues as one error ("nmpc: key: message; ...").
 runtime::Status read_settings(const runtime::ParameterSet& parameters, double period_s,
                               NmpcSettings& settings);
 
