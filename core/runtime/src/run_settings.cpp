@@ -269,7 +269,8 @@ ParameterSchema reference_schema() {
               .minimum = 0.05,
               .maximum = 2.0,
               .unit = "m/s",
-              .doc = "figure8, field_rows: reference speed (the vehicle's maximum is 2 m/s)."});
+              .doc = "figure8, field_rows: reference speed (the simulated wheel speed caps at "
+                     "100 % hydrostat x vehicle.hydrostat_gain_mps_per_pct = 1.6 m/s)."});
   schema.add({.key = "laps",
               .type = ParameterType::integer,
               .default_value = std::int64_t{1},
@@ -337,7 +338,7 @@ ParameterSchema reference_schema() {
               .type = ParameterType::string,
               .default_value = std::string(),
               .doc = "csv: trajectory file (t,xt,yt,psit,xi,yi,psii,v,segment), relative to "
-                     "the config file."});
+                     "the file that sets it; only with type = \"csv\"."});
   return schema;
 }
 
