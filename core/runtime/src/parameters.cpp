@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "config_text.hpp"
+
 namespace furrow::runtime {
 
 std::string_view parameter_type_name(ParameterType type) noexcept {
@@ -123,14 +125,7 @@ std::string to_toml_text(const ParameterValue& value) {
     std::string operator()(bool v) const { return v ? "true" : "false"; }
     std::string operator()(std::int64_t v) const { return std::to_string(v); }
     std::string operator()(double v) const { return real_text(v); }
-    std::string operator()(const std::string& v) const {
-      std::string quoted = "\"";
-      for (char c : v) {
-        if (c == '"' || c == '\\') quoted += '\\';
-        quoted += c;
-      }
-      return quoted + "\"";
-    }
+    std::string operator()(const std::string& v) const { return config_detail::quoted(v); }
     std::string operator()(const std::vector<double>& v) const {
       std::string text = "[";
       for (std::size_t i = 0; i < v.size(); ++i) text += (i ? ", " : "") + real_text(v[i]);

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "config_text.hpp"
 #include "furrow/runtime/plugin.hpp"
 
 namespace furrow::runtime::detail {
@@ -20,14 +21,7 @@ inline std::string kind_with_article(PluginKind kind) {
   return "an unknown kind of plugin";
 }
 
-/// The value in double quotes, as messages show types and fingerprints.
-inline std::string quoted(std::string_view text) {
-  std::string result;
-  result.reserve(text.size() + 2);
-  result += '"';
-  result += text;
-  result += '"';
-  return result;
-}
+/// The value in double quotes, escaped as TOML and the config messages write strings.
+using config_detail::quoted;
 
 }  // namespace furrow::runtime::detail

@@ -75,6 +75,17 @@ void check_curve_radius(const ConfigDocument& document, const ReferenceSettings&
                         config_detail::number_text(shown_m) + " m"});
 }
 
+/// The [reference] key a generated reference's error is about: its messages start with
+/// "Figure8Options.<key>" or "FieldRowsOptions.<key>", and the keys share the options' names.
+std::string builder_key(const std::string& error) {
+  for (std::string_view prefix : {"Figure8Options.", "FieldRowsOptions."}) {
+    if (error.rfind(prefix, 0) != 0) continue;
+    const std::size_t end = error.find(' ', prefix.size());
+    return "reference." + error.substr(prefix.size(), end - prefix.size());
+  }
+  return "reference.type";
+}
+
 }  // namespace
 
 std::unique_ptr<const reference::Reference> assemble_reference(
@@ -103,7 +114,7 @@ std::unique_ptr<const reference::Reference> assemble_reference(
   std::unique_ptr<reference::Reference> built = make_reference(settings, vehicle, error);
   if (built) return built;
   // A CSV's own errors start with the CSV's file:line:col; the config's place is the path.
-  const std::string key = settings.type == "csv" ? "reference.path" : "reference.type";
+  const std::string key = settings.type == "csv" ? "reference.path" : builder_key(error);
   errors.push_back({document.location_of(document.contains(key) ? key : "reference"), key, error});
   return nullptr;
 }

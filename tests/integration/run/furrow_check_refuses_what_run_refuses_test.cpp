@@ -223,6 +223,17 @@ TEST_F(CheckRefusesWhatRunRefuses, CurveTighterThanTheTractorCanSteer) {
           rows + ":5:1: reference.turn_radius_m: 1 m is tighter than the tractor can steer: its "
                  "minimum turn radius vehicle.tractor_wheelbase_m / "
                  "tan(vehicle.tractor_steer_limit_rad) is 2 m"});
+  // A drawbar's trailer 2.4 m behind cannot follow a 2.2 m circle the tractor can drive.
+  const std::string drawbar =
+      write("drawbar.toml", kWetScenario +
+                                "\n[vehicle]\nhitch_layout = \"drawbar\"\n\n[reference]\n"
+                                "curve_radius_m = 2.2\n" +
+                                kEkfPurePursuit);
+  EXPECT_EQ(refused_by_both(drawbar),
+            std::vector<std::string>{
+                drawbar + ":7:1: reference.curve_radius_m: Figure8Options.curve_radius_m "
+                          "must exceed the trailer distance L^d + L^i = 2.4 m (a towed "
+                          "trailer cannot follow a tighter circle), got 2.2"});
   passes_check(write("radius_ok.toml", with_reference("curve_radius_m = 2.5\n")));
 }
 
