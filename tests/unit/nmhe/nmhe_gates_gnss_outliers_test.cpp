@@ -1,8 +1,9 @@
 // The NMHE's innovation gate: a GNSS fix that the window's prediction cannot explain (a 2 m
 // outlier burst) is refused, counted and reported as a degraded tick, so no burst moves the
 // estimate by more than 0.3 m; plausible fixes are all kept; without the gate the same burst
-// drags the estimate along (the negative control); a lasting jump of the fixes restarts the
-// window from them after gating.reinitialise_after_rejections refusals.
+// drags the estimate along (the negative control); a 3 s burst, longer than the window, is
+// refused whole; a lasting jump of the fixes restarts the window from them after
+// gating.reinitialise_after_rejections refusals that agree with each other.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -91,12 +92,12 @@ TEST(NmheGatesGnssOutliers, WithoutTheGateTheBurstMovesTheEstimate) {
 }
 
 TEST(NmheGatesGnssOutliers, ALastingJumpRestartsTheWindowFromTheFixes) {
-  // The receiver settles 2 m away for 20 s: after ten refusals (2 s) the window restarts from
-  // the fix, keeping heading, speed and traction, and follows the new solution.
+  // The receiver settles 2 m away for 20 s: after 25 agreeing refusals (5 s) the window restarts
+  // from the fix, keeping heading, speed and traction, and follows the new solution.
   Nmhe nmhe(NmheOptions{}, model::VehicleConstants{});
   const auto records = testing::drive(nmhe, ground_with_burst(2.0, 20.0), 250);
   EXPECT_EQ(nmhe.counters().reinitialisations, 1);
-  EXPECT_EQ(nmhe.counters().rejected_gnss, 10);
+  EXPECT_EQ(nmhe.counters().rejected_gnss, 25);
   double worst_offset_error = 0.0;  // Against the shifted fixes, 5-20 s after the jump.
   for (const auto& r : records) {
     if (r.time_s < 35.0 || r.time_s >= 50.0) continue;
@@ -108,6 +109,26 @@ TEST(NmheGatesGnssOutliers, ALastingJumpRestartsTheWindowFromTheFixes) {
   std::printf("lasting 2 m jump: worst error against the new solution %.3f m\n",
               worst_offset_error);
   EXPECT_LT(worst_offset_error, 0.12);
+}
+
+TEST(NmheGatesGnssOutliers, ABurstLongerThanTheWindowIsRefusedWhole) {
+  // 3 s of 2 m outliers: longer than the 3 s window, shorter than the 5 s a jump must last.
+  Nmhe nmhe(NmheOptions{}, model::VehicleConstants{});
+  const auto records = testing::drive(nmhe, ground_with_burst(2.0, 3.0), 250);
+  EXPECT_EQ(nmhe.counters().reinitialisations, 0);
+  EXPECT_EQ(nmhe.counters().rejected_gnss, 15);
+  const double worst_m = worst_between(records, 20.0, 50.0);
+  std::printf("3 s burst: worst position error %.3f m\n", worst_m);
+  EXPECT_LT(worst_m, 0.3);
+  // Negative control: the former rule, a restart after any ten refusals in a row, follows the
+  // burst (and then jumps back when it ends).
+  NmheOptions former;
+  former.gate_restart_after_rejections = 10;
+  former.gate_restart_consistency_m = 100.0;
+  Nmhe following(former, model::VehicleConstants{});
+  const auto followed = testing::drive(following, ground_with_burst(2.0, 3.0), 250);
+  EXPECT_GE(following.counters().reinitialisations, 1);
+  EXPECT_GT(worst_between(followed, 20.0, 50.0), 1.5);
 }
 
 }  // namespace

@@ -251,20 +251,39 @@ Nmhe::FixVerdict Nmhe::gate_fix() noexcept {
                             solver_->predicted_covariance());
   if (gate_.accepts(counters_.nis)) return FixVerdict::used;
   ++counters_.rejected_gnss;
-  ++consecutive_rejections_;
-  // With no fix left in the window (a fix returning after a dropout) the prediction is dead
-  // reckoning through ground the window never saw, and a traction change there is no
-  // outlier: the window restarts from the fix at once.
-  bool dead_reckoned = true;
-  for (int k = 0; k < solver_->horizon() && dead_reckoned; ++k) {
-    dead_reckoned = !(solver_->node_weight(k)(0) > 0.0);
-  }
-  if (options_.gate_restart_after_rejections > 0 &&
-      (dead_reckoned || consecutive_rejections_ >= options_.gate_restart_after_rejections)) {
-    return FixVerdict::restart;
-  }
+  if (refusal_restarts()) return FixVerdict::restart;
   node_weight_.head<4>().setZero();
   return FixVerdict::rejected;
+}
+
+bool Nmhe::refusal_restarts() noexcept {
+  if (options_.gate_restart_after_rejections <= 0) return false;
+  namespace st = model::state;
+  const Eigen::VectorXd& predicted = solver_->predicted_state();
+  const Eigen::Vector4d innovation =
+      node_measurement_.head<4>() -
+      Eigen::Vector4d(predicted(st::xt), predicted(st::yt), predicted(st::xi), predicted(st::yi));
+  // A receiver that jumped to a new solution keeps its offset from fix to fix (the prediction
+  // drifts by centimetres per period); a burst of scattered outliers does not. Only a run of
+  // agreeing refusals counts towards the restart.
+  const bool refused_before = consecutive_rejections_ > 0;  // The previous fix was refused.
+  const bool agrees =
+      refused_before && (innovation - last_refused_innovation_).cwiseAbs().maxCoeff() <=
+                            options_.gate_restart_consistency_m;
+  consecutive_rejections_ = agrees ? consecutive_rejections_ + 1 : 1;
+  last_refused_innovation_ = innovation;
+  // The first refusal with no fix left in the window (a fix returning after a dropout) meets a
+  // prediction that is dead reckoning through ground the window never saw, and a traction
+  // change there is no outlier: the window restarts from the fix at once. A window emptied by
+  // its own refusals (a burst longer than the window) is not such a case.
+  if (!refused_before) {
+    bool dead_reckoned = true;
+    for (int k = 0; k < solver_->horizon() && dead_reckoned; ++k) {
+      dead_reckoned = !(solver_->node_weight(k)(0) > 0.0);
+    }
+    if (dead_reckoned) return true;
+  }
+  return consecutive_rejections_ >= options_.gate_restart_after_rejections;
 }
 
 Excitation Nmhe::set_forgetting() noexcept {

@@ -76,6 +76,9 @@ std::optional<runtime::ParameterIssue> first_issue(const NmheOptions& o) {
     return error(keys::kGatingModelError, "must be >= 0");
   }
   if (o.gate_restart_after_rejections < 0) return error(keys::kGatingRestart, "must be >= 0");
+  if (!(o.gate_restart_consistency_m > 0.0 && std::isfinite(o.gate_restart_consistency_m))) {
+    return error(keys::kGatingConsistency, "must be > 0");
+  }
   if (!(o.initial_traction >= 0.0 && o.initial_traction <= 1.0)) {
     return error(keys::kInitialTraction, "must lie in [0, 1]");
   }

@@ -98,8 +98,11 @@ runtime::ParameterSchema nmhe_parameter_schema() {
               .default_value = std::int64_t{d.gate_restart_after_rejections},
               .minimum = 0.0,
               .maximum = 1000000.0,
-              .doc = "consecutive rejected fixes after which the window restarts from the fix, "
-                     "keeping heading, speed and traction (0: never)"});
+              .doc = "consecutive rejected fixes that agree with each other after which the window "
+                     "restarts from the fix, keeping heading, speed and traction (0: never)"});
+  schema.add(real_spec(keys::kGatingConsistency, d.gate_restart_consistency_m, 1e-6, 100.0, "m",
+                       "refused fixes agree when their innovations differ by at most this per "
+                       "coordinate"));
   schema.add({.key = keys::kDrawbarModel,
               .type = runtime::ParameterType::string,
               .default_value = std::string("link_yaw"),
@@ -142,6 +145,8 @@ void read_gating(const runtime::ParameterSet& parameters, NmheOptions& read) {
   read.gate_model_error_m = real_or(parameters, keys::kGatingModelError, read.gate_model_error_m);
   read.gate_restart_after_rejections = static_cast<int>(
       integer_or(parameters, keys::kGatingRestart, read.gate_restart_after_rejections));
+  read.gate_restart_consistency_m =
+      real_or(parameters, keys::kGatingConsistency, read.gate_restart_consistency_m);
 }
 
 /// The options as read, or the first issue reading or checking them.

@@ -84,6 +84,8 @@ class Nmhe {
   /// The innovation gate on the newest fix (after set_newest_interval); clears the GNSS
   /// weights of a refused fix.
   FixVerdict gate_fix() noexcept;
+  /// Counts a refused fix into the run of agreeing refusals; true when the window should restart.
+  bool refusal_restarts() noexcept;
   /// The arrival cost's process noise for the coming shift (ArrivalForgetting); returns the
   /// excitation it used (all 1 when it does not apply).
   Excitation set_forgetting() noexcept;
@@ -105,7 +107,9 @@ class Nmhe {
   std::unique_ptr<ArrivalForgetting> forgetting_;
   GnssGate gate_;
   Eigen::VectorXd process_noise_;  ///< Scratch for set_forgetting().
+  /// Refused fixes in a row whose innovations agree with each other (gate_fix()).
   int consecutive_rejections_ = 0;
+  Eigen::Vector4d last_refused_innovation_ = Eigen::Vector4d::Zero();
   bool held_[3] = {false, false, false};  ///< mu, kappa, eta held by hold_unexcited().
 
   // Which measurement feeds which residual.

@@ -45,6 +45,7 @@ inline constexpr const char* kGatingEnabled = "gating.enabled";
 inline constexpr const char* kGatingProbability = "gating.probability";
 inline constexpr const char* kGatingModelError = "gating.model_error_m";
 inline constexpr const char* kGatingRestart = "gating.reinitialise_after_rejections";
+inline constexpr const char* kGatingConsistency = "gating.restart_consistency_m";
 }  // namespace keys
 
 /// D_update in the paper's order (eq. 8 and the list after it).
@@ -93,8 +94,13 @@ struct NmheOptions {
   /// Standard deviation per GNSS coordinate of the model's one-period error, added to the
   /// prediction's covariance (the window's dynamics carry no process noise of their own).
   double gate_model_error_m = 0.1;
-  /// Consecutive rejected fixes after which the window restarts from the fix (0: never).
-  int gate_restart_after_rejections = 10;
+  /// Consecutive rejected fixes that agree with each other after which the window restarts
+  /// from the fix (0: never): 25 is 5 s at 0.2 s, longer than an outlier burst is rejected
+  /// whole, and a receiver that settled on a new solution is followed after it.
+  int gate_restart_after_rejections = 25;
+  /// Refused fixes agree when each one's innovation (fix - prediction) lies within this of the
+  /// previous refused one's, per coordinate: a scatter of outliers never restarts the window.
+  double gate_restart_consistency_m = 0.3;
 
   DrawbarModel drawbar_model = DrawbarModel::link_yaw;
   double initial_traction = 1.0;                 ///< mu = kappa = eta at the start.
