@@ -76,6 +76,18 @@ TEST_F(CheckRefusesWhatRunRefuses, NmpcHorizonIntervalThatDoesNotDivideThePeriod
                                          "\"nmpc\"\nhorizon_s = 3.0\nintervals = 15\n"));
 }
 
+TEST_F(CheckRefusesWhatRunRefuses, NmpcQpRecordIntoADirectoryThatDoesNotExist) {
+  const std::string config = write(
+      "nmpc_record.toml", kWetScenario +
+                              "\n[estimator]\ntype = \"ekf\"\n\n[controller]\ntype = \"nmpc\"\n"
+                              "qp.record_file = \"/no/such/directory/qps.txt\"\n");
+  EXPECT_EQ(
+      refused_by_both(config),
+      std::vector<std::string>{config + ":8:4: controller.qp.record_file: directory "
+                                        "'/no/such/directory' does not exist (the file is written "
+                                        "when the run ends)"});
+}
+
 TEST_F(CheckRefusesWhatRunRefuses, NmheHorizonNotAWholeNumberOfPeriods) {
   const std::string config = write(
       "nmhe.toml", kWetScenario +

@@ -65,8 +65,8 @@ TEST(NmpcQpRecord, RefusesAPathItCannotOpen) {
   const runtime::Status status = controller.configure(parameters, context_for(circle));
   ASSERT_FALSE(status);
   EXPECT_EQ(status.message(),
-            "nmpc: qp.record_file: cannot open QP record file "
-            "'/nonexistent-furrow-dir/ticks.qps' for writing");
+            "nmpc: qp.record_file: directory '/nonexistent-furrow-dir' does not exist (the file "
+            "is written when the run ends)");
 }
 
 TEST(NmpcQpRecord, RefusesTheIpoptMode) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -258,6 +259,16 @@ std::vector<runtime::ParameterIssue> settings_issues(const NmpcSettings& s, doub
   check_lags_integrable(s, issues);
   if (!s.qp_record_file.empty() && s.solver != NlpSolver::rti) {
     issues.push_back({keys::kQpRecordFile, "needs solver = \"rti\" (Ipopt solves no QPs)"});
+  }
+  // The file is written when the run ends: a missing directory must not wait until then.
+  const std::filesystem::path record_directory =
+      std::filesystem::path(s.qp_record_file).parent_path();
+  std::error_code error;
+  if (!s.qp_record_file.empty() && !record_directory.empty() &&
+      !std::filesystem::is_directory(record_directory, error)) {
+    issues.push_back({keys::kQpRecordFile, "directory '" + record_directory.string() +
+                                               "' does not exist (the file is written when the "
+                                               "run ends)"});
   }
   return issues;
 }
