@@ -2,6 +2,7 @@
 
 #include <array>
 #include <fstream>
+#include <span>
 
 #include "furrow/runtime/cli.hpp"
 #include "reference_assembly.hpp"
@@ -13,6 +14,8 @@ namespace {
 constexpr std::array<std::string_view, 7> kTopLevelTables = {
     "run", "vehicle", "reference", "estimator", "controller", "hardware", "plugins"};
 constexpr std::array<std::string_view, 1> kSlotReservedKeys = {"type"};
+/// A controller's table may also name its fallback controller.
+constexpr std::array<std::string_view, 2> kControllerReservedKeys = {"type", "fallback"};
 
 /// Runs the plugin's validate hook on its schema-checked table: each issue becomes a config
 /// error at its key (an absent key, or the table as a whole, at the slot's table).
@@ -96,10 +99,40 @@ bool assemble_slot(const ConfigDocument& document, const PluginLoader& loader, P
   }
   slot.library = opened.value();
   const std::size_t errors_before = config_errors.size();
+  const std::span<const std::string_view> reserved =
+      slot.kind == PluginKind::controller
+          ? std::span<const std::string_view>(kControllerReservedKeys)
+          : std::span<const std::string_view>(kSlotReservedKeys);
   slot.parameters = document.validate(slot.instance_name, slot.library->descriptor().schema(),
-                                      config_errors, kSlotReservedKeys);
+                                      config_errors, reserved);
   resolve_path_parameters(document, slot, config_errors);
   return config_errors.size() == errors_before;
+}
+
+/// The controller's fallback chain: each `fallback` table a controller slot of its own, found,
+/// opened and validated like the primary, its keys reported as `controller.fallback.<key>`.
+/// `passed[i]`: whether fallback i's table passed its schema (so its validate hook may run).
+std::vector<PluginSlot> assemble_fallbacks(const ConfigDocument& document,
+                                           const PluginLoader& loader,
+                                           std::vector<ConfigError>& config_errors,
+                                           std::vector<std::string>& load_errors,
+                                           std::vector<bool>& passed) {
+  std::vector<PluginSlot> fallbacks;
+  for (std::string instance = "controller.fallback"; document.contains(instance);
+       instance += ".fallback") {
+    if (!document.is_table(instance)) {
+      config_errors.push_back(
+          {document.location_of(instance), instance,
+           "expected table: the fallback controller's type and its parameters, e.g. "
+           "fallback = { type = \"lmpc\" }"});
+      break;
+    }
+    PluginSlot& slot = fallbacks.emplace_back();
+    slot.instance_name = instance;
+    slot.kind = PluginKind::controller;
+    passed.push_back(assemble_slot(document, loader, slot, config_errors, load_errors));
+  }
+  return fallbacks;
 }
 
 }  // namespace
@@ -144,6 +177,7 @@ AssemblyResult assemble_run(const std::filesystem::path& config_path,
     assembled->run = run_settings_from(run_values);
     assembled->vehicle = vehicle_constants_from(vehicle_values);
     steering_limits_from(vehicle_values, assembled->run.envelope);
+    assembled->run.command_bounds = command_bounds_from(vehicle_values);
     assembled->reference =
         reference_settings_from(reference_values, document.directory_of("reference.path"));
     if (assembled->reference.type == "csv" && assembled->reference.csv_path.empty()) {
@@ -170,6 +204,12 @@ AssemblyResult assemble_run(const std::filesystem::path& config_path,
     if (assemble_slot(document, loader, *slot, config_errors, load_errors)) {
       valid_slots.push_back(slot);
     }
+  }
+  std::vector<bool> fallback_passed;
+  assembled->controller_fallbacks =
+      assemble_fallbacks(document, loader, config_errors, load_errors, fallback_passed);
+  for (std::size_t i = 0; i < assembled->controller_fallbacks.size(); ++i) {
+    if (fallback_passed[i]) valid_slots.push_back(&assembled->controller_fallbacks[i]);
   }
   if (core_sound) {
     for (const PluginSlot* slot : valid_slots) {
