@@ -19,6 +19,15 @@ inline constexpr double kPeriodS = 0.2;
 inline constexpr double kHingeAheadM = 1.1;     // L^d
 inline constexpr double kTrailerLengthM = 1.3;  // L^i
 
+/// What the core hands the controller at configure: its name, the period and the reference.
+inline runtime::PluginContext context_for(const reference::Reference& reference) {
+  runtime::PluginContext context;
+  context.instance_name = "controller";
+  context.period_s = kPeriodS;
+  context.reference = &reference;
+  return context;
+}
+
 inline runtime::ParameterSet defaults_of(const runtime::ParameterSchema& schema) {
   runtime::ParameterSet parameters;
   for (const auto& spec : schema.specs()) parameters.set(spec.key, *spec.default_value);

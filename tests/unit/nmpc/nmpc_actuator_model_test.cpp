@@ -14,16 +14,9 @@ namespace furrow::nmpc {
 namespace {
 
 using testing::CircleReference;
+using testing::context_for;
 using testing::defaults_of;
 using testing::StraightReference;
-
-runtime::PluginContext context_for(const reference::Reference& reference) {
-  runtime::PluginContext context;
-  context.instance_name = "controller";
-  context.period_s = 0.2;
-  context.reference = &reference;
-  return context;
-}
 
 NmpcSettings settings_of(const runtime::ParameterSet& parameters) {
   NmpcSettings settings;

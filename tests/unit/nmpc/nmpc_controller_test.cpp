@@ -12,17 +12,10 @@ namespace furrow::nmpc {
 namespace {
 
 using testing::CircleReference;
+using testing::context_for;
 using testing::defaults_of;
 
 constexpr double kDegree = 3.14159265358979323846 / 180.0;
-
-runtime::PluginContext context_for(const reference::Reference& reference) {
-  runtime::PluginContext context;
-  context.instance_name = "controller";
-  context.period_s = 0.2;
-  context.reference = &reference;
-  return context;
-}
 
 TEST(NmpcSchema, DefaultsAreThePapersEquationNineWithTheSimulatedActuators) {
   NmpcSettings settings;

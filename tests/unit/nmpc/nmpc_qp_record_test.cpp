@@ -13,15 +13,8 @@ namespace furrow::nmpc {
 namespace {
 
 using testing::CircleReference;
+using testing::context_for;
 using testing::defaults_of;
-
-runtime::PluginContext context_for(const reference::Reference& reference) {
-  runtime::PluginContext context;
-  context.instance_name = "controller";
-  context.period_s = 0.2;
-  context.reference = &reference;
-  return context;
-}
 
 TEST(NmpcQpRecord, WritesEveryNthTicksQpWithTheSolutionItApplied) {
   const auto path = furrow::testing::fresh_directory("nmpc-qp-record") / "ticks.qps";

@@ -10,15 +10,8 @@ namespace furrow::nmpc {
 namespace {
 
 using testing::CircleReference;
+using testing::context_for;
 using testing::defaults_of;
-
-runtime::PluginContext context_for(const reference::Reference& reference) {
-  runtime::PluginContext context;
-  context.instance_name = "controller";
-  context.period_s = 0.2;
-  context.reference = &reference;
-  return context;
-}
 
 /// Runs `ticks` ticks on the circle; returns the controller's timeout count.
 long timeouts_after(double max_time_us, int ticks, int& degraded, int& failed) {
