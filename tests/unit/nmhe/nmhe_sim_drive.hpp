@@ -3,6 +3,7 @@
 // axes at a constant hydrostat, runs the NMHE on its measurements and records estimate and
 // truth on every tick.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -112,6 +113,26 @@ inline bool within_bounds(const runtime::Estimate& e, double drawbar_limit_rad) 
     if (!(e.parameters(i) >= 0.0 && e.parameters(i) <= 1.0)) return false;
   }
   return std::abs(e.parameters(model::param::beta)) <= drawbar_limit_rad && e.state.allFinite();
+}
+
+/// The larger of the tractor's and the trailer's position error of one estimate (m).
+inline double position_error_m(const DriveRecord& r) {
+  namespace st = model::state;
+  const auto& x = r.estimate.state;
+  const auto& t = r.truth.state;
+  return std::max(std::hypot(x(st::xt) - t(st::xt), x(st::yt) - t(st::yt)),
+                  std::hypot(x(st::xi) - t(st::xi), x(st::yi) - t(st::yi)));
+}
+
+/// The worst position_error_m over the records with from_s <= t < to_s.
+inline double worst_between(const std::vector<DriveRecord>& records, double from_s, double to_s) {
+  double worst = 0.0;
+  for (const auto& r : records) {
+    if (r.time_s >= from_s - 1e-9 && r.time_s < to_s - 1e-9) {
+      worst = std::max(worst, position_error_m(r));
+    }
+  }
+  return worst;
 }
 
 }  // namespace furrow::nmhe::testing

@@ -13,23 +13,8 @@
 namespace furrow::nmhe {
 namespace {
 
-double position_error_m(const testing::DriveRecord& r) {
-  namespace st = model::state;
-  const auto& x = r.estimate.state;
-  const auto& t = r.truth.state;
-  return std::max(std::hypot(x(st::xt) - t(st::xt), x(st::yt) - t(st::yt)),
-                  std::hypot(x(st::xi) - t(st::xi), x(st::yi) - t(st::yi)));
-}
-
-double worst_between(const std::vector<testing::DriveRecord>& records, double from_s, double to_s) {
-  double worst = 0.0;
-  for (const auto& r : records) {
-    if (r.time_s >= from_s - 1e-9 && r.time_s < to_s - 1e-9) {
-      worst = std::max(worst, position_error_m(r));
-    }
-  }
-  return worst;
-}
+using testing::position_error_m;
+using testing::worst_between;
 
 TEST(NmheSurvivesGnssFaults, FiveSecondDropoutAndOutlierBurstStayBoundedAndRecover) {
   runtime::ParameterSet sim = testing::wet_ground_parameters(10.0);
