@@ -50,6 +50,7 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 include(FurrowPlugin)
 
 add_subdirectory(core/model)
+add_subdirectory(core/text)
 add_subdirectory(core/reference)
 add_subdirectory(core/runtime)
 add_subdirectory(core/ocp)

@@ -2,14 +2,14 @@
 #
 # Layout under the prefix:
 #   bin/furrow
-#   lib/libfurrow_{runtime,reference,ocp}.so*    lib/furrow/plugins/libfurrow_<type>.so
-#   include/furrow/{runtime,model,reference,ocp}/*.hpp
+#   lib/libfurrow_{runtime,reference,ocp,text}.so*    lib/furrow/plugins/libfurrow_<type>.so
+#   include/furrow/{runtime,model,reference,ocp,text}/*.hpp
 #   lib/cmake/furrow/{furrowConfig,furrowConfigVersion,furrowTargets*,FurrowPlugin}.cmake
 #   share/furrow/{docs,configs}/
 include(CMakePackageConfigHelpers)
 
 set(FURROW_CMAKE_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/furrow")
-set(FURROW_SDK_TARGETS furrow_model furrow_reference furrow_runtime furrow_ocp)
+set(FURROW_SDK_TARGETS furrow_model furrow_text furrow_reference furrow_runtime furrow_ocp)
 
 # Installed libraries find each other next to themselves; the binary finds them in ../lib
 # (set where the binary is defined). Plugins get $ORIGIN/../.. from furrow_add_plugin.

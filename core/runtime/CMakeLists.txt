@@ -7,7 +7,8 @@ target_include_directories(furrow_runtime PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(furrow_runtime
   PUBLIC Furrow::model Furrow::reference Boost::headers
-  PRIVATE Boost::filesystem tomlplusplus::tomlplusplus Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE Furrow::text Boost::filesystem tomlplusplus::tomlplusplus Threads::Threads
+          ${CMAKE_DL_LIBS})
 target_compile_definitions(furrow_runtime PRIVATE
   FURROW_VERSION="${PROJECT_VERSION}"
   FURROW_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${FURROW_PLUGIN_INSTALL_DIR}"

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "furrow/ocp/qp_solver_names.hpp"
 #include "furrow/ocp/riccati_ipm.hpp"
 #include "furrow/ocp/sparse_ipm.hpp"
 
@@ -53,6 +54,11 @@ void require_valid_setup(const OcpQpDimensions& d, const QpSolverOptions& o) {
   if (!(o.max_time_us >= 0.0) || !std::isfinite(o.max_time_us)) {
     throw std::invalid_argument("QpSolverOptions::max_time_us must be finite and >= 0");
   }
+}
+
+const std::vector<std::string>& qp_solver_names() {
+  static const std::vector<std::string> names = {"riccati_ipm", "sparse_ipm"};
+  return names;
 }
 
 std::unique_ptr<OcpQpSolver> make_qp_solver(std::string_view name) {

@@ -11,6 +11,8 @@
 #include <string_view>
 #include <system_error>
 
+#include "furrow/text/text_format.hpp"
+
 namespace furrow::reference {
 namespace {
 
@@ -73,17 +75,12 @@ std::optional<double> parse_number(std::string_view text) {
   return value;
 }
 
-std::string quoted(std::string_view s) {
-  std::string out;
-  out.reserve(s.size() + 2);
-  out.append(1, '\'').append(s).append(1, '\'');
-  return out;
+std::string quoted(std::string_view cell) {
+  return text::quoted(cell, text::QuoteStyle::single);
 }
 
 std::string shortest(double value) {
-  std::array<char, 32> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-  return std::string(buffer.data(), result.ptr);
+  return text::number_text(value);
 }
 
 }  // namespace

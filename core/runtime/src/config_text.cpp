@@ -1,45 +1,19 @@
 #include "config_text.hpp"
 
-#include <charconv>
-#include <cmath>
-#include <cstdio>
+#include "furrow/text/text_format.hpp"
 
 namespace furrow::runtime::config_detail {
 
 std::string number_text(double value) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
+  return furrow::text::number_text(value);
 }
 
 std::string number_text(std::int64_t value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
+  return furrow::text::number_text(value);
 }
 
-std::string quoted(std::string_view text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (byte < 0x20 || byte == 0x7f) {
-      char escape[8];
-      std::snprintf(escape, sizeof escape, "\\u%04X", byte);
-      out += escape;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
+std::string quoted(std::string_view value) {
+  return furrow::text::quoted(value, furrow::text::QuoteStyle::toml);
 }
 
 bool is_valid_utf8(std::string_view text) noexcept {

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "config_text.hpp"
+#include "furrow/text/text_format.hpp"
 
 namespace furrow::runtime::config_detail {
 namespace {
@@ -24,9 +25,7 @@ bool is_table_array(const ConfigNode& node) {
 }
 
 std::string real_text(double value) {
-  std::string text = number_text(value);
-  if (text.find_first_of(".eEn") == std::string::npos) text += ".0";  // "n": inf, nan
-  return text;
+  return furrow::text::number_text(value, furrow::text::NumberStyle::toml);
 }
 
 template <class T>

@@ -7,6 +7,7 @@
 #include "config_document_impl.hpp"
 #include "config_node.hpp"
 #include "config_text.hpp"
+#include "furrow/runtime/parameter_checks.hpp"
 
 namespace furrow::runtime {
 namespace {
@@ -60,26 +61,6 @@ std::string got(const ConfigNode& node) {
   return std::string(node_kind_name(node.kind));
 }
 
-std::string expected_one_of(std::vector<std::string> allowed) {
-  if (allowed.empty()) return "unknown key; this table takes no keys";
-  std::sort(allowed.begin(), allowed.end());
-  allowed.erase(std::unique(allowed.begin(), allowed.end()), allowed.end());
-  std::string text = "unknown key; expected one of: ";
-  for (std::size_t i = 0; i < allowed.size(); ++i) text += (i ? ", " : "") + allowed[i];
-  return text;
-}
-
-// Reals are converted from integers; the result is the schema's representation.
-ParameterValue normalised_default(const ParameterSpec& spec) {
-  const ParameterValue& value = *spec.default_value;
-  if (spec.type == ParameterType::real) {
-    if (const auto* integer = std::get_if<std::int64_t>(&value)) {
-      return static_cast<double>(*integer);
-    }
-  }
-  return value;
-}
-
 class TableValidator {
  public:
   explicit TableValidator(std::vector<ConfigError>& errors) : errors_(errors) {}
@@ -94,7 +75,7 @@ class TableValidator {
     for (const auto& [name, spec] : level.leaves) {
       if (table != nullptr && table->find(name) != nullptr) continue;
       if (spec->default_value) {
-        out.set(prefix + name, normalised_default(*spec));
+        out.set(prefix + name, default_of(*spec));
       } else if (report_missing) {
         add(where, join_key(path, name),
             "missing required key (" + std::string(parameter_type_name(spec->type)) +
@@ -115,7 +96,7 @@ class TableValidator {
         if (auto value = check_value(*spec, member, member_path)) {
           out.set(prefix + member.key, std::move(*value));
         } else if (spec->default_value) {
-          out.set(prefix + member.key, normalised_default(*spec));
+          out.set(prefix + member.key, default_of(*spec));
         }
       } else if (const SchemaLevel* sub = level.level(member.key)) {
         const bool is_table = member.is_table();
@@ -127,7 +108,7 @@ class TableValidator {
         std::vector<std::string> allowed(reserved.begin(), reserved.end());
         for (const auto& [name, spec] : level.leaves) allowed.push_back(name);
         for (const SchemaLevel& sub_level : level.levels) allowed.push_back(sub_level.name);
-        add(member.key_location, member_path, expected_one_of(std::move(allowed)));
+        add(member.key_location, member_path, unknown_key_message(std::move(allowed)));
       }
     }
   }
@@ -145,25 +126,9 @@ class TableValidator {
   // Appends a range error when `value` (rendered as `text`) violates the spec's bounds.
   bool in_range(const ParameterSpec& spec, double value, const std::string& text,
                 const ConfigNode& node, const std::string& path) {
-    if (std::isnan(value)) {
-      add(node.value_location, path, "value nan is not a number");
-      return false;
-    }
-    const bool below = spec.minimum && value < *spec.minimum;
-    const bool above = spec.maximum && value > *spec.maximum;
-    if (!below && !above) return true;
-    if (spec.minimum && spec.maximum) {
-      add(node.value_location, path,
-          "value " + text + " is out of range [" + number_text(*spec.minimum) + ", " +
-              number_text(*spec.maximum) + "]");
-    } else if (below) {
-      add(node.value_location, path,
-          "value " + text + " is below the minimum " + number_text(*spec.minimum));
-    } else {
-      add(node.value_location, path,
-          "value " + text + " is above the maximum " + number_text(*spec.maximum));
-    }
-    return false;
+    std::optional<std::string> violation = range_violation(spec, value, text);
+    if (violation) add(node.value_location, path, std::move(*violation));
+    return !violation;
   }
 
   bool size_matches(const ParameterSpec& spec, const ConfigNode& node, const std::string& path) {
@@ -211,14 +176,8 @@ class TableValidator {
         return std::nullopt;
       case ParameterType::string: {
         if (node.kind != NodeKind::string) break;
-        if (!spec.choices.empty() && std::find(spec.choices.begin(), spec.choices.end(),
-                                               node.string_value) == spec.choices.end()) {
-          std::string choices;
-          for (std::size_t i = 0; i < spec.choices.size(); ++i) {
-            choices += (i ? ", " : "") + config_detail::quoted(spec.choices[i]);
-          }
-          add(node.value_location, path,
-              config_detail::quoted(node.string_value) + " is not one of: " + choices);
+        if (auto violation = choice_violation(spec, node.string_value)) {
+          add(node.value_location, path, std::move(*violation));
           return std::nullopt;
         }
         return node.string_value;
@@ -313,8 +272,8 @@ void ConfigDocument::check_top_level(std::span<const std::string_view> allowed,
     if (std::find(allowed_names.begin(), allowed_names.end(), member.key) != allowed_names.end()) {
       continue;
     }
-    errors.push_back(
-        ConfigError{member.key_location, join_key("", member.key), expected_one_of(allowed_names)});
+    errors.push_back(ConfigError{member.key_location, join_key("", member.key),
+                                 unknown_key_message(allowed_names)});
   }
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "furrow/text/text_format.hpp"
+
 namespace furrow::runtime {
 
 std::string json_number(double value) {
@@ -13,33 +15,8 @@ std::string json_number(double value) {
   return buffer;
 }
 
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char escaped[8];
-          std::snprintf(escaped, sizeof escaped, "\\u%04x", c);
-          out += escaped;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
+std::string json_string(const std::string& value) {
+  return furrow::text::quoted(value, furrow::text::QuoteStyle::json);
 }
 
 namespace {

@@ -1,12 +1,9 @@
 #include "furrow/runtime/parameters.hpp"
 
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <sstream>
 #include <stdexcept>
 
 #include "config_text.hpp"
+#include "furrow/text/text_format.hpp"
 
 namespace furrow::runtime {
 
@@ -101,22 +98,7 @@ const std::vector<ParameterSet>& ParameterSet::tables(std::string_view key) cons
 
 namespace {
 std::string real_text(double value) {
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  if (std::isnan(value)) return "nan";
-  char buffer[32];
-  // Whole numbers of ordinary size read best as "100.0", not "1e+02".
-  if (std::abs(value) < 1e15 && value == std::floor(value)) {
-    std::snprintf(buffer, sizeof buffer, "%.1f", value);
-    return buffer;
-  }
-  // Otherwise the shortest form that reads back the same.
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buffer, sizeof buffer, "%.*g", precision, value);
-    if (std::strtod(buffer, nullptr) == value) break;
-  }
-  std::string text = buffer;
-  if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
-  return text;
+  return furrow::text::number_text(value, furrow::text::NumberStyle::toml);
 }
 }  // namespace
 

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "furrow/text/text_format.hpp"
+
 namespace furrow::runtime {
 
 namespace {
@@ -11,11 +13,8 @@ namespace {
 constexpr std::size_t kLeadingColumns = 4;   // run, cell, strategy, scenario
 constexpr std::size_t kTrailingColumns = 3;  // seed, exit_status, reachable
 
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
+std::string csv_field(const std::string& value) {
+  return furrow::text::quoted(value, furrow::text::QuoteStyle::csv_field);
 }
 
 std::vector<std::string> split_csv_line(const std::string& line) {

@@ -12,74 +12,55 @@ namespace fm = furrow::model;
 
 namespace {
 
-fr::ParameterSpec real_parameter(std::string key, double default_value, double minimum,
-                                 double maximum, std::string unit, std::string doc) {
-  return {.key = std::move(key),
-          .type = fr::ParameterType::real,
-          .default_value = default_value,
-          .minimum = minimum,
-          .maximum = maximum,
-          .unit = std::move(unit),
-          .doc = std::move(doc)};
-}
-
 /// Traction coefficients below this make the model's inversions ill-conditioned; an
 /// estimate that low means the vehicle is stuck and no steering law helps.
 constexpr double kMinTraction = 0.2;
 
 }  // namespace
 
+const fr::ParameterBinding<PurePursuitSettings>& PurePursuitController::binding() {
+  static const fr::ParameterBinding<PurePursuitSettings> bound = [] {
+    using S = PurePursuitSettings;
+    fr::ParameterBinding<S> b;
+    b.real("lookahead_min_m", &S::lookahead_min_m, {0.3, 10.0}, "m",
+           "Shortest look-ahead distance of the tractor's pure pursuit");
+    b.real("lookahead_time_s", &S::lookahead_time_s, {0.0, 10.0}, "s",
+           "Look-ahead distance per reference speed: max(lookahead_min_m, lookahead_time_s * "
+           "v_ref)");
+    b.real("trailer_cross_track_gain_rad_per_m", &S::trailer_cross_track_gain_rad_per_m, {0.0, 5.0},
+           "rad/m", "Trailer steering per metre the trailer is left of its path");
+    b.choice("trailer_position", &S::trailer_position,
+             {{"hitch_geometry", TrailerPosition::hitch_geometry},
+              {"estimate", TrailerPosition::estimate}},
+             "Trailer position for its law: from tractor pose, beta and the last delta_i, or the "
+             "estimator's x^i, y^i");
+    b.real("along_track_kp_per_s", &S::along_track_kp_per_s, {0.0, 5.0}, "1/s",
+           "Speed added per metre the tractor lags behind the reference");
+    b.real("along_track_ki_per_s2", &S::along_track_ki_per_s2, {0.0, 1.0}, "1/s^2",
+           "Speed added per metre-second of accumulated lag");
+    b.real("speed_correction_max_mps", &S::speed_correction_max_mps, {0.0, 2.0}, "m/s",
+           "Largest speed change the along-track PI may add to v_ref");
+    b.real("search_window_s", &S::search_window_s, {0.5, 60.0}, "s",
+           "How far before and after the current time to search the reference for the closest "
+           "and look-ahead points");
+    b.real("search_step_s", &S::search_step_s, {0.001, 1.0}, "s", "Sampling step of that search");
+    b.boolean("use_traction_estimates", &S::use_traction_estimates,
+              "Use mu, kappa, eta from an estimator that learns traction (else 1)");
+    return b;
+  }();
+  return bound;
+}
+
 fr::ParameterSchema PurePursuitController::schema() {
-  const PurePursuitSettings d;
-  fr::ParameterSchema schema;
-  schema
-      .add(real_parameter("lookahead_min_m", d.lookahead_min_m, 0.3, 10.0, "m",
-                          "Shortest look-ahead distance of the tractor's pure pursuit"))
-      .add(real_parameter("lookahead_time_s", d.lookahead_time_s, 0.0, 10.0, "s",
-                          "Look-ahead distance per reference speed: max(lookahead_min_m, "
-                          "lookahead_time_s * v_ref)"))
-      .add(real_parameter("trailer_cross_track_gain_rad_per_m",
-                          d.trailer_cross_track_gain_rad_per_m, 0.0, 5.0, "rad/m",
-                          "Trailer steering per metre the trailer is left of its path"))
-      .add({.key = "trailer_position",
-            .type = fr::ParameterType::string,
-            .default_value = std::string("hitch_geometry"),
-            .choices = {"hitch_geometry", "estimate"},
-            .doc = "Trailer position for its law: from tractor pose, beta and the last "
-                   "delta_i, or the estimator's x^i, y^i"})
-      .add(real_parameter("along_track_kp_per_s", d.along_track_kp_per_s, 0.0, 5.0, "1/s",
-                          "Speed added per metre the tractor lags behind the reference"))
-      .add(real_parameter("along_track_ki_per_s2", d.along_track_ki_per_s2, 0.0, 1.0, "1/s^2",
-                          "Speed added per metre-second of accumulated lag"))
-      .add(real_parameter("speed_correction_max_mps", d.speed_correction_max_mps, 0.0, 2.0, "m/s",
-                          "Largest speed change the along-track PI may add to v_ref"))
-      .add(real_parameter("search_window_s", d.search_window_s, 0.5, 60.0, "s",
-                          "How far before and after the current time to search the reference "
-                          "for the closest and look-ahead points"))
-      .add(real_parameter("search_step_s", d.search_step_s, 0.001, 1.0, "s",
-                          "Sampling step of that search"))
-      .add({.key = "use_traction_estimates",
-            .type = fr::ParameterType::boolean,
-            .default_value = d.use_traction_estimates,
-            .doc = "Use mu, kappa, eta from an estimator that learns traction (else 1)"});
-  return schema;
+  return binding().schema();
 }
 
 fr::Status PurePursuitController::configure(const fr::ParameterSet& parameters,
                                             const fr::PluginContext& context) {
   PurePursuitSettings s;
-  s.lookahead_min_m = parameters.real("lookahead_min_m");
-  s.lookahead_time_s = parameters.real("lookahead_time_s");
-  s.trailer_cross_track_gain_rad_per_m = parameters.real("trailer_cross_track_gain_rad_per_m");
-  s.trailer_position = parameters.string("trailer_position") == "estimate"
-                           ? TrailerPosition::estimate
-                           : TrailerPosition::hitch_geometry;
-  s.along_track_kp_per_s = parameters.real("along_track_kp_per_s");
-  s.along_track_ki_per_s2 = parameters.real("along_track_ki_per_s2");
-  s.speed_correction_max_mps = parameters.real("speed_correction_max_mps");
-  s.search_window_s = parameters.real("search_window_s");
-  s.search_step_s = parameters.real("search_step_s");
-  s.use_traction_estimates = parameters.boolean("use_traction_estimates");
+  if (fr::Status read = fr::issues_status("pure_pursuit", binding().read(parameters, s)); !read) {
+    return read;
+  }
 
   // Ranges are the schema's job; what is left are relations between values.
   if (s.search_step_s >= s.search_window_s) {

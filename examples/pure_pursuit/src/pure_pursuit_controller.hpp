@@ -10,6 +10,7 @@
 
 #include <numbers>
 
+#include "furrow/runtime/parameter_binding.hpp"
 #include "furrow/runtime/plugin.hpp"
 #include "reference_path.hpp"
 
@@ -43,6 +44,8 @@ struct PurePursuitSettings {
 
 class PurePursuitController final : public furrow::runtime::Controller {
  public:
+  /// Each parameter declared once, bound to its member of PurePursuitSettings (the defaults).
+  static const furrow::runtime::ParameterBinding<PurePursuitSettings>& binding();
   /// The parameters `furrow describe pure_pursuit` lists and `furrow check` validates.
   static furrow::runtime::ParameterSchema schema();
 

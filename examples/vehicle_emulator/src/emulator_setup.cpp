@@ -3,6 +3,7 @@
 #include <string_view>
 
 #include "furrow/runtime/config.hpp"
+#include "furrow/runtime/parameter_checks.hpp"
 #include "furrow/runtime/reference_factory.hpp"
 #include "furrow/runtime/run_settings.hpp"
 #include "furrow/runtime/secret_file.hpp"
@@ -12,53 +13,26 @@ namespace furrow::emulator {
 
 using runtime::ParameterSchema;
 using runtime::ParameterSet;
-using runtime::ParameterType;
 
 ParameterSchema emulator_schema() {
   ParameterSchema schema;
-  schema.add({.key = "bind",
-              .type = ParameterType::string,
-              .default_value = std::string("0.0.0.0:47000"),
-              .doc = "Local address:port; sensor packets leave from it, commands arrive on it"});
-  schema.add({.key = "peer",
-              .type = ParameterType::string,
-              .default_value = std::string("127.0.0.1:47001"),
-              .doc = "The core's address:port; commands from anyone else are dropped"});
-  schema.add({.key = "sensor_rate_hz",
-              .type = ParameterType::real,
-              .default_value = 5.0,
-              .minimum = 0.1,
-              .maximum = 1000.0,
-              .unit = "Hz",
-              .doc = "Sensor packets per second"});
-  schema.add({.key = "physics_rate_hz",
-              .type = ParameterType::real,
-              .default_value = 50.0,
-              .minimum = 1.0,
-              .maximum = 10000.0,
-              .unit = "Hz",
-              .doc = "Plant updates (and command polls) per second"});
-  schema.add({.key = "command_timeout_s",
-              .type = ParameterType::real,
-              .default_value = 1.0,
-              .minimum = 0.01,
-              .maximum = 600.0,
-              .unit = "s",
-              .doc = "No valid command for this long: hydrostat to 0, steering held"});
+  schema.add(runtime::string_spec(
+      "bind", "0.0.0.0:47000",
+      "Local address:port; sensor packets leave from it, commands arrive on it"));
+  schema.add(runtime::string_spec(
+      "peer", "127.0.0.1:47001", "The core's address:port; commands from anyone else are dropped"));
+  schema.add(
+      runtime::real_spec("sensor_rate_hz", 5.0, {0.1, 1000.0}, "Hz", "Sensor packets per second"));
+  schema.add(runtime::real_spec("physics_rate_hz", 50.0, {1.0, 10000.0}, "Hz",
+                                "Plant updates (and command polls) per second"));
+  schema.add(runtime::real_spec("command_timeout_s", 1.0, {0.01, 600.0}, "s",
+                                "No valid command for this long: hydrostat to 0, steering held"));
   // The choice is made with the command line's --key / --insecure, so no table check here.
   udp::add_link_security_parameters(schema);
   return schema;
 }
 
 namespace {
-
-ParameterSet defaults_of(const ParameterSchema& schema) {
-  ParameterSet values;
-  for (const auto& spec : schema.specs()) {
-    if (spec.default_value) values.set(spec.key, *spec.default_value);
-  }
-  return values;
-}
 
 /// --key (relative to the working directory) or [emulator].key_file (relative to the config).
 void read_security(const CommandLine& command_line, const ParameterSet& emulator,
@@ -94,10 +68,10 @@ void read_security(const CommandLine& command_line, const ParameterSet& emulator
 SetupResult load_setup(const CommandLine& command_line) {
   SetupResult result;
   auto setup = std::make_unique<EmulatorSetup>();
-  ParameterSet run = defaults_of(runtime::run_schema());
-  ParameterSet vehicle = defaults_of(runtime::vehicle_schema());
-  ParameterSet reference = defaults_of(runtime::reference_schema());
-  ParameterSet emulator = defaults_of(emulator_schema());
+  ParameterSet run = runtime::defaults(runtime::run_schema());
+  ParameterSet vehicle = runtime::defaults(runtime::vehicle_schema());
+  ParameterSet reference = runtime::defaults(runtime::reference_schema());
+  ParameterSet emulator = runtime::defaults(emulator_schema());
   ParameterSet sim;  // The sim fills absent keys with its defaults.
 
   if (!command_line.config.empty()) {

@@ -143,7 +143,6 @@ void read_faults(detail::SettingsReader& reader, const std::string& key, std::ve
   out.reserve(tables.size());
   for (std::size_t k = 0; k < tables.size(); ++k) {
     detail::SettingsReader element = reader.element(key, tables[k], k);
-    element.reject_unknown();
     out.push_back(read_one(element));
   }
 }

@@ -8,16 +8,20 @@
 #include <variant>
 
 #include "fault_config.hpp"
+#include "furrow/runtime/parameter_checks.hpp"
 #include "settings_reader.hpp"
 
 namespace furrow::sim {
 
 using detail::SettingsReader;
+using runtime::choice_spec;
+using runtime::integer_spec;
 using runtime::ParameterSchema;
 using runtime::ParameterSet;
 using runtime::ParameterSpec;
 using runtime::ParameterType;
 using runtime::ParameterValue;
+using runtime::real_spec;
 using runtime::Status;
 
 namespace {
@@ -104,28 +108,14 @@ std::shared_ptr<const ParameterSchema> window_schema(bool with_offset) {
 void add_actuator_specs(ParameterSchema& schema, const std::string& prefix, const char* what,
                         const ActuatorLimits& defaults, bool angle) {
   const std::string unit = angle ? "rad" : "%";
-  schema.add({.key = prefix + ".time_constant_s",
-              .type = ParameterType::real,
-              .default_value = ParameterValue{defaults.time_constant_s},
-              .minimum = 1e-3,
-              .maximum = 60.0,
-              .unit = "s",
-              .doc = std::string("First-order lag of the ") + what + " (>= step_s)."});
-  schema.add({.key = prefix + (angle ? ".rate_limit_rad_per_s" : ".rate_limit_pct_per_s"),
-              .type = ParameterType::real,
-              .default_value = ParameterValue{defaults.rate_limit_per_s},
-              .minimum = 1e-6,
-              .maximum = angle ? 100.0 : 10000.0,
-              .unit = unit + "/s",
-              .doc = std::string("Fastest the ") + what + " moves."});
+  schema.add(real_spec(prefix + ".time_constant_s", defaults.time_constant_s, {1e-3, 60.0}, "s",
+                       std::string("First-order lag of the ") + what + " (>= step_s)."));
+  schema.add(real_spec(prefix + (angle ? ".rate_limit_rad_per_s" : ".rate_limit_pct_per_s"),
+                       defaults.rate_limit_per_s, {1e-6, angle ? 100.0 : 10000.0}, unit + "/s",
+                       std::string("Fastest the ") + what + " moves."));
   if (angle) {
-    schema.add({.key = prefix + ".limit_rad",
-                .type = ParameterType::real,
-                .default_value = ParameterValue{defaults.maximum},
-                .minimum = 1e-3,
-                .maximum = 1.5,
-                .unit = "rad",
-                .doc = std::string("Saturation of the ") + what + ": +-limit_rad."});
+    schema.add(real_spec(prefix + ".limit_rad", defaults.maximum, {1e-3, 1.5}, "rad",
+                         std::string("Saturation of the ") + what + ": +-limit_rad."));
   }
 }
 
@@ -145,41 +135,15 @@ ParameterSchema sim_parameter_schema() {
   const ActuatorSettings actuator_defaults{};
   const NoiseSigmas noise_defaults{};
   ParameterSchema schema;
-  schema.add({.key = "seed",
-              .type = ParameterType::integer,
-              .default_value = ParameterValue{std::int64_t{-1}},
-              .minimum = -1.0,
-              .maximum = kLargestSeed,
-              .unit = "",
-              .doc = "Seed of the sensor noise; -1 uses the run seed."});
-  schema.add({.key = "step_s",
-              .type = ParameterType::real,
-              .default_value = ParameterValue{0.01},
-              .minimum = 1e-4,
-              .maximum = 0.1,
-              .unit = "s",
-              .doc = "RK4 integration step of the plant."});
-  schema.add({.key = "initial_offset_lateral_m",
-              .type = ParameterType::real,
-              .default_value = ParameterValue{0.0},
-              .minimum = -100.0,
-              .maximum = 100.0,
-              .unit = "m",
-              .doc = "Start this far left (+) of the reference's first tractor position."});
-  schema.add({.key = "initial_heading_offset_rad",
-              .type = ParameterType::real,
-              .default_value = ParameterValue{0.0},
-              .minimum = -kPi,
-              .maximum = kPi,
-              .unit = "rad",
-              .doc = "Added to the reference's first tractor yaw (trailer aligned behind)."});
-  schema.add({.key = "initial_speed_mps",
-              .type = ParameterType::real,
-              .default_value = ParameterValue{0.0},
-              .minimum = 0.0,
-              .maximum = 10.0,
-              .unit = "m/s",
-              .doc = "Initial wheel speed; the hydrostat starts where it holds this speed."});
+  schema.add(integer_spec("seed", -1, {-1.0, kLargestSeed},
+                          "Seed of the sensor noise; -1 uses the run seed."));
+  schema.add(real_spec("step_s", 0.01, {1e-4, 0.1}, "s", "RK4 integration step of the plant."));
+  schema.add(real_spec("initial_offset_lateral_m", 0.0, {-100.0, 100.0}, "m",
+                       "Start this far left (+) of the reference's first tractor position."));
+  schema.add(real_spec("initial_heading_offset_rad", 0.0, {-kPi, kPi}, "rad",
+                       "Added to the reference's first tractor yaw (trailer aligned behind)."));
+  schema.add(real_spec("initial_speed_mps", 0.0, {0.0, 10.0}, "m/s",
+                       "Initial wheel speed; the hydrostat starts where it holds this speed."));
 
   add_actuator_specs(schema, "actuators.tractor_steering", "tractor steering",
                      actuator_defaults.tractor_steering, true);
@@ -188,23 +152,14 @@ ParameterSchema sim_parameter_schema() {
   add_actuator_specs(schema, "actuators.hydrostat", "hydrostat (clamped to 0..100 %)",
                      actuator_defaults.hydrostat, false);
 
-  schema.add({.key = "traction.mode",
-              .type = ParameterType::string,
-              .default_value = ParameterValue{std::string("constant")},
-              .choices = {"constant", "steps", "patches"},
-              .unit = "",
-              .doc = "constant: traction.mu/kappa/eta; steps: over time; patches: over space."});
+  schema.add(
+      choice_spec("traction.mode", "constant", {"constant", "steps", "patches"},
+                  "constant: traction.mu/kappa/eta; steps: over time; patches: over space."));
   for (const auto& [key, doc] :
        {std::pair{"traction.mu", "Longitudinal traction (constant, before steps, off patches)."},
         std::pair{"traction.kappa", "Tractor side-slip traction (likewise)."},
         std::pair{"traction.eta", "Trailer side-slip traction (likewise)."}}) {
-    schema.add({.key = key,
-                .type = ParameterType::real,
-                .default_value = ParameterValue{1.0},
-                .minimum = 0.0,
-                .maximum = 1.0,
-                .unit = "",
-                .doc = doc});
+    schema.add(real_spec(key, 1.0, {0.0, 1.0}, "", doc));
   }
   schema.add({.key = "traction.steps",
               .type = ParameterType::table_array,
@@ -218,13 +173,8 @@ ParameterSchema sim_parameter_schema() {
               .unit = "",
               .doc = "Mode patches: wet ground under the tractor; later patches lie on top.",
               .element_schema = patch_schema()});
-  schema.add({.key = "traction.patch_transition_m",
-              .type = ParameterType::real,
-              .default_value = ParameterValue{1.0},
-              .minimum = 0.0,
-              .maximum = 100.0,
-              .unit = "m",
-              .doc = "Smoothstep band outside each patch's edge; 0 gives a hard edge."});
+  schema.add(real_spec("traction.patch_transition_m", 1.0, {0.0, 100.0}, "m",
+                       "Smoothstep band outside each patch's edge; 0 gives a hard edge."));
 
   const std::pair<const char*, double> noise_keys[] = {
       {"noise.position_m", noise_defaults.position_m},
@@ -241,13 +191,8 @@ ParameterSchema sim_parameter_schema() {
                               "Std. dev. of the measured hydrostat position.",
                               "Std. dev. of the measured drawbar angle beta."};
   for (std::size_t j = 0; j < std::size(noise_keys); ++j) {
-    schema.add({.key = noise_keys[j].first,
-                .type = ParameterType::real,
-                .default_value = ParameterValue{noise_keys[j].second},
-                .minimum = 0.0,
-                .maximum = j == 4 ? 100.0 : 10.0,
-                .unit = noise_units[j],
-                .doc = std::string(noise_docs[j]) + " 0 disables."});
+    schema.add(real_spec(noise_keys[j].first, noise_keys[j].second, {0.0, j == 4 ? 100.0 : 10.0},
+                         noise_units[j], std::string(noise_docs[j]) + " 0 disables."));
   }
 
   schema.add({.key = "gnss.dropouts",
@@ -269,10 +214,10 @@ ParameterSchema sim_parameter_schema() {
 std::vector<runtime::ParameterIssue> sim_settings_issues(const ParameterSet& parameters,
                                                          SimSettings& settings) {
   const ParameterSchema schema = sim_parameter_schema();
-  std::vector<runtime::ParameterIssue> errors;
+  // The relations below read a set that passed its schema.
+  std::vector<runtime::ParameterIssue> errors = runtime::parameter_issues(schema, parameters);
+  if (!errors.empty()) return errors;
   SettingsReader reader(parameters, schema, "", errors);
-
-  reader.reject_unknown();
 
   const std::int64_t seed = reader.integer("seed");
   settings.seed =
@@ -314,7 +259,6 @@ std::vector<runtime::ParameterIssue> sim_settings_issues(const ParameterSet& par
   const auto& steps = reader.tables("traction.steps");
   for (std::size_t k = 0; k < steps.size(); ++k) {
     SettingsReader element = reader.element("traction.steps", steps[k], k);
-    element.reject_unknown();
     TractionStep step{element.real("start_s"), read_traction(element)};
     if (!traction.steps.empty() && step.start_s <= traction.steps.back().start_s) {
       element.error("start_s", "must be later than the previous step's start_s");
@@ -326,7 +270,6 @@ std::vector<runtime::ParameterIssue> sim_settings_issues(const ParameterSet& par
   const auto& patches = reader.tables("traction.patches");
   for (std::size_t k = 0; k < patches.size(); ++k) {
     SettingsReader element = reader.element("traction.patches", patches[k], k);
-    element.reject_unknown();
     TractionPatch patch;
     patch.shape = element.string("shape") == "circle" ? TractionPatch::Shape::circle
                                                       : TractionPatch::Shape::rectangle;
@@ -376,14 +319,12 @@ std::vector<runtime::ParameterIssue> sim_settings_issues(const ParameterSet& par
   const auto& dropouts = reader.tables("gnss.dropouts");
   for (std::size_t k = 0; k < dropouts.size(); ++k) {
     SettingsReader element = reader.element("gnss.dropouts", dropouts[k], k);
-    element.reject_unknown();
     settings.gnss_dropouts.push_back({element.real("start_s"), element.real("duration_s")});
   }
   settings.gnss_outliers.clear();
   const auto& outliers = reader.tables("gnss.outliers");
   for (std::size_t k = 0; k < outliers.size(); ++k) {
     SettingsReader element = reader.element("gnss.outliers", outliers[k], k);
-    element.reject_unknown();
     settings.gnss_outliers.push_back(
         {{element.real("start_s"), element.real("duration_s")}, element.real("offset_m")});
   }

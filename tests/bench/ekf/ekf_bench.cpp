@@ -68,12 +68,15 @@ void BM_ekf_discrete_model_with_jacobian(benchmark::State& state) {
   x << 3.0, -2.0, 0.7, 0.9, -3.4, 0.4, 0.9;
   const model::InputVector u(0.27, -0.05, 56.0);
   const model::ParameterVector p = model::full_traction(0.05);
+  furrow::ekf::PeriodIntegrator integrator =
+      furrow::ekf::make_period_integrator(model::VehicleConstants{}, kPeriodS, substeps);
   model::StateVector next;
   furrow::ekf::StateMatrix jacobian;
+  Eigen::Matrix<double, model::kStateSize, model::kInputSize> input_jacobian;
+  Eigen::Matrix<double, model::kStateSize, model::kParameterSize> parameter_jacobian;
   for (auto _ : state) {
     benchmark::DoNotOptimize(x);
-    furrow::ekf::integrate_rk4_with_jacobian(x, u, p, model::VehicleConstants{}, kPeriodS, substeps,
-                                             next, jacobian);
+    integrator.linearize(x, u, p, next, jacobian, input_jacobian, parameter_jacobian);
     benchmark::DoNotOptimize(next);
     benchmark::DoNotOptimize(jacobian);
   }

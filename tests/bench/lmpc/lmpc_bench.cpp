@@ -14,6 +14,7 @@
 #include "furrow/lmpc/state_transform.hpp"
 #include "furrow/model/adaptive_kinematic_model.hpp"
 #include "furrow/reference/figure8_reference.hpp"
+#include "furrow/runtime/parameter_checks.hpp"
 
 namespace {
 
@@ -22,10 +23,7 @@ namespace fr = furrow::runtime;
 using furrow::lmpc::LmpcController;
 
 fr::ParameterSet defaults() {
-  const fr::ParameterSchema schema = LmpcController::schema();
-  fr::ParameterSet set;
-  for (const auto& spec : schema.specs()) set.set(spec.key, *spec.default_value);
-  return set;
+  return fr::defaults(LmpcController::schema());
 }
 
 struct Case {

@@ -12,6 +12,7 @@
 #include "furrow/nmpc/nmpc_controller.hpp"
 #include "furrow/ocp/rk4_integrator.hpp"
 #include "furrow/ocp/vehicle_kinematics.hpp"
+#include "furrow/runtime/parameter_checks.hpp"
 
 namespace {
 
@@ -29,11 +30,8 @@ class Loop {
   Loop()
       : plant_(furrow::ocp::VehicleKinematics{{}, furrow::ocp::ArticulationSource::state}, kPeriodS,
                10) {
-    furrow::runtime::ParameterSet parameters;
-    const furrow::runtime::ParameterSchema schema = furrow::nmpc::NmpcController::schema();
-    for (const auto& spec : schema.specs()) {
-      parameters.set(spec.key, *spec.default_value);
-    }
+    furrow::runtime::ParameterSet parameters =
+        furrow::runtime::defaults(furrow::nmpc::NmpcController::schema());
     furrow::runtime::PluginContext context;
     context.period_s = kPeriodS;
     context.reference = &circle_;

@@ -4,6 +4,7 @@
 
 #include "furrow/model/adaptive_kinematic_model.hpp"
 #include "furrow/reference/figure8_reference.hpp"
+#include "furrow/runtime/parameter_checks.hpp"
 #include "pure_pursuit_controller.hpp"
 
 namespace {
@@ -15,9 +16,7 @@ void BM_PurePursuitFeedback(benchmark::State& state) {
   const fm::VehicleConstants vehicle{};
   const furrow::reference::Figure8Reference figure8(furrow::reference::Figure8Options{}, vehicle);
   const fr::ParameterSchema schema = pure_pursuit::PurePursuitController::schema();
-  fr::ParameterSet parameters;
-  for (const fr::ParameterSpec& spec : schema.specs())
-    parameters.set(spec.key, *spec.default_value);
+  fr::ParameterSet parameters = fr::defaults(schema);
   parameters.set("search_step_s", static_cast<double>(state.range(0)) / 1000.0);
   pure_pursuit::PurePursuitController controller;
   fr::PluginContext context;

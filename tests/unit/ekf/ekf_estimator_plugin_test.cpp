@@ -8,20 +8,11 @@
 #include <vector>
 
 #include "furrow/ekf/ekf_estimator.hpp"
+#include "furrow/runtime/parameter_checks.hpp"
 #include "synthetic_vehicle.hpp"
 
 namespace furrow::ekf {
 namespace {
-
-/// What the config loader will hand over for an empty [estimator] table: every default.
-runtime::ParameterSet defaults_of(const runtime::ParameterSchema& schema) {
-  runtime::ParameterSet parameters;
-  for (const runtime::ParameterSpec& spec : schema.specs()) {
-    EXPECT_TRUE(spec.default_value.has_value()) << spec.key << " has no default";
-    if (spec.default_value) parameters.set(spec.key, *spec.default_value);
-  }
-  return parameters;
-}
 
 runtime::PluginContext context() {
   runtime::PluginContext context;
@@ -67,63 +58,71 @@ TEST(EkfEstimatorPlugin, SchemaDeclaresEveryKeyWithUnitsRangesAndThePapersSigmas
 }
 
 TEST(EkfEstimatorPlugin, RejectsTractionBoundsThatLeaveNoRoomAndAStartOutsideThem) {
-  runtime::ParameterSet parameters = defaults_of(EkfEstimator::schema());
+  runtime::ParameterSet parameters = runtime::defaults(EkfEstimator::schema());
   parameters.set("bounds.traction_min", 0.8);
   parameters.set("bounds.traction_max", 0.6);
   EkfEstimator estimator;
   EXPECT_EQ(estimator.configure(parameters, context()).message(),
-            "ekf: bounds.traction_min = 0.8 must be < bounds.traction_max = 0.6; "
-            "initial.traction = 1.0 must lie in [0.8, 0.6]");
+            "ekf: bounds.traction_min: 0.8 must be < bounds.traction_max = 0.6; "
+            "initial.traction: 1.0 must lie in [bounds.traction_min, bounds.traction_max] = "
+            "[0.8, 0.6]");
+  // furrow check prints each issue at its key's file:line:col.
+  const std::vector<runtime::ParameterIssue> issues = EkfEstimator::validate(parameters, context());
+  ASSERT_EQ(issues.size(), 2u);
+  EXPECT_EQ(issues[0].key, "bounds.traction_min");
+  EXPECT_EQ(issues[1].key, "initial.traction");
   parameters.set("traction", std::string("learnt"));
   EXPECT_EQ(estimator.configure(parameters, context()).message(),
-            "ekf: traction = \"learnt\" must be \"estimated\" or \"fixed\"");
+            "ekf: traction: \"learnt\" is not one of: \"estimated\", \"fixed\"");
 }
 
 TEST(EkfEstimatorPlugin, RejectsANegativeNoiseWithAMessageNamingKeyValueAndBound) {
-  runtime::ParameterSet parameters = defaults_of(EkfEstimator::schema());
+  runtime::ParameterSet parameters = runtime::defaults(EkfEstimator::schema());
   parameters.set("noise.gnss_position_m", -0.03);
   parameters.set("noise.process_yaw_rad_per_sqrt_s", -1.0);
   EkfEstimator estimator;
   const runtime::Status status = estimator.configure(parameters, context());
   ASSERT_FALSE(status.is_ok());
   EXPECT_EQ(status.message(),
-            "ekf: noise.process_yaw_rad_per_sqrt_s = -1.0 must be >= 0.0 rad/sqrt(s); "
-            "noise.gnss_position_m = -0.03 must be >= 1e-06 m");
+            "ekf: noise.gnss_position_m: value -0.03 is below the minimum 1e-06; "
+            "noise.process_yaw_rad_per_sqrt_s: value -1 is below the minimum 0");
   EXPECT_EQ(estimator.filter(), nullptr);
 }
 
-TEST(EkfEstimatorPlugin, RejectsAnUnknownPredictionInputAndAMissingKey) {
-  runtime::ParameterSet parameters = defaults_of(EkfEstimator::schema());
+TEST(EkfEstimatorPlugin, RejectsAnUnknownPredictionInputAndAValueOfAnotherType) {
+  runtime::ParameterSet parameters = runtime::defaults(EkfEstimator::schema());
   parameters.set("prediction_input", std::string("predicted"));
   EkfEstimator estimator;
   EXPECT_EQ(estimator.configure(parameters, context()).message(),
-            "ekf: prediction_input = \"predicted\" must be \"measured\" or \"commanded\"");
+            "ekf: prediction_input: \"predicted\" is not one of: \"measured\", \"commanded\"");
 
-  runtime::ParameterSet incomplete;
-  incomplete.set("prediction_input", std::string("measured"));
-  incomplete.set("traction", std::string("fixed"));
-  EXPECT_EQ(estimator.configure(incomplete, context()).message(),
-            "ekf: parameter 'noise.process_mu_per_sqrt_s' is not set");
-  incomplete = runtime::ParameterSet();
-  const runtime::ParameterSchema schema = EkfEstimator::schema();
-  for (const runtime::ParameterSpec& spec : schema.specs()) {
-    if (spec.key != "integration.rk4_substeps") incomplete.set(spec.key, *spec.default_value);
-  }
-  EXPECT_EQ(estimator.configure(incomplete, context()).message(),
-            "ekf: parameter 'integration.rk4_substeps' is not set");
+  runtime::ParameterSet mistyped = runtime::defaults(EkfEstimator::schema());
+  mistyped.set("integration.rk4_substeps", 2.5);
+  EXPECT_EQ(estimator.configure(mistyped, context()).message(),
+            "ekf: integration.rk4_substeps: expected integer, got real");
+}
+
+TEST(EkfEstimatorPlugin, AbsentKeysTakeTheirDefaults) {
+  runtime::ParameterSet partial;
+  partial.set("traction", std::string("fixed"));
+  EkfEstimator estimator;
+  ASSERT_TRUE(estimator.configure(partial, context()).is_ok());
+  EXPECT_EQ(estimator.filter()->options().rk4_substeps, 1);
+  EXPECT_EQ(estimator.filter()->options().traction, TractionMode::fixed);
+  EXPECT_EQ(estimator.filter()->options().gnss_position_std_m, 0.03);
 }
 
 TEST(EkfEstimatorPlugin, RejectsANonPositiveControlPeriod) {
   runtime::PluginContext zero_period = context();
   zero_period.period_s = 0.0;
   EkfEstimator estimator;
-  EXPECT_EQ(estimator.configure(defaults_of(EkfEstimator::schema()), zero_period).message(),
-            "ekf: control period = 0.0 s must be > 0 s");
+  EXPECT_EQ(estimator.configure(runtime::defaults(EkfEstimator::schema()), zero_period).message(),
+            "ekf: the control period run.period_s = 0.0 s must be > 0 s");
 }
 
 TEST(EkfEstimatorPlugin, FeedbackPublishesTheCommonEstimateWithFixedTractionAndMeasuredBeta) {
   EkfEstimator estimator;
-  runtime::ParameterSet parameters = defaults_of(EkfEstimator::schema());
+  runtime::ParameterSet parameters = runtime::defaults(EkfEstimator::schema());
   parameters.set("traction", std::string("fixed"));
   ASSERT_TRUE(estimator.configure(parameters, context()).is_ok());
   ASSERT_TRUE(estimator.activate().is_ok());
@@ -182,7 +181,7 @@ TEST(EkfEstimatorPlugin, FeedbackPublishesTheCommonEstimateWithFixedTractionAndM
 }
 
 TEST(EkfEstimatorPlugin, CommandedPredictionInputIsSelectedByItsParameter) {
-  runtime::ParameterSet parameters = defaults_of(EkfEstimator::schema());
+  runtime::ParameterSet parameters = runtime::defaults(EkfEstimator::schema());
   parameters.set("prediction_input", std::string("commanded"));
   parameters.set("integration.rk4_substeps", std::int64_t{3});
   parameters.set("gating.probability", 0.99);

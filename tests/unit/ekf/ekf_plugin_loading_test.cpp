@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "furrow/runtime/parameter_checks.hpp"
 #include "furrow/runtime/plugin_loader.hpp"
 #include "synthetic_vehicle.hpp"
 
@@ -18,10 +19,7 @@ TEST(EkfPluginLoading, LoadsAsAnEkfEstimatorAndEstimatesThroughItsHandle) {
   EXPECT_EQ(descriptor.kind, runtime::PluginKind::estimator);
 
   const runtime::ParameterSchema schema = descriptor.schema();
-  runtime::ParameterSet parameters;
-  for (const runtime::ParameterSpec& spec : schema.specs()) {
-    parameters.set(spec.key, *spec.default_value);
-  }
+  const runtime::ParameterSet parameters = runtime::defaults(schema);
   auto instance = runtime::create_instance<runtime::Estimator>(library.value());
   ASSERT_TRUE(instance.ok()) << instance.error().message;
   runtime::Estimator& estimator = *instance.value();

@@ -11,6 +11,7 @@
 #include "allocation_counter.hpp"
 #include "furrow/ekf/ekf_estimator.hpp"
 #include "furrow/ekf/ekf_parameters.hpp"
+#include "furrow/runtime/parameter_checks.hpp"
 #include "synthetic_vehicle.hpp"
 
 namespace {
@@ -25,10 +26,7 @@ namespace out = model::output;
 
 TEST(EkfTickPath, FeedbackNeverAllocates) {
   const runtime::ParameterSchema schema = ekf_parameter_schema();
-  runtime::ParameterSet parameters;
-  for (const runtime::ParameterSpec& spec : schema.specs()) {
-    parameters.set(spec.key, *spec.default_value);
-  }
+  runtime::ParameterSet parameters = runtime::defaults(schema);
   parameters.set("prediction_input", std::string("commanded"));
   EkfEstimator estimator;
   runtime::PluginContext context;

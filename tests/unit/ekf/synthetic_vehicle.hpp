@@ -63,7 +63,10 @@ class SyntheticVehicle {
  public:
   SyntheticVehicle(const SyntheticVehicleOptions& options, const Excitation& excitation = {},
                    const model::VehicleConstants& vehicle = {})
-      : options_(options), excitation_(excitation), vehicle_(vehicle), random_(options.seed) {
+      : options_(options),
+        excitation_(excitation),
+        integrator_(make_period_integrator(vehicle, options.period_s, options.rk4_substeps)),
+        random_(options.seed) {
     // Aligned start: the tractor's rear wheel L^d + L^i ahead of the trailer's wheel.
     const double length_m = vehicle.hitch_offset_m + vehicle.trailer_length_m;
     const double yaw = options.initial_yaw_rad;
@@ -81,8 +84,9 @@ class SyntheticVehicle {
   void advance_with(const model::InputVector& input) {
     const double beta = articulation_rad(input);
     const model::ParameterVector p(options_.mu, options_.kappa, options_.eta, beta);
-    truth_ =
-        integrate_rk4<double>(truth_, input, p, vehicle_, options_.period_s, options_.rk4_substeps);
+    model::StateVector next;
+    integrator_.simulate(truth_, input, p, next);
+    truth_ = next;
     const double root_period = std::sqrt(options_.period_s);
     const double position_std = options_.process_position_m_per_sqrt_s * root_period;
     const double yaw_std = options_.process_yaw_rad_per_sqrt_s * root_period;
@@ -139,7 +143,7 @@ class SyntheticVehicle {
 
   SyntheticVehicleOptions options_;
   Excitation excitation_;
-  model::VehicleConstants vehicle_;
+  PeriodIntegrator integrator_;  ///< The filter's own map: the truth is what it models.
   std::mt19937_64 random_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   double time_s_ = 0.0;

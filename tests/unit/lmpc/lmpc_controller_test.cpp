@@ -12,18 +12,13 @@
 #include "furrow/lmpc/state_transform.hpp"
 #include "furrow/model/adaptive_kinematic_model.hpp"
 #include "furrow/reference/figure8_reference.hpp"
+#include "furrow/runtime/parameter_checks.hpp"
 
 namespace furrow::lmpc {
 namespace {
 
 namespace fm = furrow::model;
 namespace fr = furrow::runtime;
-
-fr::ParameterSet defaults_of(const fr::ParameterSchema& schema) {
-  fr::ParameterSet set;
-  for (const auto& spec : schema.specs()) set.set(spec.key, *spec.default_value);
-  return set;
-}
 
 /// Eq. (1) with the drawbar angle closed by the hitch geometry, beta = psi^t - psi^i - delta^i
 /// (common sign convention), so the plant is self-contained.
@@ -121,7 +116,7 @@ ClosedLoopResult run_closed_loop(const fr::ParameterSet& parameters, double extr
 }
 
 TEST(LmpcController, FollowsTheFigureEightFromStandstillAndStopsAtItsEnd) {
-  const ClosedLoopResult r = run_closed_loop(defaults_of(LmpcController::schema()), 20.0);
+  const ClosedLoopResult r = run_closed_loop(fr::defaults(LmpcController::schema()), 20.0);
   EXPECT_TRUE(r.all_ok);
   EXPECT_TRUE(r.inputs_in_bounds);
   // From v = 0 the steering is held straight until the vehicle has driven 1 m (the heading is
@@ -150,7 +145,7 @@ TEST(LmpcController, FollowsTheFigureEightFromStandstillAndStopsAtItsEnd) {
 TEST(LmpcController, ActiveSetBandedAndSparseBackendsGiveTheSameClosedLoop) {
   // The condensed active-set solver against every tick through the interior point solvers
   // (no unconstrained shortcut).
-  fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  fr::ParameterSet parameters = fr::defaults(LmpcController::schema());
   const ClosedLoopResult active_set = run_closed_loop(parameters, 0.0);
   parameters.set("unconstrained_first", false);
   parameters.set("qp_solver", std::string("riccati_ipm"));
@@ -170,15 +165,15 @@ TEST(LmpcController, HorizonIsThreeSecondsAtTheRunsPeriod) {
   fr::PluginContext context;
   context.period_s = 0.2;
   LmpcController controller;
-  ASSERT_TRUE(controller.configure(defaults_of(LmpcController::schema()), context));
+  ASSERT_TRUE(controller.configure(fr::defaults(LmpcController::schema()), context));
   EXPECT_EQ(controller.horizon(), 15);
   context.period_s = 0.1;
-  ASSERT_TRUE(controller.configure(defaults_of(LmpcController::schema()), context));
+  ASSERT_TRUE(controller.configure(fr::defaults(LmpcController::schema()), context));
   EXPECT_EQ(controller.horizon(), 30);
 }
 
 TEST(LmpcController, RejectsAZeroInputChangeWeight) {
-  fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  fr::ParameterSet parameters = fr::defaults(LmpcController::schema());
   parameters.set("input_change_weights", std::vector<double>{1.0, 0.0, 0.01, 0.01});
   LmpcController controller;
   const fr::Status status = controller.configure(parameters, fr::PluginContext{});
@@ -193,7 +188,7 @@ TEST(LmpcController, NonFiniteEstimateFailsAndHoldsSteeringWithHydrostatOff) {
   fr::PluginContext context;
   context.reference = &figure8;
   LmpcController controller;
-  ASSERT_TRUE(controller.configure(defaults_of(LmpcController::schema()), context));
+  ASSERT_TRUE(controller.configure(fr::defaults(LmpcController::schema()), context));
   ASSERT_TRUE(controller.activate());
   fr::Estimate estimate;
   estimate.state(fm::state::v) = std::nan("");
@@ -212,7 +207,7 @@ TEST(LmpcController, CountsClampsInItsDiagnostics) {
   fr::PluginContext context;
   context.reference = &figure8;
   LmpcController controller;
-  fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  fr::ParameterSet parameters = fr::defaults(LmpcController::schema());
   parameters.set("start_hold_distance_m", 0.0);  // A single tick in mid-run.
   ASSERT_TRUE(controller.configure(parameters, context));
   ASSERT_TRUE(controller.activate());
@@ -245,7 +240,7 @@ TEST(LmpcController, CountsClampsInItsDiagnostics) {
 TEST(LmpcController, NoTickMovesACommandFurtherThanItsActuatorsRateLimitAllows) {
   // From standstill and from 3 m off the path at speed (the large disturbance that used to lock
   // the loop into a weave between the stops): every tick's change within rate x period.
-  const fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  const fr::ParameterSet parameters = fr::defaults(LmpcController::schema());
   for (const double offset_m : {0.0, 3.0}) {
     SCOPED_TRACE(offset_m);
     const ClosedLoopResult r = run_closed_loop(parameters, 0.0, offset_m);
@@ -276,7 +271,7 @@ TEST(LmpcController, PredictsFromTheMeasuredSteeringNotFromTheLastCommand) {
   const reference::Figure8Reference figure8(reference::Figure8Options{}, vehicle);
   fr::PluginContext context;
   context.reference = &figure8;
-  fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  fr::ParameterSet parameters = fr::defaults(LmpcController::schema());
   parameters.set("actuators.measurement_gain", 1.0);
   parameters.set("start_hold_distance_m", 0.0);  // A single tick in mid-run.
   // No rate bound binding, so the command shows what the prediction asks for.
@@ -323,7 +318,7 @@ double tractor_virtual_input_miss(bool use_traction_estimates, const Traction& p
   const reference::Figure8Reference figure8(reference::Figure8Options{}, vehicle);
   fr::PluginContext context;
   context.reference = &figure8;
-  fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  fr::ParameterSet parameters = fr::defaults(LmpcController::schema());
   parameters.set("use_traction_estimates", use_traction_estimates);
   parameters.set("start_hold_distance_m", 0.0);  // A single tick in mid-run.
   // Actuators fast enough that no rate limit acts: this is about the traction in the maps.
@@ -355,7 +350,7 @@ fm::InputVector command_with_learnt(const Traction& learnt) {
   const reference::Figure8Reference figure8(reference::Figure8Options{}, vehicle);
   fr::PluginContext context;
   context.reference = &figure8;
-  fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  fr::ParameterSet parameters = fr::defaults(LmpcController::schema());
   parameters.set("use_traction_estimates", true);
   parameters.set("start_hold_distance_m", 0.0);
   LmpcController controller;

@@ -14,6 +14,7 @@
 #include "furrow/lmpc/lmpc_controller.hpp"
 #include "furrow/model/adaptive_kinematic_model.hpp"
 #include "furrow/reference/figure8_reference.hpp"
+#include "furrow/runtime/parameter_checks.hpp"
 
 namespace furrow::lmpc {
 namespace {
@@ -26,10 +27,7 @@ static_assert(noexcept(std::declval<LmpcController&>().feedback(
     std::declval<const fr::ControlRequest&>(), std::declval<fr::Command&>())));
 
 fr::ParameterSet defaults() {
-  const fr::ParameterSchema schema = LmpcController::schema();  // Outlives its specs' loop.
-  fr::ParameterSet set;
-  for (const auto& spec : schema.specs()) set.set(spec.key, *spec.default_value);
-  return set;
+  return fr::defaults(LmpcController::schema());
 }
 
 /// Eq. (1) over one period by RK4 (outside the counted calls), drawbar angle from the hitch.

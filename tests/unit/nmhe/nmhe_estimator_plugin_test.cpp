@@ -94,7 +94,7 @@ TEST(NmheEstimatorPlugin, RejectsANonPositiveDUpdateEntryByIndex) {
                  std::vector<double>{10, 10, 0.1, 10, 10, 0.1, 0.25, 0.0, 0.25, 1, 1});
   const runtime::Status status = estimator.configure(parameters, context_with_period(0.2));
   ASSERT_FALSE(status.is_ok());
-  EXPECT_EQ(status.message(), "nmhe: arrival.d_update: entry [7] must be > 0");
+  EXPECT_EQ(status.message(), "nmhe: arrival.d_update[7]: value 0 is below the minimum 1e-12");
 }
 
 TEST(NmheEstimatorPlugin, WaitsForTheFirstGnssFixThenPublishesALearntTractionEstimate) {

@@ -11,6 +11,7 @@
 #include "furrow/ocp/rk4_integrator.hpp"
 #include "furrow/ocp/vehicle_kinematics.hpp"
 #include "furrow/reference/reference.hpp"
+#include "furrow/runtime/parameter_checks.hpp"
 #include "furrow/runtime/parameters.hpp"
 
 namespace furrow::nmpc::testing {
@@ -26,12 +27,6 @@ inline runtime::PluginContext context_for(const reference::Reference& reference)
   context.period_s = kPeriodS;
   context.reference = &reference;
   return context;
-}
-
-inline runtime::ParameterSet defaults_of(const runtime::ParameterSchema& schema) {
-  runtime::ParameterSet parameters;
-  for (const auto& spec : schema.specs()) parameters.set(spec.key, *spec.default_value);
-  return parameters;
 }
 
 /// Along +x from the origin at constant speed.

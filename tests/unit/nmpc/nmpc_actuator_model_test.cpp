@@ -13,9 +13,9 @@
 namespace furrow::nmpc {
 namespace {
 
+using runtime::defaults;
 using testing::CircleReference;
 using testing::context_for;
-using testing::defaults_of;
 using testing::StraightReference;
 
 NmpcSettings settings_of(const runtime::ParameterSet& parameters) {
@@ -25,7 +25,7 @@ NmpcSettings settings_of(const runtime::ParameterSet& parameters) {
 }
 
 TEST(NmpcActuatorModel, EveryStagesCommandChangeIsBoundedByRateTimesInterval) {
-  runtime::ParameterSet parameters = defaults_of(NmpcController::schema());
+  runtime::ParameterSet parameters = defaults(NmpcController::schema());
   parameters.set(keys::kTractorSteerRate, 0.8);
   NmpcProblem problem(settings_of(parameters), model::VehicleConstants{});
   ASSERT_EQ(problem.horizon(), 15);
@@ -58,7 +58,7 @@ model::InputVector largest_command_change(const runtime::ParameterSet& parameter
 }
 
 TEST(NmpcActuatorModel, TheCommandNeverChangesFasterThanTheRateLimits) {
-  const model::InputVector largest = largest_command_change(defaults_of(NmpcController::schema()));
+  const model::InputVector largest = largest_command_change(defaults(NmpcController::schema()));
   EXPECT_LE(largest(0), 0.5 * 0.2 + 1e-9);
   EXPECT_LE(largest(1), 0.5 * 0.2 + 1e-9);
   EXPECT_LE(largest(2), 50.0 * 0.2 + 1e-7);
@@ -66,7 +66,7 @@ TEST(NmpcActuatorModel, TheCommandNeverChangesFasterThanTheRateLimits) {
 }
 
 TEST(NmpcActuatorModel, NegativeControlWithoutTheRateLimitTheSteeringJumps) {
-  runtime::ParameterSet parameters = defaults_of(NmpcController::schema());
+  runtime::ParameterSet parameters = defaults(NmpcController::schema());
   parameters.set(keys::kTractorSteerRate, 50.0);
   EXPECT_GT(largest_command_change(parameters)(0), 0.15);
 }
@@ -75,7 +75,7 @@ TEST(NmpcActuatorModel, NegativeControlWithoutTheRateLimitTheSteeringJumps) {
 /// 0.3 rad and the trailer steering at -0.1 rad while the last command was 0.
 AugmentedState first_node_with_measured_steering(const std::string& start) {
   const StraightReference line(1.0);
-  runtime::ParameterSet parameters = defaults_of(NmpcController::schema());
+  runtime::ParameterSet parameters = defaults(NmpcController::schema());
   parameters.set(keys::kActuatorStart, start);
   NmpcController controller;
   EXPECT_TRUE(controller.configure(parameters, context_for(line)));
@@ -126,7 +126,7 @@ TEST(NmpcActuatorModel, TheObserverFollowsTheLagAndTheRateLimitOfTheSimulatedAct
 /// d y^i_{k+1} / d du^i on one interval at eta = 1, from straight driving at 1 m/s with the
 /// trailer steering and hitch at rest.
 double trailer_lateral_sensitivity(const std::string& articulation) {
-  runtime::ParameterSet parameters = defaults_of(NmpcController::schema());
+  runtime::ParameterSet parameters = defaults(NmpcController::schema());
   parameters.set(keys::kArticulation, articulation);
   NmpcProblem problem(settings_of(parameters), model::VehicleConstants{});
   model::StateVector x;

@@ -13,10 +13,10 @@
 namespace furrow::nmpc {
 namespace {
 
+using runtime::defaults;
 using testing::CircleReference;
 using testing::ClosedLoop;
 using testing::count_failed;
-using testing::defaults_of;
 using testing::mean_of;
 using testing::StraightReference;
 using testing::TickRecord;
@@ -39,7 +39,7 @@ void expect_inputs_within_bounds(const std::vector<TickRecord>& records) {
 
 TEST(NmpcClosedLoop, TracksACircleWithMismatchedTraction) {
   const CircleReference circle(8.0, 1.0);
-  ClosedLoop loop(circle, defaults_of(NmpcController::schema()), kPlantTraction, kAssumedTraction);
+  ClosedLoop loop(circle, defaults(NmpcController::schema()), kPlantTraction, kAssumedTraction);
   ASSERT_TRUE(loop.status_message.empty()) << loop.status_message;
   loop.state = circle.at(0.0).state;
   loop.command.input << std::atan(1.4 / 8.0), 0.0, 62.5;
@@ -65,7 +65,7 @@ struct CircleRun {
 
 CircleRun run_circle(bool warm_start) {
   const CircleReference circle(8.0, 1.0);
-  runtime::ParameterSet parameters = defaults_of(NmpcController::schema());
+  runtime::ParameterSet parameters = defaults(NmpcController::schema());
   parameters.set("qp.warm_start", warm_start);
   ClosedLoop loop(circle, parameters, kPlantTraction, kAssumedTraction);
   EXPECT_TRUE(loop.status_message.empty()) << loop.status_message;
@@ -104,7 +104,7 @@ TEST(NmpcClosedLoop, WarmStartedQpsSteerLikeColdOnesInFewerIterations) {
 
 TEST(NmpcClosedLoop, StartsFromStandstillAndReachesTheReferenceSpeed) {
   const StraightReference line(1.0);
-  ClosedLoop loop(line, defaults_of(NmpcController::schema()), kPlantTraction, kAssumedTraction);
+  ClosedLoop loop(line, defaults(NmpcController::schema()), kPlantTraction, kAssumedTraction);
   ASSERT_TRUE(loop.status_message.empty()) << loop.status_message;
   loop.state = line.at(0.0).state;
   loop.state(model::state::v) = 0.0;
@@ -126,7 +126,7 @@ TEST(NmpcClosedLoop, StartsFromStandstillAndReachesTheReferenceSpeed) {
 
 TEST(NmpcClosedLoop, RebuildsTheGuessWhenTheEstimateJumpsAndConvergesAgain) {
   const StraightReference line(1.0);
-  ClosedLoop loop(line, defaults_of(NmpcController::schema()), kPlantTraction, kAssumedTraction);
+  ClosedLoop loop(line, defaults(NmpcController::schema()), kPlantTraction, kAssumedTraction);
   ASSERT_TRUE(loop.status_message.empty()) << loop.status_message;
   loop.state = line.at(0.0).state;
   loop.command.input << 0.0, 0.0, 62.5;

@@ -11,15 +11,15 @@
 namespace furrow::nmpc {
 namespace {
 
+using runtime::defaults;
 using testing::CircleReference;
 using testing::context_for;
-using testing::defaults_of;
 
 constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
 TEST(NmpcSchema, DefaultsAreThePapersEquationNineWithTheSimulatedActuators) {
   NmpcSettings settings;
-  ASSERT_TRUE(read_settings(defaults_of(NmpcController::schema()), 0.2, settings));
+  ASSERT_TRUE(read_settings(defaults(NmpcController::schema()), 0.2, settings));
   EXPECT_EQ(settings.state_weight, (std::array<double, 7>{2, 2, 0, 4, 4, 0, 0}));
   EXPECT_EQ(settings.terminal_weight, (std::array<double, 7>{20, 20, 0, 40, 40, 0, 0}));
   // The paper's R with the hydrostat's change per full stroke (7 per (100 %)^2): with 7 per %^2
@@ -47,8 +47,7 @@ TEST(NmpcSchema, DefaultsAreThePapersEquationNineWithTheSimulatedActuators) {
 
 TEST(NmpcSchema, RejectsAPeriodThatIsNotAWholeNumberOfIntervals) {
   NmpcSettings settings;
-  const runtime::Status status =
-      read_settings(defaults_of(NmpcController::schema()), 0.3, settings);
+  const runtime::Status status = read_settings(defaults(NmpcController::schema()), 0.3, settings);
   ASSERT_FALSE(status);
   EXPECT_EQ(status.message(),
             "nmpc: horizon_s: the control period run.period_s = 0.3 s must be a whole multiple "
@@ -56,7 +55,7 @@ TEST(NmpcSchema, RejectsAPeriodThatIsNotAWholeNumberOfIntervals) {
 }
 
 TEST(NmpcSchema, RejectsAnEmptyHydrostatRange) {
-  runtime::ParameterSet parameters = defaults_of(NmpcController::schema());
+  runtime::ParameterSet parameters = defaults(NmpcController::schema());
   parameters.set(keys::kHydrostatMin, 100.0);
   NmpcSettings settings;
   const runtime::Status status = read_settings(parameters, 0.2, settings);
@@ -68,7 +67,7 @@ TEST(NmpcSchema, RejectsAnEmptyHydrostatRange) {
 TEST(NmpcController, NamesItsDiagnosticsAndFillsThemAfterATick) {
   const CircleReference circle(8.0, 1.0);
   NmpcController controller;
-  ASSERT_TRUE(controller.configure(defaults_of(NmpcController::schema()), context_for(circle)));
+  ASSERT_TRUE(controller.configure(defaults(NmpcController::schema()), context_for(circle)));
   EXPECT_EQ(controller.diagnostic_names(),
             (std::vector<std::string>{"qp_iterations", "kkt_residual", "status", "cost",
                                       "reinitialisations", "qp_timeouts"}));
@@ -95,7 +94,7 @@ TEST(NmpcController, NamesItsDiagnosticsAndFillsThemAfterATick) {
 TEST(NmpcController, ANonFiniteEstimateFailsAndLeavesTheCommandUntouched) {
   const CircleReference circle(8.0, 1.0);
   NmpcController controller;
-  ASSERT_TRUE(controller.configure(defaults_of(NmpcController::schema()), context_for(circle)));
+  ASSERT_TRUE(controller.configure(defaults(NmpcController::schema()), context_for(circle)));
   runtime::Estimate estimate;
   estimate.state = circle.at(0.0).state;
   estimate.parameters = model::full_traction(0.0);
@@ -127,7 +126,7 @@ TEST(NmpcController, ANonFiniteEstimateFailsAndLeavesTheCommandUntouched) {
 
 TEST(NmpcController, ReportsAnUnknownQpSolverAtConfiguration) {
   const CircleReference circle(8.0, 1.0);
-  runtime::ParameterSet parameters = defaults_of(NmpcController::schema());
+  runtime::ParameterSet parameters = defaults(NmpcController::schema());
   parameters.set(keys::kQpSolver, std::string("qpoases"));
   NmpcController controller;
   const runtime::Status status = controller.configure(parameters, context_for(circle));
@@ -139,7 +138,7 @@ TEST(NmpcController, IpoptModeSolvesTheSameProblemToConvergence) {
   const CircleReference circle(8.0, 1.0);
   // The plan is the command here, so that repeated feedbacks on one estimate see one problem
   // (the observer would move the actuators between them).
-  runtime::ParameterSet parameters = defaults_of(NmpcController::schema());
+  runtime::ParameterSet parameters = defaults(NmpcController::schema());
   parameters.set(keys::kActuatorStart, std::string("command"));
   // R = 7 per %^2 keeps the NLP well scaled for Ipopt's L-BFGS Hessian (0.0007 per %^2 leaves it
   // at the iteration limit); the comparison is of the solvers, not of the tuning.

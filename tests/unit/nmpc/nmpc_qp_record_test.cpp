@@ -12,14 +12,14 @@
 namespace furrow::nmpc {
 namespace {
 
+using runtime::defaults;
 using testing::CircleReference;
 using testing::context_for;
-using testing::defaults_of;
 
 TEST(NmpcQpRecord, WritesEveryNthTicksQpWithTheSolutionItApplied) {
   const auto path = furrow::testing::fresh_directory("nmpc-qp-record") / "ticks.qps";
   const CircleReference circle(8.0, 1.0);
-  runtime::ParameterSet parameters = defaults_of(NmpcController::schema());
+  runtime::ParameterSet parameters = defaults(NmpcController::schema());
   parameters.set(keys::kQpRecordFile, path.string());
   parameters.set(keys::kQpRecordEvery, std::int64_t{2});
   NmpcController controller;
@@ -52,7 +52,7 @@ TEST(NmpcQpRecord, WritesEveryNthTicksQpWithTheSolutionItApplied) {
 
 TEST(NmpcQpRecord, RefusesAPathItCannotOpen) {
   const CircleReference circle(8.0, 1.0);
-  runtime::ParameterSet parameters = defaults_of(NmpcController::schema());
+  runtime::ParameterSet parameters = defaults(NmpcController::schema());
   parameters.set(keys::kQpRecordFile, std::string("/nonexistent-furrow-dir/ticks.qps"));
   NmpcController controller;
   const runtime::Status status = controller.configure(parameters, context_for(circle));
@@ -64,7 +64,7 @@ TEST(NmpcQpRecord, RefusesAPathItCannotOpen) {
 
 TEST(NmpcQpRecord, RefusesTheIpoptMode) {
   const CircleReference circle(8.0, 1.0);
-  runtime::ParameterSet parameters = defaults_of(NmpcController::schema());
+  runtime::ParameterSet parameters = defaults(NmpcController::schema());
   parameters.set(keys::kQpRecordFile, std::string("ticks.qps"));
   parameters.set(keys::kSolver, std::string("ipopt"));
   NmpcController controller;

@@ -9,14 +9,14 @@
 namespace furrow::nmpc {
 namespace {
 
+using runtime::defaults;
 using testing::CircleReference;
 using testing::context_for;
-using testing::defaults_of;
 
 /// Runs `ticks` ticks on the circle; returns the controller's timeout count.
 long timeouts_after(double max_time_us, int ticks, int& degraded, int& failed) {
   const CircleReference circle(8.0, 1.0);
-  runtime::ParameterSet parameters = defaults_of(NmpcController::schema());
+  runtime::ParameterSet parameters = defaults(NmpcController::schema());
   parameters.set(keys::kQpMaxTime, max_time_us);
   NmpcController controller;
   EXPECT_TRUE(controller.configure(parameters, context_for(circle)));

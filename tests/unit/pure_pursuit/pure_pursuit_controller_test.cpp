@@ -17,6 +17,7 @@
 #include <numbers>
 
 #include "furrow/model/adaptive_kinematic_model.hpp"
+#include "furrow/runtime/parameter_checks.hpp"
 #include "test_references.hpp"
 
 namespace pure_pursuit {
@@ -32,12 +33,6 @@ using testing::StraightReference;
 
 constexpr double kPeriodS = 0.2;
 constexpr double kTrailerJointLagS = 0.3;
-
-fr::ParameterSet defaults_of(const fr::ParameterSchema& schema) {
-  fr::ParameterSet set;
-  for (const fr::ParameterSpec& spec : schema.specs()) set.set(spec.key, *spec.default_value);
-  return set;
-}
 
 /// Tractor pose and speed from eq. (1); drawbar yaw and trailer joint from the constraint.
 struct Plant {
@@ -93,7 +88,7 @@ struct LoopErrors {
 LoopErrors run_closed_loop(
     const furrow::reference::Reference& reference, Plant plant, double duration_s,
     double assess_from_s,
-    const fr::ParameterSet& parameters = defaults_of(PurePursuitController::schema())) {
+    const fr::ParameterSet& parameters = fr::defaults(PurePursuitController::schema())) {
   PurePursuitController controller;
   fr::PluginContext context;
   context.vehicle = kDrawbar;
@@ -201,7 +196,7 @@ TEST(PurePursuitController, PullsAnOffsetTrailerBackFasterThanTowingAlone) {
   plant.xt = 0.0;
   plant.v = 1.0;
   plant.psid = 0.3;
-  fr::ParameterSet towed = defaults_of(PurePursuitController::schema());
+  fr::ParameterSet towed = fr::defaults(PurePursuitController::schema());
   towed.set("trailer_cross_track_gain_rad_per_m", 0.0);
   const LoopErrors towing = run_closed_loop(line, plant, 5.0, 4.0, towed);
   const LoopErrors steering = run_closed_loop(line, plant, 5.0, 4.0);
@@ -215,7 +210,7 @@ TEST(PurePursuitController, SteersTheTrailerRightWhenTheHitchGeometryPutsItLeftO
   fr::PluginContext context;
   context.vehicle = kDrawbar;
   context.reference = &line;
-  ASSERT_TRUE(controller.configure(defaults_of(PurePursuitController::schema()), context));
+  ASSERT_TRUE(controller.configure(fr::defaults(PurePursuitController::schema()), context));
   fr::Estimate estimate;
   estimate.state = line.at(10.0).state;
   estimate.state(fm::state::yi) = -3.0;  // Ignored by the default hitch_geometry source.
@@ -235,7 +230,7 @@ TEST(PurePursuitController, SteersTheTrailerFromTheEstimatedTrailerPositionWhenA
   fr::PluginContext context;
   context.vehicle = kDrawbar;
   context.reference = &line;
-  fr::ParameterSet parameters = defaults_of(PurePursuitController::schema());
+  fr::ParameterSet parameters = fr::defaults(PurePursuitController::schema());
   parameters.set("trailer_position", std::string("estimate"));
   ASSERT_TRUE(controller.configure(parameters, context));
   fr::Estimate estimate;
@@ -258,7 +253,7 @@ TEST(PurePursuitController, FailsWithoutANaNWhenTheEstimateIsNotFinite) {
   fr::PluginContext context;
   context.vehicle = kDrawbar;
   context.reference = &line;
-  ASSERT_TRUE(controller.configure(defaults_of(PurePursuitController::schema()), context));
+  ASSERT_TRUE(controller.configure(fr::defaults(PurePursuitController::schema()), context));
   fr::Estimate estimate;
   estimate.state = line.at(5.0).state;
   estimate.parameters = fm::full_traction(0.0);
@@ -285,7 +280,7 @@ TEST(PurePursuitController, FailsWithoutANaNWhenTheEstimateIsNotFinite) {
 
 TEST(PurePursuitController, FailsWhenThereIsNoReference) {
   PurePursuitController controller;
-  ASSERT_TRUE(controller.configure(defaults_of(PurePursuitController::schema()), {}));
+  ASSERT_TRUE(controller.configure(fr::defaults(PurePursuitController::schema()), {}));
   fr::Estimate estimate;
   fr::Command command;
   const fr::TickStatus status = controller.feedback({0.0, &estimate, nullptr, nullptr}, command);
@@ -296,7 +291,7 @@ TEST(PurePursuitController, FailsWhenThereIsNoReference) {
 
 TEST(PurePursuitController, RejectsASearchStepNotSmallerThanItsWindow) {
   PurePursuitController controller;
-  fr::ParameterSet parameters = defaults_of(PurePursuitController::schema());
+  fr::ParameterSet parameters = fr::defaults(PurePursuitController::schema());
   parameters.set("search_window_s", 0.5);
   parameters.set("search_step_s", 0.5);
   const fr::Status status = controller.configure(parameters, {});

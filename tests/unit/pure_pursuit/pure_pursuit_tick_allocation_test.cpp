@@ -10,6 +10,7 @@
 
 #include "allocation_counter.hpp"
 #include "furrow/model/adaptive_kinematic_model.hpp"
+#include "furrow/runtime/parameter_checks.hpp"
 #include "pure_pursuit_controller.hpp"
 #include "test_references.hpp"
 
@@ -26,10 +27,7 @@ namespace fm = furrow::model;
 TEST(PurePursuitTick, AllocatesNothingOnAnyPath) {
   const testing::CircleReference circle(6.0, 1.0, 100.0, fm::VehicleConstants{});
   const fr::ParameterSchema schema = PurePursuitController::schema();
-  fr::ParameterSet parameters;
-  for (const fr::ParameterSpec& spec : schema.specs()) {
-    parameters.set(spec.key, *spec.default_value);
-  }
+  fr::ParameterSet parameters = fr::defaults(schema);
   PurePursuitController controller;
   fr::PluginContext context;
   context.reference = &circle;

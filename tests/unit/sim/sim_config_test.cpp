@@ -143,22 +143,30 @@ TEST(SimConfig, ReadsStepsPatchesAndGnssWindows) {
 
 TEST(SimConfig, RejectsUnknownKeysAndValuesOutOfRange) {
   EXPECT_EQ(configure_error(table({{"noise.positon_m", 0.1}})),
-            "noise.positon_m: unknown parameter of the sim plugin");
+            "noise.positon_m: unknown key; expected one of: drawbar_angle_rad, hydrostat_pct, "
+            "position_m, speed_mps, tractor_steering_rad, trailer_steering_rad");
   EXPECT_EQ(configure_error(table({{"traction.mu", 1.5}})),
-            "traction.mu: 1.5 is above the maximum 1");
-  EXPECT_EQ(configure_error(table({{"step_s", 0.0}})), "step_s: 0 is below the minimum 0.0001");
-  EXPECT_EQ(configure_error(table({{"seed", 1.5}})), "seed: expected an integer");
+            "traction.mu: value 1.5 is out of range [0, 1]");
+  EXPECT_EQ(configure_error(table({{"step_s", 0.0}})),
+            "step_s: value 0 is out of range [1e-04, 0.1]");
+  EXPECT_EQ(configure_error(table({{"seed", 1.5}})), "seed: expected integer, got real");
 }
 
 TEST(SimConfig, ReportsEveryErrorOfTheTableAtOnce) {
+  // The schema's refusals first, all of them; the relations are checked on a set that passed.
   EXPECT_EQ(configure_error(
                 table({{"step_s", 0.05},
                        {"actuators.hydrostat.time_constant_s", 0.02},
                        {"gnss.dropouts",
                         std::vector<ParameterSet>{table({{"start_s", 1.0}, {"length_s", 2.0}})}}})),
-            "actuators.hydrostat.time_constant_s: 0.02 must be at least step_s (0.05); "
-            "gnss.dropouts[0].length_s: unknown parameter of the sim plugin; "
-            "gnss.dropouts[0].duration_s: is required");
+            "gnss.dropouts[0].duration_s: missing required key (real, s): Length of the window; it "
+            "ends (exclusive) at start_s + duration_s.; "
+            "gnss.dropouts[0].length_s: unknown key; expected one of: duration_s, start_s");
+  EXPECT_EQ(configure_error(table({{"step_s", 0.05},
+                                   {"actuators.hydrostat.time_constant_s", 0.02},
+                                   {"actuators.tractor_steering.time_constant_s", 0.01}})),
+            "actuators.tractor_steering.time_constant_s: 0.01 must be at least step_s (0.05); "
+            "actuators.hydrostat.time_constant_s: 0.02 must be at least step_s (0.05)");
 }
 
 TEST(SimConfig, RejectsTractionStepsThatAreNotInTimeOrder) {

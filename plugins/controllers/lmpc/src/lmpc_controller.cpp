@@ -71,26 +71,23 @@ bool limit_step(double& value, double from, double step) noexcept {
 std::vector<fr::ParameterIssue> LmpcController::validate(const fr::ParameterSet& parameters,
                                                          const fr::PluginContext& context) {
   LmpcSettings s;
-  if (fr::Status status = read_lmpc_settings(parameters, s); !status) {
-    return {{"", status.message()}};
-  }
-  return lmpc_settings_issues(s, context.period_s);
+  return read_lmpc_settings(parameters, context.period_s, s);
 }
 
 fr::Status LmpcController::configure(const fr::ParameterSet& parameters,
                                      const fr::PluginContext& context) {
   LmpcSettings s;
-  if (fr::Status status = read_lmpc_settings(parameters, s); !status) return status;
+  if (fr::Status read =
+          fr::issues_status("lmpc", read_lmpc_settings(parameters, context.period_s, s));
+      !read) {
+    return read;
+  }
   const fm::VehicleConstants& v = context.vehicle;
   if (!(v.tractor_wheelbase_m > 0.0 && v.trailer_length_m > 0.0 && v.hitch_offset_m >= 0.0 &&
         v.speed_time_constant_s > 0.0 && v.hydrostat_gain_mps_per_pct > 0.0)) {
     return fr::Status::error(
         "vehicle constants must be positive (tractor_wheelbase_m, trailer_length_m, "
         "speed_time_constant_s, hydrostat_gain_mps_per_pct) and hitch_offset_m non-negative");
-  }
-  if (fr::Status checked = fr::issues_status("lmpc", lmpc_settings_issues(s, context.period_s));
-      !checked) {
-    return checked;
   }
   const long horizon = std::lround(s.horizon_s / context.period_s);
   qp_ = nullptr;

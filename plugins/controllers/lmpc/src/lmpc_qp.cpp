@@ -21,7 +21,6 @@ constexpr int command(int axis) {
 constexpr int drift(int axis) {
   return kLinearStateSize + 2 * kNu + axis;
 }
-constexpr const char* kActiveSetSolver = "condensed_active_set";
 /// An interior point's multipliers never reach 0; at its 1e-8 residual an inactive bound's
 /// multiplier is ~1e-8 / slack, an active one of the LMPC's ~1e-2 or more.
 constexpr double kIpmActiveMultiplier = 1e-6;

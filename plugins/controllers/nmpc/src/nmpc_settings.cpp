@@ -3,96 +3,139 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "furrow/ocp/qp_solver_names.hpp"
 
 namespace furrow::nmpc {
 
 namespace {
-using runtime::ParameterSpec;
-using runtime::ParameterType;
+using Binding = runtime::ParameterBinding<NmpcSettings>;
 
-template <std::size_t n>
-std::vector<double> as_vector(const std::array<double, n>& values) {
-  return std::vector<double>(values.begin(), values.end());
-}
-
-template <std::size_t n>
-void copy_array(const std::vector<double>& from, std::array<double, n>& to) {
-  for (std::size_t i = 0; i < n; ++i) to[i] = from.at(i);
-}
-
-ParameterSpec real_spec(const char* key, double value, std::optional<double> minimum,
-                        std::optional<double> maximum, const char* unit, const char* doc) {
-  return ParameterSpec{.key = key,
-                       .type = ParameterType::real,
-                       .default_value = value,
-                       .minimum = minimum,
-                       .maximum = maximum,
-                       .unit = unit,
-                       .doc = doc};
-}
-
-ParameterSpec integer_spec(const char* key, int value, double minimum, double maximum,
-                           const char* doc) {
-  return ParameterSpec{.key = key,
-                       .type = ParameterType::integer,
-                       .default_value = std::int64_t{value},
-                       .minimum = minimum,
-                       .maximum = maximum,
-                       .doc = doc};
-}
-
-ParameterSpec weights_spec(const char* key, std::vector<double> value, const char* doc) {
-  const std::size_t size = value.size();
-  return ParameterSpec{.key = key,
-                       .type = ParameterType::real_array,
-                       .default_value = std::move(value),
-                       .minimum = 0.0,
-                       .array_size = size,
-                       .doc = doc};
-}
-void add_actuator_specs(runtime::ParameterSchema& schema, const NmpcSettings& d) {
+/// The actuator model of the prediction: lags, rate limits, where each prediction starts.
+void bind_actuators(Binding& b) {
   const char* lag_doc =
       "first-order lag of the actuator, a state of the prediction (at least the RK4 step / 2.5)";
-  schema.add(real_spec(keys::kTractorSteerRate, d.actuators[0].rate_limit_per_s, 1e-6, 100.0,
-                       "rad/s",
-                       "tractor steering rate limit: |d delta_t| <= rate x interval per stage"));
-  schema.add(
-      real_spec(keys::kTractorSteerLag, d.actuators[0].time_constant_s, 0.0, 60.0, "s", lag_doc));
-  schema.add(real_spec(keys::kTrailerSteerRate, d.actuators[1].rate_limit_per_s, 1e-6, 100.0,
-                       "rad/s",
-                       "trailer steering rate limit: |d delta_i| <= rate x interval per stage"));
-  schema.add(
-      real_spec(keys::kTrailerSteerLag, d.actuators[1].time_constant_s, 0.0, 60.0, "s", lag_doc));
-  schema.add(real_spec(keys::kHydrostatRate, d.actuators[2].rate_limit_per_s, 1e-6, 1e4, "%/s",
-                       "hydrostat rate limit: |d HP| <= rate x interval per stage"));
-  schema.add(
-      real_spec(keys::kHydrostatLag, d.actuators[2].time_constant_s, 1e-3, 60.0, "s", lag_doc));
-  schema.add(ParameterSpec{.key = keys::kActuatorStart,
-                           .type = ParameterType::string,
-                           .default_value = std::string("observer"),
-                           .choices = {"observer", "measurement", "command"},
-                           .doc = "the actuator positions each prediction starts from: the lag "
-                                  "and rate model run from the last command and corrected by "
-                                  "the measured positions (observer), the measured positions "
-                                  "(measurement), or the last command (command)"});
-  schema.add(real_spec(keys::kActuatorGain, d.actuator_measurement_gain, 0.0, 1.0, "",
-                       "observer: share of (measured - predicted) position taken per tick"));
+  b.real(
+      keys::kTractorSteerRate, [](auto& s) -> auto& { return s.actuators[0].rate_limit_per_s; },
+      {1e-6, 100.0}, "rad/s",
+      "tractor steering rate limit: |d delta_t| <= rate x interval per stage");
+  b.real(
+      keys::kTractorSteerLag, [](auto& s) -> auto& { return s.actuators[0].time_constant_s; },
+      {0.0, 60.0}, "s", lag_doc);
+  b.real(
+      keys::kTrailerSteerRate, [](auto& s) -> auto& { return s.actuators[1].rate_limit_per_s; },
+      {1e-6, 100.0}, "rad/s",
+      "trailer steering rate limit: |d delta_i| <= rate x interval per stage");
+  b.real(
+      keys::kTrailerSteerLag, [](auto& s) -> auto& { return s.actuators[1].time_constant_s; },
+      {0.0, 60.0}, "s", lag_doc);
+  b.real(
+      keys::kHydrostatRate, [](auto& s) -> auto& { return s.actuators[2].rate_limit_per_s; },
+      {1e-6, 1e4}, "%/s", "hydrostat rate limit: |d HP| <= rate x interval per stage");
+  b.real(
+      keys::kHydrostatLag, [](auto& s) -> auto& { return s.actuators[2].time_constant_s; },
+      {1e-3, 60.0}, "s", lag_doc);
+  b.choice(keys::kActuatorStart, &NmpcSettings::actuator_start,
+           {{"observer", ActuatorStart::observer},
+            {"measurement", ActuatorStart::measurement},
+            {"command", ActuatorStart::command}},
+           "the actuator positions each prediction starts from: the lag and rate model run from "
+           "the last command and corrected by the measured positions (observer), the measured "
+           "positions (measurement), or the last command (command)");
+  b.real(keys::kActuatorGain, &NmpcSettings::actuator_measurement_gain, {0.0, 1.0}, "",
+         "observer: share of (measured - predicted) position taken per tick");
 }
 
-void read_actuators(const runtime::ParameterSet& parameters, NmpcSettings& s) {
-  s.actuators[0] = {parameters.real(keys::kTractorSteerLag),
-                    parameters.real(keys::kTractorSteerRate)};
-  s.actuators[1] = {parameters.real(keys::kTrailerSteerLag),
-                    parameters.real(keys::kTrailerSteerRate)};
-  s.actuators[2] = {parameters.real(keys::kHydrostatLag), parameters.real(keys::kHydrostatRate)};
-  const std::string start = parameters.string(keys::kActuatorStart);
-  s.actuator_start = start == "measurement" ? ActuatorStart::measurement
-                     : start == "command"   ? ActuatorStart::command
-                                            : ActuatorStart::observer;
-  s.actuator_measurement_gain = parameters.real(keys::kActuatorGain);
+/// eq. (9)'s weights, the model of the trailer and the input bounds.
+void bind_problem(Binding& b) {
+  b.reals(keys::kStateWeight, &NmpcSettings::state_weight, {.minimum = 0.0}, "",
+          "Q: diagonal weight of (xt, yt, psit, xi, yi, psii, v) minus the reference at every "
+          "node (paper eq. 9)");
+  b.reals(keys::kTerminalWeight, &NmpcSettings::terminal_weight, {.minimum = 0.0}, "",
+          "S: diagonal weight of the terminal state error (paper: 10 Q)");
+  b.reals(keys::kInputRateWeight, &NmpcSettings::input_rate_weight, {.minimum = 0.0}, "",
+          "R: diagonal weight of the input change (d delta_t rad, d delta_i rad, d HP %) per "
+          "interval");
+  b.reals(keys::kInputWeight, &NmpcSettings::input_weight, {.minimum = 0.0}, "",
+          "diagonal weight of (delta_t rad, delta_i rad, HP - v_ref / K %) at every node; not "
+          "part of eq. (9), for the trailer steering that eq. (1) cannot see drift "
+          "(docs/nmpc.md)");
+  b.choice(keys::kArticulation, &NmpcSettings::articulation,
+           {{"link_yaw", ocp::ArticulationSource::link_yaw},
+            {"state", ocp::ArticulationSource::state},
+            {"parameter", ocp::ArticulationSource::parameter}},
+           "the trailer in the prediction: the hitch link's yaw as its yaw state, beta = psi_t - "
+           "psi_link, the wheel heading psi_link - delta_i (link_yaw: delta_i steers the "
+           "trailer); beta = psi_t - psi_i - delta_i at every node (state: delta_i drops out at "
+           "eta = 1); or the estimate held as in eq. (1) (parameter; makes delta_i chase beta), "
+           "docs/nmpc.md");
+  b.choice(keys::kTrailerStart, &NmpcSettings::trailer_from_hitch,
+           {{"hitch", true}, {"estimate", false}},
+           "the trailer position each prediction starts from: placed by the hitch geometry from "
+           "the estimated tractor pose, beta and the trailer steering (hitch), or the estimate's "
+           "own (estimate)");
+  b.real(keys::kTractorSteerMax, &NmpcSettings::tractor_steer_max_rad, {0.0, 1.5}, "rad",
+         "|delta_t| bound (paper: 35 deg)");
+  b.real(keys::kTrailerSteerMax, &NmpcSettings::trailer_steer_max_rad, {0.0, 1.5}, "rad",
+         "|delta_i| bound (paper: 25 deg)");
+  b.real(keys::kHydrostatMin, &NmpcSettings::hydrostat_min_pct, {-100.0, 100.0}, "%",
+         "lower bound of the hydrostat position");
+  b.real(keys::kHydrostatMax, &NmpcSettings::hydrostat_max_pct, {-100.0, 100.0}, "%",
+         "upper bound of the hydrostat position");
+}
+
+/// The real-time iteration's QP and the QP record.
+void bind_qp(Binding& b) {
+  b.text(keys::kQpSolver, &NmpcSettings::qp_solver, ocp::qp_solver_names(),
+         "QP backend of the RTI");
+  b.integer(keys::kQpMaxIterations, &NmpcSettings::qp_max_iterations, {1.0, 1000.0},
+            "QP iteration limit per tick");
+  b.real(keys::kQpTolerance, &NmpcSettings::qp_tolerance, {1e-14, 1.0}, "",
+         "QP KKT residual tolerance (max-norm)");
+  b.real(keys::kQpMaxTime, &NmpcSettings::qp_max_time_us, {0.0, 1e7}, "us",
+         "wall-time budget of each tick's QP (0: none): when spent, the QP's iterate is used if "
+         "its dynamics and bounds are met (a degraded tick, status max_time_reached), otherwise "
+         "the tick fails");
+  b.boolean(keys::kQpWarmStart, &NmpcSettings::qp_warm_start,
+            "start each QP from the previous QP's multipliers, shifted one interval with the "
+            "guess, and a zero step (false: centred multipliers every tick, a cold interior "
+            "point start)");
+  b.text(keys::kQpRecordFile, &NmpcSettings::qp_record_file, {},
+         "record the ticks' QPs and their solutions to this QP sequence file (relative to the "
+         "working directory; written when the run ends; empty: off; solver = rti only)");
+  b.integer(keys::kQpRecordEvery, &NmpcSettings::qp_record_every, {1.0, 1000000.0},
+            "record the 1st, (n + 1)-th, ... QP");
+  b.integer(keys::kQpRecordMax, &NmpcSettings::qp_record_max, {1.0, 100000.0},
+            "QPs recorded at most (their memory is allocated at configure)");
+}
+
+Binding make_binding() {
+  Binding b;
+  bind_problem(b);
+  bind_actuators(b);
+  b.real(keys::kHorizon, &NmpcSettings::horizon_s, {0.01, 60.0}, "s", "prediction horizon t_h");
+  b.integer(keys::kIntervals, &NmpcSettings::intervals, {1.0, 200.0},
+            "shooting intervals N over the horizon");
+  b.integer(keys::kIntegratorSteps, &NmpcSettings::integrator_steps, {1.0, 50.0},
+            "RK4 steps per shooting interval");
+  b.choice(keys::kSolver, &NmpcSettings::solver,
+           {{"rti", NlpSolver::rti}, {"ipopt", NlpSolver::ipopt}},
+           "one Gauss-Newton QP per tick (rti), or the NLP solved to convergence by Ipopt "
+           "(allocates; for comparison)");
+  bind_qp(b);
+  b.integer(keys::kIpoptMaxIterations, &NmpcSettings::ipopt_max_iterations, {1.0, 100000.0},
+            "Ipopt iteration limit per tick");
+  b.real(keys::kIpoptTolerance, &NmpcSettings::ipopt_tolerance, {1e-14, 1.0}, "", "Ipopt tol");
+  b.real(keys::kRecoveryJumpRatio, &NmpcSettings::recovery_jump_ratio, {.minimum = 0.0}, "",
+         "re-initialise by a rollout from the estimate when it jumps by more than this fraction "
+         "of (predicted path length + recovery.scale_m)");
+  b.real(keys::kRecoveryScale, &NmpcSettings::recovery_scale_m, {.minimum = 0.0}, "m",
+         "length added to the predicted path length in the jump test");
+  b.real(keys::kRecoveryYawJump, &NmpcSettings::recovery_yaw_jump_rad, {.minimum = 0.0}, "rad",
+         "re-initialise when a yaw estimate jumps by more than this");
+  return b;
 }
 
 std::string number(double value) {
@@ -126,116 +169,15 @@ void check_period_multiple(const NmpcSettings& s, double period_s,
                                         " = " + number(s.interval_s()) + " s"});
 }
 
-void add_qp_record_specs(runtime::ParameterSchema& schema, const NmpcSettings& d) {
-  schema.add(ParameterSpec{.key = keys::kQpRecordFile,
-                           .type = ParameterType::string,
-                           .default_value = d.qp_record_file,
-                           .doc = "record the ticks' QPs and their solutions to this QP "
-                                  "sequence file (relative to the working directory; written "
-                                  "when the run ends; empty: off; solver = rti only)"});
-  schema.add(integer_spec(keys::kQpRecordEvery, d.qp_record_every, 1, 1000000,
-                          "record the 1st, (n + 1)-th, ... QP"));
-  schema.add(integer_spec(keys::kQpRecordMax, d.qp_record_max, 1, 100000,
-                          "QPs recorded at most (their memory is allocated at configure)"));
-}
-
-void read_qp_record(const runtime::ParameterSet& parameters, NmpcSettings& s) {
-  s.qp_record_file = parameters.string(keys::kQpRecordFile);
-  s.qp_record_every = static_cast<int>(parameters.integer(keys::kQpRecordEvery));
-  s.qp_record_max = static_cast<int>(parameters.integer(keys::kQpRecordMax));
-}
-
-ocp::ArticulationSource articulation_from(const std::string& name) {
-  if (name == "parameter") return ocp::ArticulationSource::parameter;
-  if (name == "state") return ocp::ArticulationSource::state;
-  return ocp::ArticulationSource::link_yaw;
-}
 }  // namespace
 
+const runtime::ParameterBinding<NmpcSettings>& nmpc_binding() {
+  static const Binding binding = make_binding();
+  return binding;
+}
+
 runtime::ParameterSchema nmpc_parameter_schema() {
-  const NmpcSettings d;
-  runtime::ParameterSchema schema;
-  schema.add(weights_spec(keys::kStateWeight, as_vector(d.state_weight),
-                          "Q: diagonal weight of (xt, yt, psit, xi, yi, psii, v) minus the "
-                          "reference at every node (paper eq. 9)"));
-  schema.add(weights_spec(keys::kTerminalWeight, as_vector(d.terminal_weight),
-                          "S: diagonal weight of the terminal state error (paper: 10 Q)"));
-  schema.add(weights_spec(keys::kInputRateWeight, as_vector(d.input_rate_weight),
-                          "R: diagonal weight of the input change (d delta_t rad, d delta_i rad, "
-                          "d HP %) per interval"));
-  schema.add(weights_spec(keys::kInputWeight, as_vector(d.input_weight),
-                          "diagonal weight of (delta_t rad, delta_i rad, HP - v_ref / K %) at "
-                          "every node; not part of eq. (9), for the trailer steering that eq. (1) "
-                          "cannot see drift (docs/nmpc.md)"));
-  schema.add(ParameterSpec{.key = keys::kArticulation,
-                           .type = ParameterType::string,
-                           .default_value = std::string("link_yaw"),
-                           .choices = {"link_yaw", "state", "parameter"},
-                           .doc = "the trailer in the prediction: the hitch link's yaw as its "
-                                  "yaw state, beta = psi_t - psi_link, the wheel heading "
-                                  "psi_link - delta_i (link_yaw: delta_i steers the trailer); "
-                                  "beta = psi_t - psi_i - delta_i at every node (state: delta_i "
-                                  "drops out at eta = 1); or the estimate held as in eq. (1) "
-                                  "(parameter; makes delta_i chase beta), docs/nmpc.md"});
-  schema.add(ParameterSpec{.key = keys::kTrailerStart,
-                           .type = ParameterType::string,
-                           .default_value = std::string("hitch"),
-                           .choices = {"hitch", "estimate"},
-                           .doc =
-                               "the trailer position each prediction starts from: placed by "
-                               "the hitch geometry from the estimated tractor pose, beta and "
-                               "the trailer steering (hitch), or the estimate's own (estimate)"});
-  schema.add(real_spec(keys::kTractorSteerMax, d.tractor_steer_max_rad, 0.0, 1.5, "rad",
-                       "|delta_t| bound (paper: 35 deg)"));
-  schema.add(real_spec(keys::kTrailerSteerMax, d.trailer_steer_max_rad, 0.0, 1.5, "rad",
-                       "|delta_i| bound (paper: 25 deg)"));
-  schema.add(real_spec(keys::kHydrostatMin, d.hydrostat_min_pct, -100.0, 100.0, "%",
-                       "lower bound of the hydrostat position"));
-  schema.add(real_spec(keys::kHydrostatMax, d.hydrostat_max_pct, -100.0, 100.0, "%",
-                       "upper bound of the hydrostat position"));
-  add_actuator_specs(schema, d);
-  schema.add(real_spec(keys::kHorizon, d.horizon_s, 0.01, 60.0, "s", "prediction horizon t_h"));
-  schema.add(
-      integer_spec(keys::kIntervals, d.intervals, 1, 200, "shooting intervals N over the horizon"));
-  schema.add(integer_spec(keys::kIntegratorSteps, d.integrator_steps, 1, 50,
-                          "RK4 steps per shooting interval"));
-  schema.add(ParameterSpec{.key = keys::kSolver,
-                           .type = ParameterType::string,
-                           .default_value = std::string("rti"),
-                           .choices = {"rti", "ipopt"},
-                           .doc = "one Gauss-Newton QP per tick (rti), or the NLP solved to "
-                                  "convergence by Ipopt (allocates; for comparison)"});
-  schema.add(ParameterSpec{.key = keys::kQpSolver,
-                           .type = ParameterType::string,
-                           .default_value = d.qp_solver,
-                           .choices = {"riccati_ipm", "sparse_ipm"},
-                           .doc = "QP backend of the RTI"});
-  schema.add(integer_spec(keys::kQpMaxIterations, d.qp_max_iterations, 1, 1000,
-                          "QP iteration limit per tick"));
-  schema.add(real_spec(keys::kQpTolerance, d.qp_tolerance, 1e-14, 1.0, "",
-                       "QP KKT residual tolerance (max-norm)"));
-  schema.add(real_spec(keys::kQpMaxTime, d.qp_max_time_us, 0.0, 1e7, "us",
-                       "wall-time budget of each tick's QP (0: none): when spent, the QP's "
-                       "iterate is used if its dynamics and bounds are met (a degraded tick, "
-                       "status max_time_reached), otherwise the tick fails"));
-  schema.add(ParameterSpec{.key = keys::kQpWarmStart,
-                           .type = ParameterType::boolean,
-                           .default_value = d.qp_warm_start,
-                           .doc = "start each QP from the previous QP's multipliers, shifted "
-                                  "one interval with the guess, and a zero step (false: centred "
-                                  "multipliers every tick, a cold interior point start)"});
-  add_qp_record_specs(schema, d);
-  schema.add(integer_spec(keys::kIpoptMaxIterations, d.ipopt_max_iterations, 1, 100000,
-                          "Ipopt iteration limit per tick"));
-  schema.add(real_spec(keys::kIpoptTolerance, d.ipopt_tolerance, 1e-14, 1.0, "", "Ipopt tol"));
-  schema.add(real_spec(keys::kRecoveryJumpRatio, d.recovery_jump_ratio, 0.0, std::nullopt, "",
-                       "re-initialise by a rollout from the estimate when it jumps by more than "
-                       "this fraction of (predicted path length + recovery.scale_m)"));
-  schema.add(real_spec(keys::kRecoveryScale, d.recovery_scale_m, 0.0, std::nullopt, "m",
-                       "length added to the predicted path length in the jump test"));
-  schema.add(real_spec(keys::kRecoveryYawJump, d.recovery_yaw_jump_rad, 0.0, std::nullopt, "rad",
-                       "re-initialise when a yaw estimate jumps by more than this"));
-  return schema;
+  return nmpc_binding().schema();
 }
 
 std::vector<runtime::ParameterIssue> settings_issues(const NmpcSettings& s, double period_s) {
@@ -273,48 +215,19 @@ std::vector<runtime::ParameterIssue> settings_issues(const NmpcSettings& s, doub
   return issues;
 }
 
-NmpcSettings settings_from(const runtime::ParameterSet& parameters) {
-  NmpcSettings s;
-  copy_array(parameters.reals(keys::kStateWeight), s.state_weight);
-  copy_array(parameters.reals(keys::kTerminalWeight), s.terminal_weight);
-  copy_array(parameters.reals(keys::kInputRateWeight), s.input_rate_weight);
-  copy_array(parameters.reals(keys::kInputWeight), s.input_weight);
-  s.articulation = articulation_from(parameters.string(keys::kArticulation));
-  read_actuators(parameters, s);
-  s.trailer_from_hitch = parameters.string(keys::kTrailerStart) == "hitch";
-  s.tractor_steer_max_rad = parameters.real(keys::kTractorSteerMax);
-  s.trailer_steer_max_rad = parameters.real(keys::kTrailerSteerMax);
-  s.hydrostat_min_pct = parameters.real(keys::kHydrostatMin);
-  s.hydrostat_max_pct = parameters.real(keys::kHydrostatMax);
-  s.horizon_s = parameters.real(keys::kHorizon);
-  s.intervals = static_cast<int>(parameters.integer(keys::kIntervals));
-  s.integrator_steps = static_cast<int>(parameters.integer(keys::kIntegratorSteps));
-  s.solver = parameters.string(keys::kSolver) == "ipopt" ? NlpSolver::ipopt : NlpSolver::rti;
-  s.qp_solver = parameters.string(keys::kQpSolver);
-  s.qp_max_iterations = static_cast<int>(parameters.integer(keys::kQpMaxIterations));
-  s.qp_tolerance = parameters.real(keys::kQpTolerance);
-  s.qp_max_time_us = parameters.real(keys::kQpMaxTime);
-  s.qp_warm_start = parameters.boolean(keys::kQpWarmStart);
-  read_qp_record(parameters, s);
-  s.ipopt_max_iterations = static_cast<int>(parameters.integer(keys::kIpoptMaxIterations));
-  s.ipopt_tolerance = parameters.real(keys::kIpoptTolerance);
-  s.recovery_jump_ratio = parameters.real(keys::kRecoveryJumpRatio);
-  s.recovery_scale_m = parameters.real(keys::kRecoveryScale);
-  s.recovery_yaw_jump_rad = parameters.real(keys::kRecoveryYawJump);
-  return s;
+std::vector<runtime::ParameterIssue> read_settings_issues(const runtime::ParameterSet& parameters,
+                                                          double period_s, NmpcSettings& settings) {
+  NmpcSettings read;
+  std::vector<runtime::ParameterIssue> issues = nmpc_binding().read(parameters, read);
+  if (!issues.empty()) return issues;
+  issues = settings_issues(read, period_s);
+  if (issues.empty()) settings = read;
+  return issues;
 }
 
 runtime::Status read_settings(const runtime::ParameterSet& parameters, double period_s,
                               NmpcSettings& settings) {
-  try {
-    NmpcSettings s = settings_from(parameters);
-    const runtime::Status checked = runtime::issues_status("nmpc", settings_issues(s, period_s));
-    if (!checked) return checked;
-    settings = s;
-    return runtime::Status::ok();
-  } catch (const std::exception& error) {
-    return runtime::Status::error(std::string("nmpc: ") + error.what());
-  }
+  return runtime::issues_status("nmpc", read_settings_issues(parameters, period_s, settings));
 }
 
 }  // namespace furrow::nmpc

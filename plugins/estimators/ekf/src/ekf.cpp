@@ -44,17 +44,23 @@ Eigen::Matrix<double, 1, kAugmentedSize> speed_selection() {
   selection(0, state::v) = 1.0;
   return selection;
 }
+
+/// The prediction's integrator, once `options` passed validate() (so that its message, not the
+/// integrator's, reports a bad period or step count).
+PeriodIntegrator validated_integrator(const EkfOptions& options,
+                                      const model::VehicleConstants& vehicle) {
+  const runtime::Status valid = validate(options);
+  if (!valid) throw std::invalid_argument(valid.message());
+  return make_period_integrator(vehicle, options.period_s, options.rk4_substeps);
+}
 }  // namespace
 
 Ekf::Ekf(const EkfOptions& options, const model::VehicleConstants& vehicle)
     : options_(options),
-      vehicle_(vehicle),
+      integrator_(validated_integrator(options, vehicle)),
       gnss_selection_(gnss_selection()),
       speed_selection_(speed_selection()),
       random_walk_(options, vehicle) {
-  const runtime::Status valid = validate(options);
-  if (!valid) throw std::invalid_argument(valid.message());
-
   const double position = square(options.process_position_m_per_sqrt_s) * options.period_s;
   const double yaw = square(options.process_yaw_rad_per_sqrt_s) * options.period_s;
   const double speed = square(options.process_speed_mps_per_sqrt_s) * options.period_s;
@@ -218,8 +224,7 @@ model::InputVector Ekf::prediction_input(const runtime::Measurement& measurement
 void Ekf::predict(const model::InputVector& input, bool gnss) noexcept {
   AugmentedVector next;
   AugmentedMatrix jacobian;
-  integrate_augmented_with_jacobian(state_, input, beta_rad_, vehicle_, options_.period_s,
-                                    options_.rk4_substeps, next, jacobian);
+  integrate_augmented_with_jacobian(integrator_, state_, input, beta_rad_, next, jacobian);
   AugmentedMatrix noise = process_noise_;
   if (options_.traction == TractionMode::estimated) {
     noise.diagonal().tail<kTractionSize>() = random_walk_.variance(state_, input, gnss);

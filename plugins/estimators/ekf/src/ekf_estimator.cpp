@@ -23,18 +23,15 @@ runtime::ParameterSchema EkfEstimator::schema() {
 std::vector<runtime::ParameterIssue> EkfEstimator::validate(const runtime::ParameterSet& parameters,
                                                             const runtime::PluginContext& context) {
   EkfOptions options;
-  const runtime::Status read = read_options(parameters, context.period_s, options);
-  if (read) return {};
-  constexpr std::string_view kPrefix = "ekf: ";
-  const std::string& text = read.message();
-  return {{"", text.rfind(kPrefix, 0) == 0 ? text.substr(kPrefix.size()) : text}};
+  return read_options(parameters, context.period_s, options);
 }
 
 runtime::Status EkfEstimator::configure(const runtime::ParameterSet& parameters,
                                         const runtime::PluginContext& context) {
   filter_.reset();
   EkfOptions options;
-  runtime::Status read = read_options(parameters, context.period_s, options);
+  runtime::Status read =
+      runtime::issues_status("ekf", read_options(parameters, context.period_s, options));
   if (!read) return read;
   filter_.emplace(options, context.vehicle);
   return runtime::Status::ok();

@@ -32,14 +32,16 @@ runtime::ParameterSchema NmheEstimator::schema() {
 
 std::vector<runtime::ParameterIssue> NmheEstimator::validate(
     const runtime::ParameterSet& parameters, const runtime::PluginContext& context) {
-  return option_issues(parameters, context.period_s);
+  NmheOptions options;
+  return read_options(parameters, context.period_s, options);
 }
 
 runtime::Status NmheEstimator::configure(const runtime::ParameterSet& parameters,
                                          const runtime::PluginContext& context) {
   nmhe_.reset();
   NmheOptions options;
-  runtime::Status read = read_options(parameters, context.period_s, options);
+  runtime::Status read =
+      runtime::issues_status("nmhe", read_options(parameters, context.period_s, options));
   if (!read) return read;
   try {
     nmhe_ = std::make_unique<Nmhe>(options, context.vehicle);

@@ -34,8 +34,10 @@ struct SimSettings {
 
 runtime::ParameterSchema sim_parameter_schema();
 
-/// Fills `settings` from `parameters`; returns every problem (relations between keys, fault
-/// settings), each naming its key, and leaves `settings` unspecified when there are any.
+/// Fills `settings` from `parameters` (absent keys: their defaults); returns every problem, each
+/// naming its key: first the schema's (runtime::parameter_issues: unknown keys, types, ranges,
+/// choices, required element keys), then, on a set that passed them, the relations between
+/// keys and the fault settings. `settings` is unspecified when there are any.
 std::vector<runtime::ParameterIssue> sim_settings_issues(const runtime::ParameterSet& parameters,
                                                          SimSettings& settings);
 

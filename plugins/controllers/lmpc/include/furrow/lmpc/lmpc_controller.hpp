@@ -22,7 +22,7 @@ namespace furrow::lmpc {
 class LmpcController final : public runtime::Controller {
  public:
   static runtime::ParameterSchema schema() { return lmpc_schema(); }
-  /// lmpc_settings_issues of the table for the run's period (what configure() refuses).
+  /// read_lmpc_settings' issues for the run's period (what configure() refuses).
   static std::vector<runtime::ParameterIssue> validate(const runtime::ParameterSet& parameters,
                                                        const runtime::PluginContext& context);
 

@@ -1,15 +1,20 @@
 #pragma once
-// The LMPC's configuration (paper eq. 13 and Sec. IV-B defaults) and its parameter schema.
+// The LMPC's configuration (its member initialisers are the defaults: paper eq. 13 and
+// Sec. IV-B), the parameters bound to it and the checks a schema cannot express.
 
 #include <array>
 #include <string>
 #include <vector>
 
-#include "furrow/runtime/parameters.hpp"
+#include "furrow/runtime/parameter_binding.hpp"
 #include "furrow/runtime/plugin.hpp"
 #include "furrow/runtime/status.hpp"
 
 namespace furrow::lmpc {
+
+/// The condensed QP by the dual active-set method (lmpc_qp.hpp); the other qp_solver choices are
+/// core/ocp's interior point backends (ocp::qp_solver_names).
+inline constexpr const char* kActiveSetSolver = "condensed_active_set";
 
 enum class TrailerPose { hitch_geometry, estimate };
 
@@ -76,14 +81,20 @@ struct LmpcSettings {
   double drift_gain = 0.05;
 };
 
-runtime::ParameterSchema lmpc_schema();
+/// Every parameter, declared once and bound to its member of LmpcSettings (whose initialisers
+/// are the defaults).
+const runtime::ParameterBinding<LmpcSettings>& lmpc_binding();
 
-/// Reads validated parameters; the error names the parameter and the violated relation.
-runtime::Status read_lmpc_settings(const runtime::ParameterSet& parameters, LmpcSettings& settings);
+runtime::ParameterSchema lmpc_schema();
 
 /// What the schema cannot express, each issue naming its key: R > 0, a horizon of at least one
 /// control period.
 std::vector<runtime::ParameterIssue> lmpc_settings_issues(const LmpcSettings& settings,
                                                           double period_s);
+
+/// Reads `parameters` (absent keys: their defaults) into `settings` and checks the result
+/// (lmpc_settings_issues); every issue names its key. `settings` is set only when there are none.
+std::vector<runtime::ParameterIssue> read_lmpc_settings(const runtime::ParameterSet& parameters,
+                                                        double period_s, LmpcSettings& settings);
 
 }  // namespace furrow::lmpc

@@ -27,10 +27,11 @@ namespace furrow::nmpc {
 class NmpcController final : public runtime::Controller {
  public:
   static runtime::ParameterSchema schema() { return nmpc_parameter_schema(); }
-  /// settings_issues of the table for the run's period (what configure() refuses).
+  /// read_settings_issues of the table for the run's period (what configure() refuses).
   static std::vector<runtime::ParameterIssue> validate(const runtime::ParameterSet& parameters,
                                                        const runtime::PluginContext& context) {
-    return settings_issues(settings_from(parameters), context.period_s);
+    NmpcSettings settings;
+    return read_settings_issues(parameters, context.period_s, settings);
   }
 
   runtime::Status configure(const runtime::ParameterSet& parameters,

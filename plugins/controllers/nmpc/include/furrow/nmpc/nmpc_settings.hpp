@@ -1,13 +1,13 @@
 #pragma once
-// Every option of the "nmpc" controller, its parameter schema (defaults: the paper's eq. 9 and
-// Sec. III-B) and the reading of a validated ParameterSet into it.
+// Every option of the "nmpc" controller (its member initialisers are the defaults: the paper's
+// eq. 9 and Sec. III-B), the parameters bound to them and the checks a schema cannot express.
 
 #include <array>
 #include <string>
 #include <vector>
 
 #include "furrow/ocp/vehicle_kinematics.hpp"
-#include "furrow/runtime/parameters.hpp"
+#include "furrow/runtime/parameter_binding.hpp"
 #include "furrow/runtime/plugin.hpp"
 #include "furrow/runtime/status.hpp"
 
@@ -121,18 +121,23 @@ inline constexpr const char* kRecoveryScale = "recovery.scale_m";
 inline constexpr const char* kRecoveryYawJump = "recovery.yaw_jump_rad";
 }  // namespace keys
 
-runtime::ParameterSchema nmpc_parameter_schema();
+/// Every parameter, declared once and bound to its member of NmpcSettings (whose initialisers
+/// are the defaults).
+const runtime::ParameterBinding<NmpcSettings>& nmpc_binding();
 
-/// The settings read from `parameters` (validated against the schema), unchecked; throws
-/// std::out_of_range naming a key the set lacks.
-NmpcSettings settings_from(const runtime::ParameterSet& parameters);
+runtime::ParameterSchema nmpc_parameter_schema();
 
 /// What the schema cannot express, each issue naming its key: R > 0, the hydrostat bounds in
 /// order, the control period a whole number of shooting intervals (the warm start shifts by
 /// whole intervals), lags the RK4 step can integrate, a QP record only with the RTI.
 std::vector<runtime::ParameterIssue> settings_issues(const NmpcSettings& settings, double period_s);
 
-/// settings_from, then settings_issues as one error ("nmpc: key: message; ...").
+/// Reads `parameters` (absent keys: their defaults) into `settings` and checks the result
+/// (settings_issues); every issue names its key. `settings` is set only when there are none.
+std::vector<runtime::ParameterIssue> read_settings_issues(const runtime::ParameterSet& parameters,
+                                                          double period_s, NmpcSettings& settings);
+
+/// read_settings_issues as one error ("nmpc: key: message; ...").
 runtime::Status read_settings(const runtime::ParameterSet& parameters, double period_s,
                               NmpcSettings& settings);
 

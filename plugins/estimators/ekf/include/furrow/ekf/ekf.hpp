@@ -96,7 +96,7 @@ class Ekf {
   bool estimate_is_finite() const noexcept;
 
   EkfOptions options_;
-  model::VehicleConstants vehicle_;
+  PeriodIntegrator integrator_;  ///< Constructed from validated options.
   Eigen::Matrix<double, 4, kAugmentedSize> gnss_selection_;
   Eigen::Matrix<double, 1, kAugmentedSize> speed_selection_;
   AugmentedMatrix process_noise_;  ///< The model states' part; the traction's is set per tick.

@@ -14,7 +14,7 @@ namespace furrow::ekf {
 class EkfEstimator final : public runtime::Estimator {
  public:
   static runtime::ParameterSchema schema();
-  /// read_options' refusal, at the [estimator] table (what configure() refuses).
+  /// read_options' issues, each at its key (what configure() refuses).
   static std::vector<runtime::ParameterIssue> validate(const runtime::ParameterSet& parameters,
                                                        const runtime::PluginContext& context);
 

@@ -1,7 +1,11 @@
 #pragma once
-// Everything the filter is configured with, in SI units, and its validation. The option
-// names in messages are the plugin's parameter keys (see keys below and docs/ekf.md).
+// Everything the filter is configured with, in SI units (the member initialisers are the
+// plugin's defaults), and the checks its schema cannot express. Messages name the plugin's
+// parameter keys (see keys below and docs/ekf.md).
 
+#include <vector>
+
+#include "furrow/runtime/plugin.hpp"
 #include "furrow/runtime/status.hpp"
 
 namespace furrow::ekf {
@@ -113,7 +117,12 @@ inline constexpr double kMinTractionBound = 0.01;
 inline constexpr double kMinGateProbability = 0.5;
 inline constexpr double kMaxGateProbability = 0.999999;
 
-/// Ok, or an error naming the first offending key, its value and the violated bound.
+/// What the schema cannot express, each issue naming its key: a control period > 0, the
+/// traction bounds in order, the initial traction within them.
+std::vector<runtime::ParameterIssue> relation_issues(const EkfOptions& options);
+
+/// Ok, or every issue of options built in code: the schema's ranges (ekf_binding) and
+/// relation_issues, as one error ("ekf: key: message; ...").
 runtime::Status validate(const EkfOptions& options);
 
 }  // namespace furrow::ekf

@@ -14,7 +14,7 @@ namespace furrow::nmhe {
 class NmheEstimator final : public runtime::Estimator {
  public:
   static runtime::ParameterSchema schema();
-  /// option_issues of the table for the run's period (what configure() refuses).
+  /// read_options' issues for the run's period, each at its key (what configure() refuses).
   static std::vector<runtime::ParameterIssue> validate(const runtime::ParameterSet& parameters,
                                                        const runtime::PluginContext& context);
 

@@ -1,10 +1,11 @@
 #pragma once
-// Everything the NMHE is configured with (paper Sec. III-A defaults), and its validation.
+// Everything the NMHE is configured with (the member initialisers are the plugin's defaults,
+// paper Sec. III-A), and the checks its schema cannot express.
 // Messages name the plugin's parameter keys (see keys below and docs/nmhe.md).
 
 #include <array>
-#include <optional>
 #include <string>
+#include <vector>
 
 #include "furrow/runtime/plugin.hpp"
 #include "furrow/runtime/status.hpp"
@@ -113,11 +114,12 @@ struct NmheOptions {
 inline constexpr int kMaxIntervals = 200;
 inline constexpr int kMaxRk4Steps = 64;
 
-/// The first offending key and what is wrong with it: horizon not a whole number (1..200) of
-/// periods, a non-positive sigma or D_update entry, an unknown QP solver, and so on.
-std::optional<runtime::ParameterIssue> first_issue(const NmheOptions& options);
+/// What the schema cannot express, each issue naming its key: a control period > 0 and a
+/// horizon that is a whole number (1..200) of them.
+std::vector<runtime::ParameterIssue> relation_issues(const NmheOptions& options);
 
-/// first_issue as a Status ("nmhe: key: message").
+/// Ok, or every issue of options built in code: the schema's ranges and choices (nmhe_binding)
+/// and relation_issues, as one error ("nmhe: key: message; ...").
 runtime::Status validate(const NmheOptions& options);
 
 }  // namespace furrow::nmhe
