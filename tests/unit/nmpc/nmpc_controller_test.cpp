@@ -131,7 +131,8 @@ TEST(NmpcController, ReportsAnUnknownQpSolverAtConfiguration) {
   NmpcController controller;
   const runtime::Status status = controller.configure(parameters, context_for(circle));
   ASSERT_FALSE(status);
-  EXPECT_EQ(status.message(), "nmpc: qp_solver = \"qpoases\" is not a known QP solver");
+  EXPECT_EQ(status.message(),
+            "nmpc: qp_solver: \"qpoases\" is not one of: \"riccati_ipm\", \"sparse_ipm\"");
 }
 
 TEST(NmpcController, IpoptModeSolvesTheSameProblemToConvergence) {
