@@ -102,6 +102,24 @@ TEST_F(CheckRefusesWhatRunRefuses, NmheHorizonNotAWholeNumberOfPeriods) {
                                          "controller]\ntype = \"pure_pursuit\"\n"));
 }
 
+TEST_F(CheckRefusesWhatRunRefuses, EkfTractionBoundsOutOfOrderAtTheirKeys) {
+  // Each issue at its key's line and column; a key the file does not set, at its table.
+  const std::string config =
+      write("ekf.toml", kWetScenario +
+                            "\n[estimator]\ntype = \"ekf\"\nbounds.traction_min = 0.8\n"
+                            "bounds.traction_max = 0.6\n\n[controller]\ntype = \"pure_pursuit\"\n");
+  EXPECT_EQ(refused_by_both(config),
+            (std::vector<std::string>{
+                config + ":5:8: estimator.bounds.traction_min: 0.8 must be < "
+                         "bounds.traction_max = 0.6",
+                config + ":3:2: estimator.initial.traction: 1.0 must lie in [bounds.traction_min, "
+                         "bounds.traction_max] = [0.8, 0.6]"}));
+  passes_check(write("ekf_ok.toml", kWetScenario +
+                                        "\n[estimator]\ntype = \"ekf\"\nbounds.traction_min = "
+                                        "0.6\nbounds.traction_max = 0.8\ninitial.traction = 0.7\n\n"
+                                        "[controller]\ntype = \"pure_pursuit\"\n"));
+}
+
 TEST_F(CheckRefusesWhatRunRefuses, LmpcHorizonShorterThanOnePeriod) {
   const std::string config =
       write("lmpc.toml", kWetScenario +
