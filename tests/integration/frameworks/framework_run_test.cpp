@@ -362,17 +362,39 @@ TEST(FrameworkComparison, TheEkfsEstimatedTractionHalvesItsCurveErrorAndTheNmheS
   EXPECT_LT(n.trailer_mean, e.trailer_mean);
 }
 
-TEST(FrameworkComparison, NmheNmpcTracksBetterThanEkfIslLmpc) {
+/// The paper's Sec. IV controller: an ISL-LMPC whose transforms assume full traction. (With the
+/// paper's EKF as well, which learns no traction, the curves are 0.7 m off: too weak a yardstick.)
+const FrameworkRun& papers_ekf_lmpc_run() {
+  return run_of("ekf_lmpc", "controller.use_traction_estimates=false");
+}
+
+TEST(FrameworkComparison, NmheNmpcTracksBetterThanThePapersEkfIslLmpc) {
   const FrameworkRun& nmhe_nmpc = run_of("nmhe_nmpc");
-  const FrameworkRun& ekf_lmpc = run_of("ekf_lmpc");
+  const FrameworkRun& ekf_lmpc = papers_ekf_lmpc_run();
   ASSERT_EQ(nmhe_nmpc.result.exit_code, 0) << nmhe_nmpc.result.err;
   ASSERT_EQ(ekf_lmpc.result.exit_code, 0) << ekf_lmpc.result.err;
   const Tracking n = tracking_of(nmhe_nmpc), l = tracking_of(ekf_lmpc);
-  // The paper's finding (Sec. V) on the curves, both bodies. Measured: tractor 20.8 / 9.7 cm
-  // against 21.8 / 14.7 cm, trailer 20.7 / 7.4 cm against 21.8 / 15.7 cm: alike on the
-  // straights, whose means both carry the standing start, under 0.7 times on the curves.
+  std::printf("EKF + the paper's ISL-LMPC: tractor %.3f / %.3f m, trailer %.3f / %.3f m\n",
+              l.tractor_straight, l.tractor_curve, l.trailer_straight, l.trailer_curve);
+  // The paper's finding (Sec. V) on the curves, both bodies. Measured: tractor 9.7 against
+  // 14.7 cm, trailer 7.4 against 15.7 cm.
   EXPECT_LT(n.tractor_curve, 0.7 * l.tractor_curve);
   EXPECT_LT(n.trailer_curve, 0.7 * l.trailer_curve);
+}
+
+TEST(FrameworkComparison, TheLearntTractionCutsTheIslLmpcsCurveError) {
+  const FrameworkRun& learnt = run_of("ekf_lmpc");
+  const FrameworkRun& paper = papers_ekf_lmpc_run();
+  ASSERT_EQ(learnt.result.exit_code, 0) << learnt.result.err;
+  ASSERT_EQ(paper.result.exit_code, 0) << paper.result.err;
+  const Tracking e = tracking_of(learnt), p = tracking_of(paper);
+  std::printf("EKF (learnt traction) + ISL-LMPC: tractor %.3f / %.3f m, trailer %.3f / %.3f m\n",
+              e.tractor_straight, e.tractor_curve, e.trailer_straight, e.trailer_curve);
+  // The shipped ekf_lmpc inverts its transforms with the EKF's mu, kappa, eta; the paper's
+  // version (the negative control) with 1, which the wet patches' kappa 0.7 make understeer.
+  // Measured: tractor 10.1 against 14.7 cm, trailer 8.8 against 15.7 cm.
+  EXPECT_LT(e.tractor_curve, 0.8 * p.tractor_curve);
+  EXPECT_LT(e.trailer_curve, 0.7 * p.trailer_curve);
 }
 
 }  // namespace

@@ -392,6 +392,50 @@ TEST(LmpcController, WithLearnedTractionTheCommandRealisesTheWantedVirtualInput)
   EXPECT_LT(tractor_virtual_input_miss(false, Traction{}), 1e-9);
 }
 
+/// The across-track input-change weight of the QP that a tick on the first arc uses, with the
+/// vehicle at wheel speed `speed_mps` and a learnt (mu, kappa, eta) = (1, kappa, 1).
+double steering_change_weight(double speed_mps, double kappa) {
+  const fm::VehicleConstants vehicle{};
+  const reference::Figure8Reference figure8(reference::Figure8Options{}, vehicle);
+  fr::PluginContext context;
+  context.reference = &figure8;
+  fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  parameters.set("use_traction_estimates", true);
+  parameters.set("start_hold_distance_m", 0.0);
+  LmpcController controller;
+  EXPECT_TRUE(controller.configure(parameters, context));
+  EXPECT_TRUE(controller.activate());
+  fr::Estimate estimate;
+  estimate.state = figure8.at(30.0).state;
+  estimate.state(fm::state::v) = speed_mps;
+  estimate.parameters << 1.0, kappa, 1.0, 0.0;
+  estimate.traction_estimated = true;
+  fr::Command previous;
+  previous.input << 0.2, 0.0, 62.0;
+  fr::Command command;
+  EXPECT_TRUE(controller.feedback({30.0, &estimate, &figure8, &previous}, command).usable());
+  return controller.qp().qp().R.front()(1, 1);
+}
+
+TEST(LmpcController, PricesAChangeOfSteeringAngleTheSameAtEverySpeedAndSideTraction) {
+  // One radian of steering change moves the across-track virtual input by kappa w^2 / L, so the
+  // price of that radian is the weight times (kappa w^2)^2. The bank's speeds are 10 % apart,
+  // each price within (1.05)^4 of the exact one, so two prices agree within a factor 1.1^4.
+  const double grid = std::pow(1.1, 4);
+  const double price_at_full = steering_change_weight(1.0, 1.0);
+  for (double speed_mps : {0.6, 1.0, 1.4}) {
+    for (double kappa : {1.0, 0.7, 0.5}) {
+      const double price =
+          steering_change_weight(speed_mps, kappa) * std::pow(kappa * speed_mps * speed_mps, 2);
+      EXPECT_LE(std::abs(std::log(price / price_at_full)), std::log(grid))
+          << "w " << speed_mps << ", kappa " << kappa;
+    }
+  }
+  // Negative control: the weight of full traction at kappa 0.5 prices the radian at a quarter.
+  const double unscheduled = steering_change_weight(1.0, 1.0) * std::pow(0.5, 2);
+  EXPECT_GT(std::abs(std::log(unscheduled / price_at_full)), std::log(grid));
+}
+
 }  // namespace
 }  // namespace furrow::lmpc
 

@@ -209,7 +209,10 @@ bool LmpcController::solve_in_heading_frame(const fm::StateVector& x, const Virt
                                             const VirtualInput& drift,
                                             const TractorBoundInputs& bounds,
                                             VirtualInput& u_z) noexcept {
-  qp_ = qp_for_speed(bounds.ground_speed_mps);
+  // The across-track virtual input is w^2 tan(kappa delta) / L: one change of steering angle
+  // moves it by kappa w^2 / L, so the weight that prices that change is the one scheduled for
+  // the speed w sqrt(kappa) (on ground at kappa 0.5 the same virtual change is twice the angle).
+  qp_ = qp_for_speed(bounds.ground_speed_mps * std::sqrt(bounds.traction.kappa));
   const double c = std::cos(x(fm::state::psit));
   const double s = std::sin(x(fm::state::psit));
   LinearState state = to_linear_state<double>(x, bounds.traction.mu);

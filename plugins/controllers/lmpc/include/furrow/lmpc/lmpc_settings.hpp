@@ -68,9 +68,10 @@ struct LmpcSettings {
   /// From the standing start the steering is held straight until the vehicle has driven this
   /// far: at rest the heading is unobservable and needs a stretch of track to be found.
   double start_hold_distance_m = 1.0;
-  /// The tractor's across-track weight input_change_weights[1] holds at this ground speed; at w
-  /// it is scaled by (this / w)^4, so it weighs the same change of steering angle at every speed
-  /// (the across-track virtual input is w^2 tan(kappa delta^t) / L^t). 0: not scheduled.
+  /// The tractor's across-track weight input_change_weights[1] holds at this ground speed and
+  /// full side traction; at w and kappa it is scaled by (this / (w sqrt(kappa)))^4, so it weighs
+  /// the same change of steering angle at every speed and traction (the across-track virtual
+  /// input is w^2 tan(kappa delta^t) / L^t). 0: not scheduled.
   double steering_weight_speed_mps = 1.0;
   /// Share of each tick's position residual the drift d takes (offset-free tracking); 0: off.
   double drift_gain = 0.05;
