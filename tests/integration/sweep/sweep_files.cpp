@@ -1,6 +1,7 @@
 #include "sweep_files.hpp"
 
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 namespace furrow::testing {
@@ -8,6 +9,11 @@ namespace furrow::testing {
 void write_text_file(const std::string& path, const std::string& text) {
   std::ofstream file(path, std::ios::trunc);
   file << text;
+}
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream file(path);
+  return std::string(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
 }
 
 namespace {

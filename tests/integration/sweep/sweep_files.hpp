@@ -9,6 +9,8 @@
 namespace furrow::testing {
 
 void write_text_file(const std::string& path, const std::string& text);
+/// The whole file; "" when it cannot be read.
+std::string read_text_file(const std::string& path);
 
 struct CsvTable {
   std::vector<std::string> header;
