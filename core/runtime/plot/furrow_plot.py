@@ -1,10 +1,11 @@
-"""`furrow plot`: the paper's Fig. 4 for one or several runs, overlaid, and box plots of the
-tracking error per cell for a sweep directory (docs/plots.md).
+"""`furrow plot`: the paper's Fig. 4 for one or several runs, overlaid, and for a sweep directory
+the envelope map (a scenario cell per row, a strategy per column) and box plots of the tracking
+error per cell (docs/compare.md).
 
     python3 furrow_plot.py --out DIR [--svg] DIR...
 
-Writes DIR/fig4.png (and .svg), DIR/sweep_boxplots.png for sweep directories, and
-DIR/plots.json listing each file with its pixel size and panel count. Exit status: 0 written,
+Writes DIR/fig4.png (and .svg), DIR/sweep_envelope.png and DIR/sweep_boxplots.png for sweep
+directories, and DIR/plots.json listing each file with its pixel size and panel count. Exit status: 0 written,
 11 a run's file or column is missing or malformed, 10 matplotlib is not installed."""
 
 import argparse
@@ -18,6 +19,8 @@ import furrow_runs as fr
 EXIT_NO_MATPLOTLIB = 10
 FIG4_SIZE_IN = (15.0, 9.0)
 SWEEP_SIZE_IN = (12.0, 5.0)
+ENVELOPE_COLUMN_IN, ENVELOPE_ROW_IN, ENVELOPE_MARGIN_IN = 2.4, 0.42, (4.6, 1.6)
+ENVELOPE_SCALE_CM = (1.0, 100.0)  # The envelope map's colour scale (log), cm.
 DPI = 100  # 1500 x 900 px for Fig. 4, 1200 x 500 px for the box plots.
 
 
@@ -177,6 +180,96 @@ def sweep_boxplots(plt, directory):
     return figure, 2
 
 
+def _worst_mean_cm(figures):
+    """The worst seed's largest after-start mean, tractor or trailer, straight or curve, in cm."""
+    worst = None
+    for body in ("tractor", "trailer"):
+        for segment in ("straight_mean_m", "curve_mean_m"):
+            figure = figures.get(f"tracking.after_start.{body}.{segment}") or {}
+            value = figure.get("worst")
+            if isinstance(value, (int, float)) and math.isfinite(value):
+                worst = value if worst is None else max(worst, value)
+    return None if worst is None else 100.0 * worst
+
+
+def _worst_max_cm(figures):
+    values = [(figures.get(f"tracking.after_start.{body}.max_m") or {}).get("worst")
+              for body in ("tractor", "trailer")]
+    values = [v for v in values if isinstance(v, (int, float)) and math.isfinite(v)]
+    return 100.0 * max(values) if values else None
+
+
+def _envelope_grid(summary, path):
+    """(row labels, strategies, {(row, strategy): cell}) from a sweep's summary.json."""
+    cells = summary.get("cells")
+    if not isinstance(cells, list) or not cells:
+        raise fr.RunDataError(f"{path}: no 'cells' (needed for the envelope map)")
+    rows, strategies, grid = [], [], {}
+    for cell in cells:
+        keys = cell.get("keys") or {}
+        label = cell.get("scenario", "?") + "".join(
+            f"\n{k.split('.')[-1]}={v}" for k, v in sorted(keys.items()))
+        if label not in rows:
+            rows.append(label)
+        if cell.get("strategy") not in strategies:
+            strategies.append(cell.get("strategy"))
+        grid[(label, cell.get("strategy"))] = cell
+    return rows, strategies, grid
+
+
+def _envelope_text(cell):
+    mean_cm, max_cm = _worst_mean_cm(cell["figures"]), _worst_max_cm(cell["figures"])
+    text = "-" if mean_cm is None else f"{mean_cm:.1f}"
+    if max_cm is not None:
+        text += f" ({max_cm:.0f})"
+    troubles = []
+    if cell.get("left_track"):
+        troubles.append(f"left {cell['left_track']}/{cell['runs']}")
+    if cell.get("failed"):
+        troubles.append(f"failed {cell['failed']}/{cell['runs']}")
+    return text + ("\n" + ", ".join(troubles) if troubles else "")
+
+
+def sweep_envelope(plt, directory):
+    """The envelope at a glance: the colour is the worst seed's largest after-start mean (cm, log
+    scale); each square reads mean (max) in cm, and the runs that left the track or failed.
+    Cells beyond the traction-limited speed (not reachable) are hatched."""
+    from matplotlib.colors import LogNorm
+    path = os.path.join(directory, "summary.json")
+    with open(path) as handle:
+        rows, strategies, grid = _envelope_grid(json.load(handle), path)
+    size = (ENVELOPE_MARGIN_IN[0] + ENVELOPE_COLUMN_IN * len(strategies),
+            ENVELOPE_MARGIN_IN[1] + ENVELOPE_ROW_IN * len(rows))
+    figure, axis = plt.subplots(figsize=size, dpi=DPI)
+    norm = LogNorm(*ENVELOPE_SCALE_CM)
+    colours = plt.get_cmap("RdYlGn_r")
+    for i, row in enumerate(rows):
+        for j, strategy in enumerate(strategies):
+            cell = grid.get((row, strategy))
+            if cell is None:
+                continue
+            mean_cm = _worst_mean_cm(cell["figures"])
+            shade = colours(norm(min(max(mean_cm, ENVELOPE_SCALE_CM[0]), ENVELOPE_SCALE_CM[1])))\
+                if mean_cm is not None else (0.85, 0.85, 0.85, 1.0)
+            axis.add_patch(plt.Rectangle((j, i), 1, 1, facecolor=shade, edgecolor="white",
+                                         hatch=None if cell.get("reachable") else "//"))
+            luminance = 0.299 * shade[0] + 0.587 * shade[1] + 0.114 * shade[2]
+            axis.text(j + 0.5, i + 0.5, _envelope_text(cell), ha="center", va="center",
+                      fontsize=7, color="white" if luminance < 0.45 else "black")
+    axis.set_xlim(0, len(strategies))
+    axis.set_ylim(len(rows), 0)
+    axis.set_xticks([j + 0.5 for j in range(len(strategies))], strategies)
+    axis.xaxis.tick_top()
+    axis.set_yticks([i + 0.5 for i in range(len(rows))], rows, fontsize=7)
+    axis.tick_params(length=0)
+    bar = figure.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=colours), ax=axis, shrink=0.6)
+    bar.set_label("worst seed's largest mean error after the start (cm)")
+    axis.set_title("envelope: mean (max) error after the start, cm; hatched = not reachable",
+                   fontsize=9, pad=24)
+    figure.tight_layout()
+    return figure, 1
+
+
 def save(figure, panels, out, stem, svg, written):
     path = os.path.join(out, stem + ".png")
     figure.savefig(path, dpi=DPI)
@@ -195,8 +288,10 @@ def draw_all(plt, directories, out, svg):
     if runs:
         save(*fig4(plt, runs), out, "fig4", svg, written)
     for index, directory in enumerate(sweeps):
-        stem = "sweep_boxplots" if len(sweeps) == 1 else f"sweep_boxplots_{index + 1}"
-        save(*sweep_boxplots(plt, directory), out, stem, svg, written)
+        suffix = "" if len(sweeps) == 1 else f"_{index + 1}"
+        if os.path.exists(os.path.join(directory, "summary.json")):
+            save(*sweep_envelope(plt, directory), out, "sweep_envelope" + suffix, svg, written)
+        save(*sweep_boxplots(plt, directory), out, "sweep_boxplots" + suffix, svg, written)
     return written
 
 

@@ -61,7 +61,7 @@ TEST(FurrowPlot, OneAndSeveralRunsGiveFig4WithSixPanelsAt1500By900) {
   EXPECT_GT(std::filesystem::file_size(root + "/both/fig4.svg"), 20000u);
 }
 
-TEST(FurrowPlot, SweepDirectoryGivesBoxPlotsPerCell) {
+TEST(FurrowPlot, SweepDirectoryGivesTheEnvelopeMapAndBoxPlotsPerCell) {
   const std::string root = temporary_directory("plot-sweep");
   std::ofstream(root + "/tiny.toml")
       << "strategies = [\"" << FURROW_SOURCE_DIR << "/configs/ekf_pure_pursuit.toml\"]\n"
@@ -77,6 +77,20 @@ TEST(FurrowPlot, SweepDirectoryGivesBoxPlotsPerCell) {
   EXPECT_EQ(size.height, 500u);
   EXPECT_EQ(json_number(read_file(root + "/plots/plots.json"), {"sweep_boxplots.png", "panels"}),
             2.0);
+  // The envelope map: a row per scenario cell (2), a column per strategy (1), one panel.
+  const PngSize map = png_size(root + "/plots/sweep_envelope.png");
+  EXPECT_EQ(map.width, 700u);
+  EXPECT_EQ(map.height, 244u);
+  EXPECT_EQ(json_number(read_file(root + "/plots/plots.json"), {"sweep_envelope.png", "panels"}),
+            1.0);
+  // A summary.json without its cells is named, with exit code 11.
+  std::ofstream(root + "/sweep/summary.json", std::ios::trunc) << "{\"runs\": 4}\n";
+  const ProcessResult broken = run_furrow({"plot", root + "/sweep", "--out", root + "/plots2"});
+  EXPECT_EQ(broken.exit_code, 11);
+  EXPECT_TRUE(contains(broken.err, "furrow plot: " + root +
+                                       "/sweep/summary.json: no 'cells' (needed for the envelope "
+                                       "map)"))
+      << broken.err;
 }
 
 TEST(FurrowPlot, RunWithPlotDrawsTheRunsFigures) {
