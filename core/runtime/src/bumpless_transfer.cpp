@@ -19,7 +19,8 @@ bool limit_step(double from, double step, double& target) noexcept {
 
 BumplessTransfer::BumplessTransfer(const CommandBounds& bounds, double period_s) noexcept
     : tractor_step_rad_(bounds.tractor_steer_rate_rad_per_s * period_s),
-      trailer_step_rad_(bounds.trailer_steer_rate_rad_per_s * period_s) {}
+      trailer_step_rad_(bounds.trailer_steer_rate_rad_per_s * period_s),
+      hydrostat_rise_pct_(bounds.hydrostat_rate_pct_per_s * period_s) {}
 
 bool BumplessTransfer::apply(int source, const Command& previous, Command& command) noexcept {
   if (source != source_) transferring_ = true;
@@ -29,6 +30,12 @@ bool BumplessTransfer::apply(int source, const Command& previous, Command& comma
                           command.input(model::input::delta_t));
   moved |= limit_step(previous.input(model::input::delta_i), trailer_step_rad_,
                       command.input(model::input::delta_i));
+  double& hp = command.input(model::input::hp);
+  const double highest_pct = previous.input(model::input::hp) + hydrostat_rise_pct_;
+  if (hp > highest_pct) {
+    hp = highest_pct;
+    moved = true;
+  }
   // The transfer ends on the first tick the source's own command is within one step.
   transferring_ = moved;
   return moved;

@@ -263,6 +263,15 @@ ParameterSchema vehicle_schema() {
               .maximum = 100.0,
               .unit = "rad/s",
               .doc = "Trailer steering rate limit (the sim's default); ramped likewise."});
+  schema.add({.key = "hydrostat_rate_limit_pct_per_s",
+              .type = ParameterType::real,
+              .default_value = bounds.hydrostat_rate_pct_per_s,
+              .minimum = 0.001,
+              .maximum = 1e4,
+              .unit = "%/s",
+              .doc = "Hydrostat rate limit (the sim's default): after a switch between "
+                     "controllers the core ramps a rising hydrostat command at this rate (a "
+                     "falling one passes: less drive is the safe side)."});
   return schema;
 }
 
@@ -432,6 +441,7 @@ CommandBounds command_bounds_from(const ParameterSet& vehicle_values) {
   bounds.trailer_steer_limit_rad = vehicle_values.real("trailer_steer_limit_rad");
   bounds.tractor_steer_rate_rad_per_s = vehicle_values.real("tractor_steer_rate_limit_rad_per_s");
   bounds.trailer_steer_rate_rad_per_s = vehicle_values.real("trailer_steer_rate_limit_rad_per_s");
+  bounds.hydrostat_rate_pct_per_s = vehicle_values.real("hydrostat_rate_limit_pct_per_s");
   return bounds;
 }
 

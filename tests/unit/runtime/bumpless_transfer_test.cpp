@@ -1,6 +1,7 @@
 // The bumpless transfer alone: after a change of the command's source each steering command
-// moves at most rate limit x period per tick until the new source's command is reached; with
-// no switch the command passes unchanged; the hydrostat is never ramped.
+// moves at most rate limit x period per tick until the new source's command is reached, and a
+// rising hydrostat likewise; a falling hydrostat passes; with no switch the command passes
+// unchanged.
 
 #include "bumpless_transfer.hpp"
 
@@ -35,11 +36,11 @@ TEST(BumplessTransfer, ASwitchRampsEachSteeringAtItsRateUntilTheSourceIsReached)
   const double expected_tractor[] = {0.2, 0.1, 0.0, -0.1, -0.1};
   const double expected_trailer[] = {0.05, 0.0, -0.05, -0.1, -0.1};
   for (int k = 0; k < 5; ++k) {
-    rt::Command command = steering(-0.1, -0.1, 80.0);  // The fallback's, from the first tick.
+    rt::Command command = steering(-0.1, -0.1, 50.0);  // The fallback's, from the first tick.
     (void)transfer.apply(1, previous, command);
     EXPECT_NEAR(command.input(0), expected_tractor[k], 1e-12) << "tick " << k;
     EXPECT_NEAR(command.input(1), expected_trailer[k], 1e-12) << "tick " << k;
-    EXPECT_EQ(command.input(2), 80.0) << "the hydrostat is not ramped";
+    EXPECT_EQ(command.input(2), 50.0) << "the hydrostat at the same 50 % is not touched";
     previous = command;
   }
   EXPECT_FALSE(transfer.transferring());
@@ -47,6 +48,29 @@ TEST(BumplessTransfer, ASwitchRampsEachSteeringAtItsRateUntilTheSourceIsReached)
   rt::Command jump = steering(0.4, 0.2);
   EXPECT_FALSE(transfer.apply(1, previous, jump));
   EXPECT_EQ(jump.input(0), 0.4);
+}
+
+TEST(BumplessTransfer, ARisingHydrostatIsRampedAtItsRateAndAFallingOnePasses) {
+  rt::CommandBounds bounds;  // 50 %/s: 10 % per 0.2 s tick.
+  rt::BumplessTransfer transfer(bounds, 0.2);
+  rt::Command previous = steering(0.0, 0.0, 0.0);  // The hold command's hydrostat.
+  const double expected_pct[] = {10.0, 20.0, 30.0, 35.0, 35.0};
+  for (int k = 0; k < 5; ++k) {
+    rt::Command command = steering(0.0, 0.0, 35.0);  // The fallback asks for 35 % at once.
+    const bool ramped = transfer.apply(1, previous, command);
+    EXPECT_NEAR(command.input(2), expected_pct[k], 1e-12) << "tick " << k;
+    EXPECT_EQ(ramped, k < 3) << "tick " << k;
+    previous = command;
+  }
+  EXPECT_FALSE(transfer.transferring());
+  // A switch to a source that wants less drive: the hydrostat falls at once.
+  rt::Command slower = steering(0.0, 0.0, 0.0);
+  EXPECT_FALSE(transfer.apply(-1, previous, slower));
+  EXPECT_EQ(slower.input(2), 0.0);
+  // Negative control: without a switch the same rise passes unramped.
+  rt::Command rise = steering(0.0, 0.0, 90.0);
+  EXPECT_FALSE(transfer.apply(-1, slower, rise));
+  EXPECT_EQ(rise.input(2), 90.0);
 }
 
 TEST(BumplessTransfer, TheSwitchBackIsRampedToo) {

@@ -57,9 +57,11 @@ TEST(PhaseDeadline, ALateFeedbackIsReplacedByTheFallbackAndCounted) {
 
   const auto& written = run.doubles.hardware.written;
   ASSERT_EQ(written.size(), 11u);
+  // Back on the primary the hydrostat rises from the hold's 0 at 50 %/s, 20 % per 0.4 s tick.
+  const double expected_hp_pct[] = {50.0, 50.0, 50.0, 0.0, 0.0, 0.0, 20.0, 40.0, 50.0, 50.0};
   for (std::size_t k = 0; k < 10; ++k) {
     const bool late = k >= 3 && k <= 5;
-    EXPECT_EQ(written[k].input(model::input::hp), late ? 0.0 : 50.0) << k;
+    EXPECT_EQ(written[k].input(model::input::hp), expected_hp_pct[k]) << k;
     EXPECT_EQ(cell(run, k, "phase_deadline_miss"), late ? "1" : "0") << k;
     EXPECT_EQ(cell(run, k, "fallback"), late ? "1" : "0") << k;
     EXPECT_EQ(cell(run, k, "ctl_result"), "0") << k;

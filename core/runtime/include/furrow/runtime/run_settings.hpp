@@ -28,6 +28,7 @@ struct CommandBounds {
   double hydrostat_max_pct = 100.0;
   double tractor_steer_rate_rad_per_s = 0.5;
   double trailer_steer_rate_rad_per_s = 0.5;
+  double hydrostat_rate_pct_per_s = 50.0;  ///< Rises faster than this are ramped at a switch.
 };
 
 struct RunSettings {
