@@ -394,7 +394,7 @@ double steering_change_weight(double speed_mps, double kappa) {
   const reference::Figure8Reference figure8(reference::Figure8Options{}, vehicle);
   fr::PluginContext context;
   context.reference = &figure8;
-  fr::ParameterSet parameters = defaults_of(LmpcController::schema());
+  fr::ParameterSet parameters = fr::defaults(LmpcController::schema());
   parameters.set("use_traction_estimates", true);
   parameters.set("start_hold_distance_m", 0.0);
   LmpcController controller;
