@@ -27,8 +27,6 @@ using runtime::Status;
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kTractorSteeringLimitRad = 35.0 * kPi / 180.0;
-constexpr double kTrailerSteeringLimitRad = 25.0 * kPi / 180.0;
 constexpr double kLargestSeed = 9007199254740992.0;  // 2^53: exact in a double range bound.
 
 ParameterSpec traction_value_spec(const char* key, const char* doc) {
