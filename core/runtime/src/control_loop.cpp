@@ -21,7 +21,14 @@ namespace furrow::runtime {
 namespace {
 
 DiagnosticNames diagnostic_names_of(const LoopParticipants& parts) {
-  return {parts.estimator_diagnostics, parts.controller_diagnostics, parts.hardware_diagnostics};
+  DiagnosticNames names{
+      parts.estimator_diagnostics, parts.controller_diagnostics, parts.hardware_diagnostics, {}};
+  for (std::size_t link = 0; link < parts.controller_fallbacks.size(); ++link) {
+    for (const std::string& name : parts.controller_fallbacks[link].diagnostics) {
+      names.fallbacks.push_back("fb" + std::to_string(link + 1) + "_" + name);
+    }
+  }
+  return names;
 }
 
 /// "controller (nmpc)", or the instance name alone when the type is not known.
@@ -56,7 +63,8 @@ void size_fallback_counts(const LoopParticipants& parts, RunReport& report) {
   }
 }
 
-/// Each slot's diagnostic values, sized at setup and refilled (guarded) after every tick.
+/// Each slot's diagnostic values, sized at setup and refilled (guarded) after every tick; the
+/// fallbacks' too, every tick, so a switch's log shows what the fallback saw before it.
 class DiagnosticValues {
  public:
   DiagnosticValues(const LoopParticipants& parts, const SlotLabels& labels)
@@ -65,20 +73,35 @@ class DiagnosticValues {
         hardware(parts.hardware_diagnostics.size(), TickRecord::kNotRun),
         estimator_guard_(labels.estimator, "diagnostics"),
         controller_guard_(labels.controller, "diagnostics"),
-        hardware_guard_(labels.hardware, "diagnostics") {}
+        hardware_guard_(labels.hardware, "diagnostics") {
+    std::size_t count = 0;
+    for (const FallbackParticipant& fallback : parts.controller_fallbacks) {
+      fallback_guards_.emplace_back(label_of(fallback.instance, fallback.type), "diagnostics");
+      count += fallback.diagnostics.size();
+    }
+    fallbacks.assign(count, TickRecord::kNotRun);
+  }
 
   void collect(const LoopParticipants& parts, TickRecord& tick) noexcept {
     tick.est_diagnostics_status = fill(estimator_guard_, *parts.estimator, estimator);
     tick.ctl_diagnostics_status = fill(controller_guard_, *parts.controller, controller);
     tick.hw_diagnostics_status = fill(hardware_guard_, *parts.hardware, hardware);
+    std::size_t first = 0;
+    for (std::size_t link = 0; link < fallback_guards_.size(); ++link) {
+      const FallbackParticipant& fallback = parts.controller_fallbacks[link];
+      const std::span<double> values(fallbacks.data() + first, fallback.diagnostics.size());
+      (void)fill(fallback_guards_[link], *fallback.controller, values);
+      first += values.size();
+    }
   }
 
   std::vector<double> estimator, controller, hardware;
+  std::vector<double> fallbacks;  ///< Link 1's values, then link 2's, ...
 
  private:
   /// A plugin that throws here leaves no values: its row's cells stay empty.
   static TickStatus fill(HookGuard& guard, const Plugin& plugin,
-                         std::vector<double>& values) noexcept {
+                         std::span<double> values) noexcept {
     const TickStatus status = guard.call([&] {
       plugin.diagnostics(values);
       return TickStatus::ok();
@@ -88,6 +111,7 @@ class DiagnosticValues {
   }
 
   HookGuard estimator_guard_, controller_guard_, hardware_guard_;
+  std::vector<HookGuard> fallback_guards_;
 };
 
 /// Ticks at t = 0, period, ..., up to and including the duration.
@@ -219,8 +243,8 @@ class LoopRun {
         truth,
         body_errors(report_.tracking_from_truth, truth, tick, executor_.measurement(), ref)};
     metrics_.add(sample);
-    const bool logged = log_.write(
-        {sample, diagnostics_.estimator, diagnostics_.controller, diagnostics_.hardware});
+    const bool logged = log_.write({sample, diagnostics_.estimator, diagnostics_.controller,
+                                    diagnostics_.hardware, diagnostics_.fallbacks});
     if (!logged) return fail("cannot write " + files_.log.string());
     if (!events_.record_tick(tick, kPlugins, executor_.fallback_statuses()))
       return fail("cannot write " + files_.events.string());

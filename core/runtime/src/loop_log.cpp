@@ -9,7 +9,7 @@ namespace {
 
 /// Where an entry's column names come from: one column named `name`, or `name` as the prefix
 /// of each name of a vector or of a slot's diagnostics.
-enum class Names { one, states, outputs, parameters, inputs, est_diag, ctl_diag, hw_diag };
+enum class Names { one, states, outputs, parameters, inputs, est_diag, ctl_diag, hw_diag, fb_diag };
 
 /// An entry's cells in the row being built.
 struct Cells {
@@ -155,6 +155,9 @@ constexpr std::array kColumns = {
     ColumnEntry{
         "hw_", Names::hw_diag, ColumnKind::real, false,
         [](const LogRow& row, const Cells& cells) noexcept { cells.span(row.hw_diagnostics); }},
+    ColumnEntry{
+        "", Names::fb_diag, ColumnKind::real, false,
+        [](const LogRow& row, const Cells& cells) noexcept { cells.span(row.fb_diagnostics); }},
     ColumnEntry{"true_", Names::states, ColumnKind::real, true,
                 [](const LogRow& row, const Cells& cells) noexcept {
                   if (row.sample.truth != nullptr) cells.vector(row.sample.truth->state);
@@ -189,6 +192,8 @@ std::vector<std::string> names_of(const ColumnEntry& entry, const DiagnosticName
       return prefixed(diagnostics.controller.begin(), diagnostics.controller.end());
     case Names::hw_diag:
       return prefixed(diagnostics.hardware.begin(), diagnostics.hardware.end());
+    case Names::fb_diag:
+      return diagnostics.fallbacks;
   }
   return {};
 }

@@ -15,15 +15,19 @@
 
 namespace furrow::runtime {
 
-/// Diagnostic column names of each plugin slot (without their "est_"/"ctl_"/"hw_" prefix).
+/// Diagnostic column names of each plugin slot (without their "est_"/"ctl_"/"hw_" prefix), and
+/// of the chain's fallbacks, whole ("fb1_qp_iterations": link 1's, the controller.fallback).
 struct DiagnosticNames {
   std::vector<std::string> estimator, controller, hardware;
+  std::vector<std::string> fallbacks;
 };
 
-/// One row's sources: the tick and each slot's diagnostic values.
+/// One row's sources: the tick and each slot's diagnostic values (the fallbacks' one after the
+/// other, in chain order).
 struct LogRow {
   const TickSample& sample;
   std::span<const double> est_diagnostics, ctl_diagnostics, hw_diagnostics;
+  std::span<const double> fb_diagnostics = {};
 };
 
 /// The log's columns in order; `with_truth` adds the ground-truth columns.

@@ -124,9 +124,10 @@ LoopParticipants participants_of(RunPlugins& plugins, const AssembledRun& run,
   participants.estimator = &plugins.estimator.get();
   participants.controller = &plugins.controller.get();
   for (std::size_t i = 0; i < run.controller_fallbacks.size(); ++i) {
-    participants.controller_fallbacks.push_back({&plugins.controller_fallbacks[i].get(),
-                                                 run.controller_fallbacks[i].instance_name,
-                                                 run.controller_fallbacks[i].type});
+    Controller& fallback = plugins.controller_fallbacks[i].get();
+    participants.controller_fallbacks.push_back(
+        {&fallback, run.controller_fallbacks[i].instance_name, run.controller_fallbacks[i].type,
+         fallback.diagnostic_names()});
   }
   participants.reference = &reference;
   participants.hardware_name = run.hardware.type;

@@ -81,6 +81,27 @@ TEST(FallbackChainRun, TheFallbackDrivesExactlyThePrimarysFailedTicks) {
                 "controller,switch,degraded,\"back to controller (faulty_controller)\""}));
 }
 
+TEST(FallbackChainRun, TheFallbacksDiagnosticsAreLoggedOnEveryTick) {
+  const FaultRun run = run_fault_config("chain_diagnostics", failing_primary(kPurePursuitFallback));
+  ASSERT_EQ(run.rows.size(), 101u) << run.process.err;
+  // Pure pursuit's four diagnostics as fb1_ columns (link 1: controller.fallback), filled on
+  // every tick since the fallback is fed every tick, not only on the 25 it drove.
+  for (const char* name : {"fb1_cross_track_m", "fb1_trailer_cross_track_m",
+                           "fb1_along_track_lag_m", "fb1_lookahead_m"}) {
+    const std::vector<double> values = run.column(name);
+    ASSERT_EQ(values.size(), 101u) << name;
+    EXPECT_EQ(
+        std::count_if(values.begin(), values.end(), [](double v) { return std::isfinite(v); }), 101)
+        << name;
+  }
+  EXPECT_GT(run.column("fb1_lookahead_m")[60], 0.0);
+  // Negative control: a run without a fallback has no fb1_ column.
+  const FaultRun alone = run_fault_config("chain_diagnostics_alone", failing_primary(""));
+  EXPECT_EQ(std::count_if(alone.header.begin(), alone.header.end(),
+                          [](const std::string& column) { return column.rfind("fb1_", 0) == 0; }),
+            0);
+}
+
 TEST(FallbackChainRun, BothSwitchesAreBumplessWithinTheSteeringRateLimit) {
   // Rate limit 0.5 rad/s x 0.2 s: 0.1 rad per tick. The primary holds 0.5 rad; pure pursuit,
   // fed the whole run, wants the opposite lock to get back on the path.

@@ -89,6 +89,8 @@ struct FallbackParticipant {
   Controller* controller = nullptr;
   std::string instance;  ///< "controller.fallback", "controller.fallback.fallback", ...
   std::string type;
+  /// Names from diagnostic_names(); log.csv gives them as fb<link>_<name> (fb1_ first).
+  std::vector<std::string> diagnostics;
 };
 
 struct LoopParticipants {
