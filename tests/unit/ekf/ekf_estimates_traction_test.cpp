@@ -153,11 +153,13 @@ TEST(EkfTraction, HoldsKappaAndEtaOnAStraightWhereTheDataDoNotExciteThem) {
   const Hold held = traction_over_a_straight(true);
   std::cout << "learnt " << held.learnt.transpose() << ", after the straight "
             << held.after.transpose() << '\n';
-  // Measured: learnt (0.683, 0.669, 0.705), after the straight (0.688, 0.655, 0.694).
+  // Measured: learnt (0.683, 0.669, 0.705), after the straight (0.688, 0.655, 0.673): eta,
+  // unexcited, follows kappa (docs/ekf.md "Traction"), neither drifts towards a bound.
   EXPECT_NEAR(held.learnt(1), 0.7, 0.05);
   EXPECT_NEAR(held.learnt(2), 0.7, 0.05);
   EXPECT_NEAR(held.after(1), held.learnt(1), 0.03);
-  EXPECT_NEAR(held.after(2), held.learnt(2), 0.03);
+  EXPECT_NEAR(held.after(2), held.learnt(2), 0.04);
+  EXPECT_NEAR(held.after(2), held.after(1), 0.03);
   EXPECT_NEAR(held.after(0), 0.7, 0.03);  // mu stays excited and right.
 }
 
@@ -167,6 +169,30 @@ TEST(EkfTraction, NegativeControlWithoutTheHoldKappaDriftsTowardsItsBoundOnTheSt
             << drifted.after.transpose() << '\n';
   // Measured: kappa 0.669 -> 0.404 (the full random walk lets the sensor offset pull it).
   EXPECT_LT(drifted.after(1), drifted.learnt(1) - 0.2);
+}
+
+/// eta 10-20 s after a step of the ground to 0.7 on a curve the tractor steers and the trailer
+/// does not (its steering 0: eta is not excited), eta relaxing to kappa at `time_constant_s`.
+TractionError unexcited_eta_after_a_step(double time_constant_s) {
+  testing::SyntheticVehicle vehicle(truth_options(5));
+  Ekf filter(EkfOptions{.unexcited_eta_follows_kappa_s = time_constant_s},
+             model::VehicleConstants{});
+  start(vehicle, filter);
+  const model::InputVector tractor_steered(0.25, 0.0, 60.0);
+  drive(vehicle, filter, tractor_steered, 150, 150, Eigen::Vector3d::Ones());
+  vehicle.set_traction(0.7, 0.7, 0.7);
+  return drive(vehicle, filter, tractor_steered, 100, 50, Eigen::Vector3d::Constant(0.7));
+}
+
+TEST(EkfTraction, AnUnexcitedEtaFollowsWhatKappaLearnsOfTheGround) {
+  const TractionError tied = unexcited_eta_after_a_step(EkfOptions{}.unexcited_eta_follows_kappa_s);
+  std::cout << "with the prior: mean error " << tied.mean_abs.transpose() << '\n';
+  EXPECT_LE(tied.mean_abs(1), 0.05);
+  EXPECT_LE(tied.mean_abs(2), 0.05);
+  // Negative control: without the prior eta keeps the last ground's value, 0.3 off.
+  const TractionError held = unexcited_eta_after_a_step(0.0);
+  std::cout << "without: mean error " << held.mean_abs.transpose() << '\n';
+  EXPECT_GT(held.mean_abs(2), 0.2);
 }
 
 }  // namespace

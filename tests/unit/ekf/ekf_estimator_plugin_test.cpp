@@ -32,7 +32,7 @@ runtime::PluginContext context() {
 
 TEST(EkfEstimatorPlugin, SchemaDeclaresEveryKeyWithUnitsRangesAndThePapersSigmas) {
   const runtime::ParameterSchema schema = EkfEstimator::schema();
-  ASSERT_EQ(schema.specs().size(), 26u);
+  ASSERT_EQ(schema.specs().size(), 27u);
   for (const runtime::ParameterSpec& spec : schema.specs()) {
     EXPECT_FALSE(spec.doc.empty()) << spec.key;
   }

@@ -224,9 +224,23 @@ void Ekf::predict(const model::InputVector& input, bool gnss) noexcept {
   if (options_.traction == TractionMode::estimated) {
     noise.diagonal().tail<kTractionSize>() = random_walk_.variance(state_, input, gnss);
   }
+  if (options_.traction == TractionMode::estimated) let_unexcited_eta_follow_kappa(next, jacobian);
   state_ = next;
   const AugmentedMatrix propagated = jacobian * covariance_ * jacobian.transpose() + noise;
   covariance_ = 0.5 * (propagated + propagated.transpose());
+}
+
+void Ekf::let_unexcited_eta_follow_kappa(AugmentedVector& next,
+                                         AugmentedMatrix& jacobian) const noexcept {
+  const double time_constant_s = options_.unexcited_eta_follows_kappa_s;
+  const bool* held = random_walk_.held();
+  if (!(time_constant_s > 0.0) || !held[2] || held[1]) return;
+  // eta' = eta + a (kappa - eta) over the period, a first-order relaxation towards kappa; its
+  // Jacobian row is (1 - a) eta's + a kappa's.
+  const double a = 1.0 - std::exp(-options_.period_s / time_constant_s);
+  next(augmented::eta) += a * (next(augmented::kappa) - next(augmented::eta));
+  jacobian.row(augmented::eta) =
+      (1.0 - a) * jacobian.row(augmented::eta) + a * jacobian.row(augmented::kappa);
 }
 
 void Ekf::keep_traction_bounds() noexcept {
@@ -262,6 +276,16 @@ Ekf::GroupOutcome Ekf::update_group(
       if (random_walk_.held()[i]) gain.row(augmented::mu + i).setZero();
     }
   }
+  apply_gain<Dimension>(gain, selection, selected_covariance, noise, innovation);
+  return GroupOutcome::applied;
+}
+
+template <int Dimension>
+void Ekf::apply_gain(const Eigen::Matrix<double, kAugmentedSize, Dimension>& gain,
+                     const Eigen::Matrix<double, Dimension, kAugmentedSize>& selection,
+                     const Eigen::Matrix<double, Dimension, kAugmentedSize>& selected_covariance,
+                     const Eigen::Matrix<double, Dimension, Dimension>& noise,
+                     const Eigen::Matrix<double, Dimension, 1>& innovation) noexcept {
   state_ += gain * innovation;
   // Joseph form, (I - K H) P (I - K H)^T + K R K^T, which stays symmetric positive
   // semi-definite under rounding; evaluated as M = P - K (H P), M - (M H^T) K^T + K R K^T to
@@ -271,7 +295,6 @@ Ekf::GroupOutcome Ekf::update_group(
       left - (left * selection.transpose()) * gain.transpose() + gain * noise * gain.transpose();
   covariance_ = 0.5 * (updated + updated.transpose());
   keep_traction_bounds();
-  return GroupOutcome::applied;
 }
 
 bool Ekf::estimate_is_finite() const noexcept {

@@ -50,6 +50,8 @@ void validate_traction(const EkfOptions& options, Violations& violations) {
                             options.traction_max, "");
   violations.require_at_least(keys::kInitialTractionStd, options.initial_traction_std, kMinStd, "");
   violations.require_within(keys::kHoldBelow, options.hold_below_excitation, 0.0, 1.0, "");
+  violations.require_within(keys::kEtaFollowsKappa, options.unexcited_eta_follows_kappa_s, 0.0,
+                            3600.0, " s");
   violations.require_at_least(keys::kExcitationSpeed, options.excitation_speed_mps, kMinStd,
                               " m/s");
   violations.require_at_least(keys::kExcitationYawRate, options.excitation_yaw_rate_rad_per_s,

@@ -39,6 +39,9 @@ void add_traction_specs(const EkfOptions& d, runtime::ParameterSchema& schema) {
               .doc = "random walk of each traction coefficient only as far as the data excite it"});
   schema.add(real_spec(keys::kHoldBelow, d.hold_below_excitation, 0.0, 1.0, "",
                        "excitation below which a coefficient is also held against the updates"));
+  schema.add(real_spec(keys::kEtaFollowsKappa, d.unexcited_eta_follows_kappa_s, 0.0, 3600.0, "s",
+                       "time constant with which a held eta relaxes towards a learning kappa "
+                       "(the same ground under both axles); 0: off"));
   schema.add(real_spec(keys::kExcitationSpeed, d.excitation_speed_mps, kMinStd, std::nullopt, "m/s",
                        "ground speed from which mu is fully excited"));
   schema.add(real_spec(keys::kExcitationYawRate, d.excitation_yaw_rate_rad_per_s, kMinStd,
@@ -71,6 +74,7 @@ void read_traction(const runtime::ParameterSet& parameters, EkfOptions& read) {
   read.traction_max = parameters.real(keys::kTractionMax);
   read.hold_unexcited = parameters.boolean(keys::kHoldUnexcited);
   read.hold_below_excitation = parameters.real(keys::kHoldBelow);
+  read.unexcited_eta_follows_kappa_s = parameters.real(keys::kEtaFollowsKappa);
   read.excitation_speed_mps = parameters.real(keys::kExcitationSpeed);
   read.excitation_yaw_rate_rad_per_s = parameters.real(keys::kExcitationYawRate);
   read.excitation_steering_time_constant_s = parameters.real(keys::kExcitationSteeringTime);

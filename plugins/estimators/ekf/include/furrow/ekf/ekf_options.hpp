@@ -40,6 +40,7 @@ inline constexpr const char* kTractionMin = "bounds.traction_min";
 inline constexpr const char* kTractionMax = "bounds.traction_max";
 inline constexpr const char* kHoldUnexcited = "excitation.hold_unexcited";
 inline constexpr const char* kHoldBelow = "excitation.hold_below";
+inline constexpr const char* kEtaFollowsKappa = "excitation.unexcited_eta_follows_kappa_s";
 inline constexpr const char* kExcitationSpeed = "excitation.speed_mps";
 inline constexpr const char* kExcitationYawRate = "excitation.yaw_rate_rad_per_s";
 inline constexpr const char* kExcitationSteeringTime = "excitation.steering_time_constant_s";
@@ -96,6 +97,11 @@ struct EkfOptions {
   double excitation_yaw_rate_rad_per_s = 0.05;
   /// Time constant of the mean steering the excitation sees (the NMHE's window mean).
   double excitation_steering_time_constant_s = 3.0;
+  /// While eta is held (the trailer's steering does not excite it) and kappa is not, the
+  /// prediction relaxes eta towards kappa with this time constant: the trailer's wheels run on
+  /// the ground the tractor's do, so an unexcited eta follows what the tractor learns of it
+  /// instead of keeping the last ground's value. 0: off (eta is only held).
+  double unexcited_eta_follows_kappa_s = 3.0;
 
   bool gating_enabled = true;
   /// Probability that a consistent filter's innovation passes its group's gate.
