@@ -22,6 +22,20 @@ std::string_view ocp_termination_name(OcpTermination termination) noexcept {
   return "unknown";
 }
 
+std::string_view feedback_path_name(FeedbackPath path) noexcept {
+  switch (path) {
+    case FeedbackPath::qp_backend:
+      return "qp_backend";
+    case FeedbackPath::prepared_active_set:
+      return "prepared_active_set";
+    case FeedbackPath::qp_backend_after_check:
+      return "qp_backend_after_check";
+    case FeedbackPath::corrected_active_set:
+      return "corrected_active_set";
+  }
+  return "unknown";
+}
+
 OcpTermination termination_from(QpStatus status) noexcept {
   switch (status) {
     case QpStatus::converged:

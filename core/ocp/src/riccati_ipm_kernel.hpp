@@ -17,6 +17,7 @@
 #include "furrow/ocp/riccati_ipm.hpp"
 #include "qp_solve_inputs.hpp"
 #include "riccati_ipm_box.hpp"
+#include "riccati_stage_structure.hpp"
 
 namespace furrow::ocp {
 
@@ -100,21 +101,8 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
   /// Small fixed-size products are fastest coefficient-wise (unrolled); Eigen would otherwise
   /// send 10 x 10 products through its blocked GEMM with packing.
   static constexpr bool kFixedSize = NX != Eigen::Dynamic && NU != Eigen::Dynamic;
-  static_assert(!kFixedSize || NX <= 32, "StageStructure holds one bit per state");
-
-  /// Exact structure of a stage's dynamics and cost that the fixed-size kernels exploit, found
-  /// afresh at every load. A column j of A that is the unit vector e_j is a state the dynamics
-  /// carry over and no other state depends on (the positions of a translation-invariant vehicle
-  /// model: 4 of the NMPC QP's 10 columns); a column that equals a column of B is a state that
-  /// enters the dynamics as that input does (the previous input of the input-rate augmentation,
-  /// u = u_prev + du: the NMPC QP's last 3). Products with such columns are copies of products
-  /// already formed.
-  struct StageStructure {
-    std::uint32_t unit = 0;        ///< Bit j: A(:, j) = e_j.
-    std::uint32_t from_input = 0;  ///< Bit j: A(:, j) = B(:, input[j]).
-    std::array<std::int8_t, kFixedSize ? NX : 1> input{};
-    bool s_zero = false;  ///< S = 0: no cross term between state and input.
-  };
+  /// The dynamics' structure the fixed-size kernels exploit (riccati_stage_structure.hpp).
+  using StageStructure = riccati_detail::StageStructure<kFixedSize ? NX : 1>;
 
   template <typename L, typename R>
   static auto mul(const Eigen::MatrixBase<L>& l, const Eigen::MatrixBase<R>& r) {
@@ -241,7 +229,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
                 (b_[k].array() * 0.0).sum() + (S_[k].array() * 0.0).sum() +
                 (R_[k].array() * 0.0).sum() + (r_[k].array() * 0.0).sum();
       ubox_[k].load(qp.u_lower[k], qp.u_upper[k], nu_ > 0, flaws);
-      if constexpr (kFixedSize) structure_[k] = structure_of(A_[k], B_[k], S_[k]);
+      if constexpr (kFixedSize) structure_[k] = structure_of<NX, NU>(A_[k], B_[k], S_[k]);
     }
     for (int k = 0; k <= n_; ++k) {
       Q_.emplace_back(qp.Q[k].data(), nx_, nx_);
@@ -389,25 +377,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     const auto& A = A_[k];
     const auto& B = B_[k];
     const StageStructure& st = structure_[k];
-    PB_.noalias() = P.lazyProduct(B);
-    for (int j = 0; j < NU; ++j) {
-      for (int i = 0; i <= j; ++i) {
-        BtPB_(i, j) = B.col(i).dot(PB_.col(j));
-        BtPB_(j, i) = BtPB_(i, j);
-      }
-    }
-    for (int j = 0; j < NX; ++j) {
-      if (st.unit >> j & 1u) {
-        PA_.col(j) = P.col(j);
-        BtPA_.col(j) = PB_.row(j).transpose();  // B' P e_j, P symmetric.
-      } else if (st.from_input >> j & 1u) {
-        PA_.col(j) = PB_.col(st.input[j]);
-        BtPA_.col(j) = BtPB_.col(st.input[j]);
-      } else {
-        PA_.col(j).noalias() = P.lazyProduct(A.col(j));
-        BtPA_.col(j).noalias() = B.transpose().lazyProduct(PA_.col(j));
-      }
-    }
+    structured_products(st, P, A, B, PB_, BtPB_, PA_, BtPA_);
     Huu_ = R_[k] + BtPB_;
     for (int j = 0; j < NU; ++j) Huu_(j, j) += ubox_[k].hessian[j] + options_.regularization;
     MatUX& Hux = Hux_[k];
@@ -423,20 +393,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     const MatUX& K = K_[k];
     for (int j = 0; j < NX; ++j) {
       for (int i = 0; i <= j; ++i) {
-        // (A'PA)(i, j) = A(:, i)' (PA)(:, j): A(:, i) = e_i gives (PA)(i, j), A(:, i) = B(:, m)
-        // gives (B'PA)(m, j); the same for j with P symmetric.
-        double v = Q(i, j);
-        if (st.unit >> i & 1u) {
-          v += PA_(i, j);
-        } else if (st.unit >> j & 1u) {
-          v += PA_(j, i);
-        } else if (st.from_input >> i & 1u) {
-          v += BtPA_(st.input[i], j);
-        } else if (st.from_input >> j & 1u) {
-          v += BtPA_(st.input[j], i);
-        } else {
-          v += A.col(i).dot(PA_.col(j));
-        }
+        double v = Q(i, j) + transposed_product_entry(st, A, PA_, BtPA_, i, j);
         if constexpr (NU > 0) v -= Hux.col(i).dot(K.col(j));
         Pk(i, j) = v;
         Pk(j, i) = v;
@@ -471,28 +428,6 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     return true;
   }
 
-  static StageStructure structure_of(const Mapped<MatXX>& a, const Mapped<MatXU>& b,
-                                     const Mapped<MatUX>& sk) {
-    StageStructure st;
-    for (int j = 0; j < NX; ++j) {
-      bool unit = true;
-      for (int i = 0; i < NX; ++i) unit = unit && a(i, j) == (i == j ? 1.0 : 0.0);
-      if (unit) {
-        st.unit |= 1u << j;
-        continue;
-      }
-      for (int m = 0; m < NU; ++m) {
-        if (a.col(j) == b.col(m)) {
-          st.from_input |= 1u << j;
-          st.input[j] = static_cast<std::int8_t>(m);
-          break;
-        }
-      }
-    }
-    st.s_zero = (sk.array() == 0.0).all();
-    return st;
-  }
-
   static std::uint8_t is_diagonal(const Mapped<MatXX>& q) {
     for (int j = 0; j < NX; ++j) {
       for (int i = 0; i < NX; ++i) {
@@ -524,19 +459,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
   /// y += A_k x + B_k u. A column of A that is B's column m adds x_j to u_m instead.
   void add_dynamics(int k, const VecX& x, const VecU& u, VecX& y) {
     if constexpr (kFixedSize) {
-      const StageStructure& st = structure_[k];
-      VecU& combined = tmpu_dynamics_;
-      combined = u;
-      for (int j = 0; j < NX; ++j) {
-        if (st.unit >> j & 1u) {
-          y(j) += x(j);
-        } else if (st.from_input >> j & 1u) {
-          combined(st.input[j]) += x(j);
-        } else {
-          y += A_[k].col(j) * x(j);
-        }
-      }
-      y.noalias() += B_[k].lazyProduct(combined);
+      add_structured_dynamics(structure_[k], A_[k], B_[k], x, u, tmpu_dynamics_, y);
     } else {
       y.noalias() += A_[k] * x;
       y.noalias() += B_[k] * u;
@@ -548,9 +471,9 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     if constexpr (kFixedSize) {
       const StageStructure& st = structure_[k];
       for (int i = 0; i < NX; ++i) {
-        if (st.unit >> i & 1u) {
+        if (st.is_unit(i)) {
           y(i) += v(i);
-        } else if (st.from_input >> i & 1u) {
+        } else if (st.is_from_input(i)) {
           y(i) += bv(st.input[i]);
         } else {
           y(i) += A_[k].col(i).dot(v);

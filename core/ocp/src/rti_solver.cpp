@@ -61,6 +61,9 @@ RtiSolver::RtiSolver(ShootingOcp& ocp, std::unique_ptr<OcpQpSolver> qp_solver,
   if (!(options_.input_regularization >= 0.0)) {
     throw std::invalid_argument("RtiSolver: input_regularization must be >= 0");
   }
+  if (options_.active_set_corrections < 0) {
+    throw std::invalid_argument("RtiSolver: active_set_corrections must be >= 0");
+  }
   const int n = ocp_.horizon();
   const int nx = ocp_.state_size();
   const int nu = ocp_.input_size();
@@ -94,6 +97,14 @@ RtiSolver::RtiSolver(ShootingOcp& ocp, std::unique_ptr<OcpQpSolver> qp_solver,
   parameter_sensitivity_ = Eigen::MatrixXd::Zero(nx, ocp_.parameter_size());
   qp_warm_start_ = qp_options.warm_start;
   qp_solver_->setup(dims, qp_options);
+  if (options_.prepared_active_set) {
+    if (!qp_.initial_state_fixed) {
+      throw std::invalid_argument("RtiSolver: prepared_active_set needs a fixed initial state");
+    }
+    active_set_.setup(dims, qp_options.tolerance);
+    active_set_solution_ = OcpQpSolution(dims);
+  }
+  keep_multipliers_ = qp_warm_start_ || options_.prepared_active_set;
 }
 
 bool RtiSolver::set_iterate(const ShootingTrajectory& trajectory) noexcept {
@@ -134,7 +145,7 @@ void RtiSolver::shift() noexcept {
   }  // With n == 1 the single input is already the one to repeat.
   ocp_.dynamics().simulate(iterate_.x[n - 1], iterate_.u[n - 1], ocp_.parameters, iterate_.x[n]);
   prepared_ = false;
-  if (qp_warm_start_ && qp_guess_valid_) shift_qp_multipliers();
+  if (keep_multipliers_ && qp_guess_valid_) shift_qp_multipliers();
 }
 
 void RtiSolver::shift_qp_multipliers() noexcept {
@@ -215,8 +226,65 @@ PrepareResult RtiSolver::prepare() noexcept {
       prepared_ = true;
     }
   }
+  prepare_active_set();
   result.time_s = seconds_since(start);
   return result;
+}
+
+void RtiSolver::prepare_active_set() noexcept {
+  active_set_prepare_ = ActiveSetPrepareResult{};
+  active_set_.invalidate();
+  if (!options_.prepared_active_set || !prepared_) return;
+  // An iterate stopped by the iteration limit or the time budget has no reliable active set.
+  if (!qp_guess_valid_ || last_qp_status_ != QpStatus::converged) {
+    active_set_prepare_.message = "no converged previous QP solution to take the active set from";
+    return;
+  }
+  // The iterate holds the last step: the guess is a zero step with the shifted multipliers.
+  for (auto& dx : qp_solution_.x) dx.setZero();
+  for (auto& du : qp_solution_.u) du.setZero();
+  active_set_prepare_ = active_set_.prepare(qp_, qp_solution_);
+}
+
+QpSolveReport RtiSolver::solve_qp(FeedbackPath& path) noexcept {
+  path = FeedbackPath::qp_backend;
+  active_set_check_ = ActiveSetFeedbackResult{};
+  if (active_set_.prepared()) {
+    active_set_check_ = active_set_.feedback(qp_, active_set_solution_);
+    int corrections = 0;
+    while (!active_set_check_.accepted() && active_set_check_.check != ActiveSetCheck::non_finite &&
+           corrections < options_.active_set_corrections) {
+      ++corrections;
+      // The rolled-out solution is the guess of the next active set (prepare reads it before
+      // feedback overwrites it).
+      if (!active_set_.prepare(qp_, active_set_solution_).ready()) break;
+      active_set_check_ = active_set_.feedback(qp_, active_set_solution_);
+    }
+    active_set_.invalidate();  // The factorisation belongs to this QP alone.
+    if (active_set_check_.accepted()) {
+      // Swapping moves the vectors' storage: nothing is copied or allocated.
+      std::swap(qp_solution_, active_set_solution_);
+      path =
+          corrections == 0 ? FeedbackPath::prepared_active_set : FeedbackPath::corrected_active_set;
+      QpSolveReport report;
+      report.iterations = corrections;
+      report.status = QpStatus::converged;
+      report.kkt_residual =
+          std::max(active_set_check_.bound_violation, active_set_check_.multiplier_violation);
+      report.objective = active_set_check_.objective;
+      report.message = "converged on the prepared active set";
+      report.solution_usable = true;
+      return report;
+    }
+    path = FeedbackPath::qp_backend_after_check;
+  }
+  if (qp_warm_start_) {
+    // The iterate already holds the last step: the new one starts at zero.
+    for (auto& dx : qp_solution_.x) dx.setZero();
+    for (auto& du : qp_solution_.u) du.setZero();
+    if (!qp_guess_valid_) centre_qp_multipliers();
+  }
+  return qp_solver_->solve(qp_, qp_solution_);
 }
 
 bool RtiSolver::qp_data_finite() const noexcept {
@@ -252,13 +320,7 @@ OcpSolveResult RtiSolver::solve_and_step(const Eigen::Ref<const Eigen::VectorXd>
     result.message = "x_hat is not finite";
   } else {
     if (x_hat != nullptr) qp_.initial_state = *x_hat - iterate_.x[0];
-    if (qp_warm_start_) {
-      // The iterate already holds the last step: the new one starts at zero.
-      for (auto& dx : qp_solution_.x) dx.setZero();
-      for (auto& du : qp_solution_.u) du.setZero();
-      if (!qp_guess_valid_) centre_qp_multipliers();
-    }
-    const QpSolveReport report = qp_solver_->solve(qp_, qp_solution_);
+    const QpSolveReport report = solve_qp(result.path);
     qp_guess_valid_ = report.solution_usable;
     last_qp_status_ = report.status;
     result.termination = termination_from(report.status);

@@ -1,12 +1,19 @@
-// nmpc_prepare / nmpc_feedback: the two halves of one RTI tick of the paper's NMPC (nx = 10
-// with the input-rate augmentation, nu = 3, N = 15, default settings) in closed loop with the
-// kinematic model on a circle. Each iteration runs a full tick; only the named half is timed
-// (manual time, steady_clock).
+// nmpc_prepare / nmpc_feedback: the two halves of one RTI tick of the paper's NMPC (nx = 13
+// with the actuator lags and the input-rate augmentation, nu = 3, N = 15, default settings) in
+// closed loop with the kinematic model on a circle. Each iteration runs a full tick; only the
+// named half is timed (manual time, steady_clock), and the mean of 2000 is one repetition.
+//
+// nmpc_tick_prepare / nmpc_tick_feedback: the same halves tick by tick, for their tail: one
+// repetition is one tick (one iteration) of a closed loop that is kicked 0.5 m sideways every
+// 50 ticks, so that the rate and steering bounds switch on and off as in the figure-8 runs; the
+// aggregates over 1000 repetitions are the median, p99 and max of single ticks.
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <vector>
 
 #include "closed_loop.hpp"
 #include "furrow/nmpc/nmpc_controller.hpp"
@@ -46,6 +53,14 @@ class Loop {
       feedback();
       prepare();
     }
+  }
+
+  /// Moves the plant `lateral_m` to the left of its heading (a disturbance the loop must reject).
+  void kick(double lateral_m) {
+    state_(0) -= lateral_m * std::sin(state_(2));
+    state_(1) += lateral_m * std::cos(state_(2));
+    state_(3) -= lateral_m * std::sin(state_(2));
+    state_(4) += lateral_m * std::cos(state_(2));
   }
 
   double feedback() {
@@ -122,6 +137,59 @@ BENCHMARK(nmpc_feedback)
     ->Iterations(2000)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
+
+/// The p-quantile of one repetition's values (nearest rank).
+double quantile(const std::vector<double>& values, double p) {
+  std::vector<double> sorted = values;
+  std::sort(sorted.begin(), sorted.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(p * static_cast<double>(sorted.size())));
+  return sorted[std::min(sorted.size() - 1, rank > 0 ? rank - 1 : 0)];
+}
+
+constexpr int kKickEveryTicks = 50;
+constexpr double kKickM = 0.5;
+
+/// One tick of the kicked loop, which lives across repetitions (one repetition, one tick).
+struct KickedLoop {
+  Loop loop;
+  long tick = 0;
+  double prepare_s = 0.0;
+  double feedback_s = 0.0;
+  void step() {
+    if (++tick % kKickEveryTicks == 0) loop.kick(kKickM);
+    feedback_s = loop.feedback();
+    prepare_s = loop.prepare();
+  }
+};
+
+void nmpc_tick_feedback(benchmark::State& state) {
+  static KickedLoop kicked;
+  for (auto _ : state) {
+    kicked.step();
+    state.SetIterationTime(kicked.feedback_s);
+  }
+  state.counters["qp_iterations"] = kicked.loop.controller().last_result().iterations;
+}
+
+void nmpc_tick_prepare(benchmark::State& state) {
+  static KickedLoop kicked;
+  for (auto _ : state) {
+    kicked.step();
+    state.SetIterationTime(kicked.prepare_s);
+  }
+}
+
+void per_tick(benchmark::internal::Benchmark* b) {
+  b->UseManualTime()
+      ->Unit(benchmark::kMicrosecond)
+      ->Iterations(1)
+      ->Repetitions(1000)
+      ->ReportAggregatesOnly(true)
+      ->ComputeStatistics("p99", [](const std::vector<double>& v) { return quantile(v, 0.99); })
+      ->ComputeStatistics("max", [](const std::vector<double>& v) { return quantile(v, 1.0); });
+}
+BENCHMARK(nmpc_tick_feedback)->Apply(per_tick);
+BENCHMARK(nmpc_tick_prepare)->Apply(per_tick);
 
 }  // namespace
 

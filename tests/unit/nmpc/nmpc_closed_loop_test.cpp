@@ -61,6 +61,7 @@ TEST(NmpcClosedLoop, TracksACircleWithMismatchedTraction) {
 struct CircleRun {
   std::vector<TickRecord> records;
   double mean_qp_iterations = 0.0;  ///< Over ticks 50 on (settled).
+  int prepared_ticks = 0;           ///< Of ticks 50 on: the prepared active set's step.
 };
 
 CircleRun run_circle(bool warm_start) {
@@ -75,13 +76,20 @@ CircleRun run_circle(bool warm_start) {
   int iterations = 0;
   for (int tick = 0; tick < 150; ++tick) {
     run.records.push_back(loop.run(1).front());
-    if (tick >= 50) iterations += loop.controller.last_result().iterations;
+    if (tick < 50) continue;
+    iterations += loop.controller.last_result().iterations;
+    if (loop.controller.last_result().path == ocp::FeedbackPath::prepared_active_set) {
+      ++run.prepared_ticks;
+    }
   }
   run.mean_qp_iterations = iterations / 100.0;
   return run;
 }
 
-TEST(NmpcClosedLoop, WarmStartedQpsSteerLikeColdOnesInFewerIterations) {
+// Once settled every tick keeps the last active set: the prepared step answers it without a
+// backend iteration, whether the backend would start warm or cold (the backend's warm start is
+// rti_warm_start_test's).
+TEST(NmpcClosedLoop, WarmAndColdStartedQpsSteerAlikeAndSettledTicksTakeThePreparedStep) {
   const CircleRun warm = run_circle(true);
   const CircleRun cold = run_circle(false);
   ASSERT_EQ(count_failed(warm.records), 0);
@@ -95,11 +103,11 @@ TEST(NmpcClosedLoop, WarmStartedQpsSteerLikeColdOnesInFewerIterations) {
         std::max(largest, (warm.records[i].input - cold.records[i].input).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(largest, 1e-4);
-  std::cout << "circle QP iterations per tick: warm " << warm.mean_qp_iterations << ", cold "
-            << cold.mean_qp_iterations << "\n";
-  // Measured 1 warm against 4 cold once settled.
-  EXPECT_LE(warm.mean_qp_iterations, 1.5);
-  EXPECT_GT(cold.mean_qp_iterations, 2.0 * warm.mean_qp_iterations);
+  std::cout << "circle, settled ticks on the prepared step: warm " << warm.prepared_ticks
+            << ", cold " << cold.prepared_ticks << "\n";
+  EXPECT_EQ(warm.prepared_ticks, 100);
+  EXPECT_EQ(cold.prepared_ticks, 100);
+  EXPECT_EQ(warm.mean_qp_iterations, 0.0);
 }
 
 TEST(NmpcClosedLoop, StartsFromStandstillAndReachesTheReferenceSpeed) {

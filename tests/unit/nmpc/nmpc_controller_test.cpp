@@ -71,7 +71,7 @@ TEST(NmpcController, NamesItsDiagnosticsAndFillsThemAfterATick) {
   ASSERT_TRUE(controller.configure(defaults_of(NmpcController::schema()), context_for(circle)));
   EXPECT_EQ(controller.diagnostic_names(),
             (std::vector<std::string>{"qp_iterations", "kkt_residual", "status", "cost",
-                                      "reinitialisations", "qp_timeouts"}));
+                                      "reinitialisations", "qp_timeouts", "qp_path"}));
   runtime::Estimate estimate;
   estimate.state = circle.at(0.0).state;
   estimate.parameters = model::full_traction(0.0);

@@ -5,3 +5,5 @@ furrow_add_test(rti_converges_to_ipopt_test SOURCES rti_converges_to_ipopt_test.
   LIBRARIES Furrow::ocp)
 furrow_add_test(rti_allocation_free_test SOURCES rti_allocation_free_test.cpp LIBRARIES Furrow::ocp)
 furrow_add_test(rti_warm_start_test SOURCES rti_warm_start_test.cpp LIBRARIES Furrow::ocp)
+furrow_add_test(rti_prepared_feedback_test SOURCES rti_prepared_feedback_test.cpp
+  LIBRARIES Furrow::ocp)

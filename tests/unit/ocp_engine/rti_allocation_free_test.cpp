@@ -31,9 +31,10 @@ std::unique_ptr<OcpQpSolver> backend(const std::string& name) {
   return make_qp_solver(name);
 }
 
-// (backend, warm-started QP): the warm start shifts the multipliers in shift() and centres them
-// in feedback() after rollout_from(); both must stay allocation-free.
-class RtiAllocation : public ::testing::TestWithParam<std::tuple<std::string, bool>> {};
+// (backend, warm-started QP, prepared active set): the warm start shifts the multipliers in
+// shift() and centres them in feedback() after rollout_from(); the prepared active set
+// factorises in prepare() and rolls out in feedback(); all must stay allocation-free.
+class RtiAllocation : public ::testing::TestWithParam<std::tuple<std::string, bool, bool>> {};
 
 TEST_P(RtiAllocation, PrepareFeedbackAndShiftAllocateNothing) {
   TrackingProblem problem;
@@ -41,17 +42,21 @@ TEST_P(RtiAllocation, PrepareFeedbackAndShiftAllocateNothing) {
   ASSERT_NE(qp_solver, nullptr) << std::get<0>(GetParam());
   QpSolverOptions qp_options;
   qp_options.warm_start = std::get<1>(GetParam());
-  RtiSolver rti(problem.ocp, std::move(qp_solver), qp_options);
+  RtiOptions options;
+  options.prepared_active_set = std::get<2>(GetParam());
+  RtiSolver rti(problem.ocp, std::move(qp_solver), qp_options, options);
   const Eigen::VectorXd x_hat = TrackingProblem::displaced_state(0.3, 0.05);
   rti.rollout_from(x_hat);
   Eigen::VectorXd shifted_estimate = x_hat;
 
   const long before = g_allocations.load();
   int usable = 0;
+  int prepared_path = 0;
   for (int tick = 0; tick < 10; ++tick) {
     const PrepareResult prepared = rti.prepare();
     const OcpSolveResult result = rti.feedback(shifted_estimate);
     usable += prepared.ready() && result.usable ? 1 : 0;
+    prepared_path += result.path == FeedbackPath::prepared_active_set ? 1 : 0;
     if (!result.usable) ADD_FAILURE() << "tick " << tick << ": " << result.message;
     shifted_estimate = rti.iterate().x[1];
     rti.shift();
@@ -59,12 +64,13 @@ TEST_P(RtiAllocation, PrepareFeedbackAndShiftAllocateNothing) {
   }
   const long allocations = g_allocations.load() - before;
   EXPECT_EQ(usable, 10) << "every tick must solve, or the count proves nothing";
+  if (options.prepared_active_set) EXPECT_EQ(prepared_path, 9) << "all but the first QP";
   EXPECT_EQ(allocations, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(QpBackends, RtiAllocation,
                          ::testing::Combine(::testing::Values("dense_reference", "riccati_ipm"),
-                                            ::testing::Bool()));
+                                            ::testing::Bool(), ::testing::Bool()));
 
 TEST(RtiAllocation, TheCounterSeesAnAllocation) {
   const long before = g_allocations.load();

@@ -15,3 +15,6 @@ furrow_add_test(furrow_qp_recorder_test
 furrow_add_test(furrow_qp_time_budget_test
   SOURCES qp_time_budget_test.cpp
   LIBRARIES Furrow::ocp TIMEOUT 60)
+furrow_add_test(furrow_prepared_feedback_test
+  SOURCES prepared_feedback_equals_interior_point_test.cpp
+  LIBRARIES Furrow::ocp TIMEOUT 60)

@@ -9,6 +9,9 @@ namespace {
 using runtime::TickStatus;
 constexpr int kNx = model::kStateSize;
 constexpr int kNu = model::kInputSize;
+// Each correction costs a factorisation (about a third of an interior-point iteration's work);
+// on the figure-8 no tick needed more than two.
+constexpr int kActiveSetCorrections = 4;
 }  // namespace
 
 runtime::Status NmpcController::configure(const runtime::ParameterSet& parameters,
@@ -31,8 +34,15 @@ runtime::Status NmpcController::configure(const runtime::ParameterSet& parameter
       qp_options.tolerance = settings.qp_tolerance;
       qp_options.warm_start = settings.qp_warm_start;
       qp_options.max_time_us = settings.qp_max_time_us;
+      // The QP step of an unchanged active set is factorised in prepare(): feedback rolls it
+      // out and checks it; where a bound changes, a few active-set corrections, and the
+      // backend only when they do not settle it (docs/nmpc.md, "The RTI split").
+      ocp::RtiOptions rti_options;
+      rti_options.shift_tail = ocp::ShiftTail::zero_input;
+      rti_options.prepared_active_set = true;
+      rti_options.active_set_corrections = kActiveSetCorrections;
       rti = std::make_unique<ocp::RtiSolver>(problem->ocp(), std::move(qp_solver), qp_options,
-                                             ocp::RtiOptions{ocp::ShiftTail::zero_input});
+                                             rti_options);
     } else {
       ocp::IpoptOptions ipopt_options;
       ipopt_options.max_iterations = settings.ipopt_max_iterations;
@@ -96,7 +106,8 @@ void NmpcController::cleanup() noexcept {
 }
 
 std::vector<std::string> NmpcController::diagnostic_names() const {
-  return {"qp_iterations", "kkt_residual", "status", "cost", "reinitialisations", "qp_timeouts"};
+  return {"qp_iterations",     "kkt_residual", "status", "cost",
+          "reinitialisations", "qp_timeouts",  "qp_path"};
 }
 
 void NmpcController::diagnostics(std::span<double> values) const noexcept {
@@ -105,7 +116,8 @@ void NmpcController::diagnostics(std::span<double> values) const noexcept {
                         static_cast<double>(last_status_),
                         last_result_.cost,
                         static_cast<double>(reinitialisations_),
-                        static_cast<double>(qp_timeouts_)};
+                        static_cast<double>(qp_timeouts_),
+                        static_cast<double>(last_result_.path)};
   for (std::size_t i = 0; i < values.size() && i < std::size(row); ++i) values[i] = row[i];
 }
 

@@ -16,12 +16,25 @@
 // discard_qp_warm_start()) the multipliers are centred on the bounds instead, as a cold start
 // does.
 //
+// With RtiOptions::prepared_active_set (fixed initial state only) prepare() also takes the
+// active set of the last QP solution, shifted, and factorises the QP with those bounds as
+// equalities (ActiveSetRiccati): the QP step is then an affine map of dx_0. feedback() rolls
+// it out and checks that the inactive bounds hold and the active bounds' multipliers are
+// nonnegative; if so the step is the QP's solution (FeedbackPath::prepared_active_set, no
+// backend iteration). Otherwise up to RtiOptions::active_set_corrections primal-dual
+// active-set steps follow (a bound is active where its multiplier exceeds the rolled-out
+// solution's distance from it; each a new factorisation and roll-out, checked in the same way:
+// FeedbackPath::corrected_active_set), and only when none passes the backend solves the QP from
+// its usual start (FeedbackPath::qp_backend_after_check). An accepted step is always the QP's
+// solution: the check is the QP's KKT conditions.
+//
 // Construction sizes all memory (QP, solution, scratch); prepare(), feedback() and shift()
 // allocate nothing (if the QP backend allocates nothing), never throw, and report through
 // typed results. A failed feedback leaves the iterate untouched.
 
 #include <memory>
 
+#include "furrow/ocp/active_set_riccati.hpp"
 #include "furrow/ocp/ocp_qp.hpp"
 #include "furrow/ocp/ocp_solve_result.hpp"
 #include "furrow/ocp/qp_solver.hpp"
@@ -41,6 +54,12 @@ struct RtiOptions {
   /// Added to the diagonal of every R_k (Levenberg-Marquardt), for costs that do not weight
   /// every input.
   double input_regularization = 0.0;
+  /// Solve each QP first for the last solution's active set, factorised in prepare() (see
+  /// above); the backend only when that solution fails its check. Fixed initial states only.
+  bool prepared_active_set = false;
+  /// Primal-dual active-set steps feedback() may take when the prepared active set fails its
+  /// check, before the backend takes over (>= 0).
+  int active_set_corrections = 0;
 };
 
 class RtiSolver {
@@ -77,9 +96,20 @@ class RtiSolver {
   std::string_view qp_solver_name() const noexcept { return qp_solver_->name(); }
   /// QpStatus of the last feedback's QP (converged before the first one).
   QpStatus last_qp_status() const noexcept { return last_qp_status_; }
+  /// The prepared active set of the last prepare() (invalid_input when it took none) and the
+  /// check of the last feedback() (not_prepared when it had none).
+  const ActiveSetPrepareResult& last_active_set_prepare() const noexcept {
+    return active_set_prepare_;
+  }
+  const ActiveSetFeedbackResult& last_active_set_check() const noexcept {
+    return active_set_check_;
+  }
 
  private:
   OcpSolveResult solve_and_step(const Eigen::Ref<const Eigen::VectorXd>* x_hat) noexcept;
+  /// The QP step: the prepared active set's when it passes its check, else the backend's.
+  QpSolveReport solve_qp(FeedbackPath& path) noexcept;
+  void prepare_active_set() noexcept;
   bool qp_data_finite() const noexcept;
   void shift_qp_multipliers() noexcept;
   void centre_qp_multipliers() noexcept;
@@ -93,8 +123,14 @@ class RtiSolver {
   bool prepared_ = false;
   double linearisation_cost_ = 0.0;  ///< ocp.objective() at the iterate prepare() linearised at.
   QpStatus last_qp_status_ = QpStatus::converged;
-  bool qp_warm_start_ = false;   ///< The backend starts from qp_solution_.
-  bool qp_guess_valid_ = false;  ///< qp_solution_ holds usable multipliers of a previous QP.
+  bool qp_warm_start_ = false;     ///< The backend starts from qp_solution_.
+  bool qp_guess_valid_ = false;    ///< qp_solution_ holds usable multipliers of a previous QP.
+  bool keep_multipliers_ = false;  ///< shift() moves them (warm start or prepared active set).
+
+  ActiveSetRiccati active_set_;        ///< Set up with options_.prepared_active_set.
+  OcpQpSolution active_set_solution_;  ///< Its solution; swapped in when it passes.
+  ActiveSetPrepareResult active_set_prepare_{};
+  ActiveSetFeedbackResult active_set_check_{};
 
   // Constant Gauss-Newton blocks and gradient maps of the least-squares costs.
   Eigen::MatrixXd stage_hessian_xx_;
