@@ -68,7 +68,22 @@ ActiveSetPrepareResult ActiveSetRiccati::prepare(const OcpQp& qp,
     result.message = "prepare() called before setup()";
     return result;
   }
-  return kernel_->prepare(qp, guess);
+  return kernel_->prepare(qp, guess, false);
+}
+
+ActiveSetFeedbackResult ActiveSetRiccati::correct(const OcpQp& qp,
+                                                  OcpQpSolution& solution) noexcept {
+  ActiveSetFeedbackResult result;
+  if (!kernel_ || !kernel_->rolled_out) {
+    result.message = "a correction without a roll-out of this QP";
+    return result;
+  }
+  // prepare() reads the solution's active set before feedback() overwrites it.
+  if (!kernel_->prepare(qp, solution, true).ready()) {
+    result.message = "the corrected active set could not be factorised";
+    return result;
+  }
+  return kernel_->feedback(qp, solution);
 }
 
 ActiveSetFeedbackResult ActiveSetRiccati::feedback(const OcpQp& qp,
@@ -82,7 +97,9 @@ ActiveSetFeedbackResult ActiveSetRiccati::feedback(const OcpQp& qp,
 }
 
 void ActiveSetRiccati::invalidate() noexcept {
-  if (kernel_) kernel_->prepared = false;
+  if (!kernel_) return;
+  kernel_->prepared = false;
+  kernel_->rolled_out = false;
 }
 
 bool ActiveSetRiccati::prepared() const noexcept {

@@ -32,9 +32,12 @@ namespace furrow::ocp {
 class ActiveSetRiccati::Kernel {
  public:
   virtual ~Kernel() = default;
-  virtual ActiveSetPrepareResult prepare(const OcpQp& qp, const OcpQpSolution& guess) noexcept = 0;
+  /// `keep_structure`: the dynamics' structure of the last prepare() still holds (a correction).
+  virtual ActiveSetPrepareResult prepare(const OcpQp& qp, const OcpQpSolution& guess,
+                                         bool keep_structure) noexcept = 0;
   virtual ActiveSetFeedbackResult feedback(const OcpQp& qp, OcpQpSolution& solution) noexcept = 0;
   bool prepared = false;
+  bool rolled_out = false;  ///< feedback() ran since the last prepare() of a new QP.
 };
 
 namespace active_set_detail {
@@ -98,6 +101,7 @@ class Kernel final : public ActiveSetRiccati::Kernel {
     fix_.assign(inputs * static_cast<std::size_t>(nu_), Fix{});
     state_fixed_.assign(states * static_cast<std::size_t>(nx_), Source::none);
     structure_.assign(kFixedSize ? inputs : 0, Structure{});
+    fixed_.assign(static_cast<std::size_t>(nu_), 0);
     BtPB_.setZero(nu_, nu_);
     BtPA_.setZero(nu_, nx_);
     btg_.setZero(nu_);
@@ -123,8 +127,10 @@ class Kernel final : public ActiveSetRiccati::Kernel {
     tmpu_.setZero(nu_);
   }
 
-  ActiveSetPrepareResult prepare(const OcpQp& qp, const OcpQpSolution& guess) noexcept override {
+  ActiveSetPrepareResult prepare(const OcpQp& qp, const OcpQpSolution& guess,
+                                 bool keep_structure) noexcept override {
     prepared = false;
+    rolled_out = rolled_out && keep_structure;
     ActiveSetPrepareResult result;
     if (!has_dimensions(qp, dims_) || !has_dimensions(guess, dims_)) {
       result.message = "QP or guess sizes differ from the dimensions given at setup";
@@ -142,8 +148,12 @@ class Kernel final : public ActiveSetRiccati::Kernel {
       return result;
     }
     if constexpr (kFixedSize) {
-      for (int k = 0; k < n_; ++k) {
-        structure_[k] = riccati_detail::structure_of<NX, NU>(qp.A[k], qp.B[k], qp.S[k]);
+      if (!keep_structure) {
+        for (int k = 0; k < n_; ++k) {
+          structure_[k] = riccati_detail::structure_of<NX, NU>(
+              Mapped<MatXX>(qp.A[k].data(), nx_, nx_), Mapped<MatXU>(qp.B[k].data(), nx_, nu_),
+              Mapped<MatUX>(qp.S[k].data(), nu_, nx_));
+        }
       }
     }
     P_[n_] = qp.Q[n_];
@@ -176,6 +186,7 @@ class Kernel final : public ActiveSetRiccati::Kernel {
       result.message = "feedback without a factorisation of this QP";
       return result;
     }
+    rolled_out = true;
     s.x[0] = qp.initial_state;
     x_ = qp.initial_state;
     g_.noalias() = mul(P_[0], x_);
@@ -244,7 +255,13 @@ class Kernel final : public ActiveSetRiccati::Kernel {
         const int input = driving_input(qp.B[k], j);
         if (input < 0) return -1;
         Fix& f = fix(k, input);
-        if (f.source != Source::none) continue;  // Held already; the check watches this one.
+        if (f.source != Source::none) {
+          // The input's own bound holds it already. The guess violating this state bound says
+          // the state bound is the tighter one; otherwise the check watches it.
+          const double distance = source == Source::state_lower ? x - lower : upper - x;
+          if (!(distance < 0.0) || f.state >= 0) continue;
+          --count;
+        }
         f = Fix{source, j, qp.B[k](j, input)};
         state_fixed(k + 1, j) = source;
         ++count;
@@ -273,9 +290,11 @@ class Kernel final : public ActiveSetRiccati::Kernel {
     Lfix_.setZero();
     alpha_.setZero();
     Hhat_ = Huu_;
+    fixed_count_ = 0;
     for (int i = 0; i < nu_; ++i) {
       const Fix& f = fix(k, i);
       if (f.source == Source::none) continue;
+      fixed_[static_cast<std::size_t>(fixed_count_++)] = i;
       Hhat_.row(i).setZero();
       Hhat_.col(i).setZero();
       Hhat_(i, i) = 1.0;
@@ -305,7 +324,11 @@ class Kernel final : public ActiveSetRiccati::Kernel {
     const Mapped<MatUX> S(qp.S[k].data(), nu_, nx_);
     const Mapped<VecX> b(qp.b[k].data(), nx_);
     Huu_ = qp.R[k];
-    g_.noalias() = mul(P, b);
+    if constexpr (kFixedSize) {
+      riccati_detail::symmetric_product(P, b, g_);
+    } else {
+      g_.noalias() = P * b;
+    }
     constant_ += 0.5 * b.dot(g_) + p_[k + 1].dot(b);
     g_ += p_[k + 1];
     hu_ = qp.r[k];
@@ -357,8 +380,9 @@ class Kernel final : public ActiveSetRiccati::Kernel {
           v = Hxx_(i, j);
         }
         v += Hux_.col(i).dot(L.col(j));
-        for (int m = 0; m < nu_; ++m) {
-          if (fix(k, m).source != Source::none) v += Lfix_(m, i) * Z(m, j);
+        for (int f = 0; f < fixed_count_; ++f) {
+          const int m = fixed_[static_cast<std::size_t>(f)];
+          v += Lfix_(m, i) * Z(m, j);
         }
         Pk(i, j) = v;
         Pk(j, i) = v;
@@ -456,7 +480,12 @@ class Kernel final : public ActiveSetRiccati::Kernel {
     // pi_k = grad V_{k+1}(x_{k+1}) plus the force of x_{k+1}'s active bound.
     Eigen::Map<VecX> pi(s.pi[k].data(), nx_);
     pi = p_[k + 1] + s.lam_x_upper[k + 1] - s.lam_x_lower[k + 1];
-    pi.noalias() += mul(P_[k + 1], Mapped<VecX>(next.data(), nx_));
+    if constexpr (kFixedSize) {
+      riccati_detail::symmetric_product(P_[k + 1], next, x_);
+      pi += x_;
+    } else {
+      pi.noalias() += P_[k + 1] * next;
+    }
   }
 
   OcpQpDimensions dims_;
@@ -468,7 +497,9 @@ class Kernel final : public ActiveSetRiccati::Kernel {
   Stages<VecX> p_;
   Stages<MatUX> L_, Z_;
   Stages<VecU> l_, z_;
-  std::vector<Fix> fix_;              ///< n x nu, per stage and input.
+  std::vector<Fix> fix_;    ///< n x nu, per stage and input.
+  std::vector<int> fixed_;  ///< The fixed inputs of the stage being factorised.
+  int fixed_count_ = 0;
   std::vector<Source> state_fixed_;   ///< (n + 1) x nx: the active bound of x_k(j), if any.
   std::vector<Structure> structure_;  ///< Per stage, fixed-size kernels only.
   MatXX PA_, Hxx_;

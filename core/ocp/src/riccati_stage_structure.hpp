@@ -47,13 +47,20 @@ StageStructure<NX> structure_of(const MatA& a, const MatB& b, const MatS& s) {
   return st;
 }
 
+/// y = P v for a symmetric P as dot products with P's contiguous columns: Eigen's coefficient-wise
+/// product would walk P's rows with a stride and not vectorise.
+template <typename MatP, typename VecV, typename VecY>
+void symmetric_product(const MatP& p, const VecV& v, VecY&& y) {
+  for (int i = 0; i < p.cols(); ++i) y(i) = p.col(i).dot(v);
+}
+
 /// PB = P B, B'PB (its upper triangle mirrored), PA = P A and B'PA for a symmetric P, with
 /// A's structured columns taken from P, PB and B'PB.
 template <int NX, typename MatP, typename MatA, typename MatB, typename MatPB, typename MatBtPB,
           typename MatPA, typename MatBtPA>
 void structured_products(const StageStructure<NX>& st, const MatP& p, const MatA& a, const MatB& b,
                          MatPB& pb, MatBtPB& btpb, MatPA& pa, MatBtPA& btpa) {
-  pb.noalias() = p.lazyProduct(b);
+  for (int m = 0; m < b.cols(); ++m) symmetric_product(p, b.col(m), pb.col(m));
   for (int j = 0; j < b.cols(); ++j) {
     for (int i = 0; i <= j; ++i) {
       btpb(i, j) = b.col(i).dot(pb.col(j));
@@ -68,7 +75,7 @@ void structured_products(const StageStructure<NX>& st, const MatP& p, const MatA
       pa.col(j) = pb.col(st.input[j]);
       btpa.col(j) = btpb.col(st.input[j]);
     } else {
-      pa.col(j).noalias() = p.lazyProduct(a.col(j));
+      symmetric_product(p, a.col(j), pa.col(j));
       btpa.col(j).noalias() = b.transpose().lazyProduct(pa.col(j));
     }
   }

@@ -252,13 +252,13 @@ QpSolveReport RtiSolver::solve_qp(FeedbackPath& path) noexcept {
   if (active_set_.prepared()) {
     active_set_check_ = active_set_.feedback(qp_, active_set_solution_);
     int corrections = 0;
-    while (!active_set_check_.accepted() && active_set_check_.check != ActiveSetCheck::non_finite &&
+    // A check that failed on a bound or a multiplier sign can be corrected; a non-finite roll-out
+    // or a failed factorisation (not_prepared) cannot.
+    while ((active_set_check_.check == ActiveSetCheck::bound_violated ||
+            active_set_check_.check == ActiveSetCheck::wrong_multiplier_sign) &&
            corrections < options_.active_set_corrections) {
       ++corrections;
-      // The rolled-out solution is the guess of the next active set (prepare reads it before
-      // feedback overwrites it).
-      if (!active_set_.prepare(qp_, active_set_solution_).ready()) break;
-      active_set_check_ = active_set_.feedback(qp_, active_set_solution_);
+      active_set_check_ = active_set_.correct(qp_, active_set_solution_);
     }
     active_set_.invalidate();  // The factorisation belongs to this QP alone.
     if (active_set_check_.accepted()) {

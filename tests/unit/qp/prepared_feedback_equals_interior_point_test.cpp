@@ -110,6 +110,37 @@ TEST(PreparedFeedback, FallsBackWhenABoundBecomesActive) {
   EXPECT_GT(out.checked.bound_violation, 0.01);
 }
 
+// From that same wrong guess, primal-dual active-set corrections reach the QP's solution.
+TEST(PreparedFeedback, CorrectionsReachTheInteriorPointSolution) {
+  const OcpQp qp = testing::nmpc_shaped_qp();
+  const OcpQpSolution reference = interior_point_solution(qp);
+  ActiveSetRiccati riccati;
+  riccati.setup(qp.dims, kCheckTolerance);
+  OcpQpSolution solution(qp.dims);
+  ASSERT_TRUE(riccati.prepare(qp, OcpQpSolution(qp.dims)).ready());
+  ActiveSetFeedbackResult checked = riccati.feedback(qp, solution);
+  int corrections = 0;
+  while (!checked.accepted() && corrections < 10) {
+    checked = riccati.correct(qp, solution);
+    ++corrections;
+  }
+  ASSERT_TRUE(checked.accepted()) << checked.message;
+  EXPECT_GE(corrections, 1);
+  EXPECT_LT((solution.u[0] - reference.u[0]).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT(kkt_residual(qp, solution), 1e-9);
+}
+
+TEST(PreparedFeedback, ACorrectionNeedsARollOutOfTheSameQp) {
+  const OcpQp qp = testing::nmpc_shaped_qp();
+  ActiveSetRiccati riccati;
+  riccati.setup(qp.dims, kCheckTolerance);
+  OcpQpSolution solution(qp.dims);
+  ASSERT_TRUE(riccati.prepare(qp, solution).ready());
+  const ActiveSetFeedbackResult refused = riccati.correct(qp, solution);
+  EXPECT_EQ(refused.check, ActiveSetCheck::not_prepared);
+  EXPECT_EQ(refused.message, "a correction without a roll-out of this QP");
+}
+
 // A guess holding every input bound active where the solution leaves most of them: some
 // multiplier comes out negative.
 TEST(PreparedFeedback, FallsBackWhenAnActiveBoundIsReleased) {

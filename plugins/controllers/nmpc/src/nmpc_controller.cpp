@@ -9,9 +9,10 @@ namespace {
 using runtime::TickStatus;
 constexpr int kNx = model::kStateSize;
 constexpr int kNu = model::kInputSize;
-// Each correction costs a factorisation (about a third of an interior-point iteration's work);
-// on the figure-8 no tick needed more than two.
-constexpr int kActiveSetCorrections = 4;
+// Each correction costs a factorisation and a roll-out (less than an interior-point iteration);
+// on the figure-8 (configs/ekf_nmpc.toml) 51 of 55 corrected ticks needed at most 8, and 4 ticks
+// went on to the backend (docs/nmpc.md, "The RTI split").
+constexpr int kActiveSetCorrections = 8;
 }  // namespace
 
 runtime::Status NmpcController::configure(const runtime::ParameterSet& parameters,

@@ -88,6 +88,13 @@ class ActiveSetRiccati {
   /// the check needs it.
   ActiveSetFeedbackResult feedback(const OcpQp& qp, OcpQpSolution& solution) noexcept;
 
+  /// One primal-dual active-set step after a feedback() (or correct()) of the same `qp` whose
+  /// check failed: the active set from `solution` (a bound is active where its multiplier
+  /// exceeds the rolled-out solution's distance from it: violated bounds enter, bounds with a
+  /// negative multiplier leave), factorised again and rolled out into `solution`, with the
+  /// check of feedback(). not_prepared without such a roll-out or when the factorisation fails.
+  ActiveSetFeedbackResult correct(const OcpQp& qp, OcpQpSolution& solution) noexcept;
+
   /// Drops the factorisation: feedback() reports not_prepared until the next prepare().
   void invalidate() noexcept;
   bool prepared() const noexcept;
