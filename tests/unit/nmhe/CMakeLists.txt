@@ -24,7 +24,8 @@ foreach(contract
     estimator_plugin
     survives_gnss_faults
     gates_gnss_outliers
-    holds_traction_on_straights)
+    holds_traction_on_straights
+    holds_the_learnt_kappa)
   furrow_add_test(nmhe_${contract}_test
     SOURCES nmhe_${contract}_test.cpp
     LIBRARIES furrow_nmhe_core furrow_sim_core

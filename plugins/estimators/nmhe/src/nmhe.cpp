@@ -57,7 +57,9 @@ Nmhe::Nmhe(const NmheOptions& options, const model::VehicleConstants& constants,
       integrator_(ocp::VehicleKinematics{constants, articulation(options.drawbar_model)},
                   options.period_s, std::max(1, options.rk4_steps),
                   ocp::ParameterSensitivity::compute),
-      dynamics_(integrator_, parameter_roles(options.drawbar_model)) {
+      dynamics_(integrator_, parameter_roles(options.drawbar_model)),
+      learnt_{LearntTraction(options.period_s, options.hold_memory_s),
+              LearntTraction(options.period_s, options.hold_memory_s)} {
   const runtime::Status valid = validate(options_);
   if (!valid) throw std::invalid_argument(valid.message());
   const int nx = model::kStateSize;
@@ -233,6 +235,10 @@ void Nmhe::start(const runtime::Measurement& m, const runtime::Estimate* keep) n
   prepare_pending_ = false;
   consecutive_rejections_ = 0;
   for (bool& held : held_) held = false;
+  // A restart keeps the traction (the ground has not changed), and with it what was learnt.
+  if (!keep) {
+    for (LearntTraction& learnt : learnt_) learnt.reset();
+  }
   last_good_.time_s = m.time_s;
   last_good_.state = state_guess_.head(model::kStateSize);
   last_good_.state(st::psii) = psi_i;
@@ -311,6 +317,25 @@ Excitation Nmhe::set_forgetting() noexcept {
   return e;
 }
 
+void Nmhe::learn_traction(const Excitation& e) noexcept {
+  // mu is shown wherever the vehicle moves with fixes, and the window follows it within a few
+  // periods: a change of mu larger than its noise (0.01-0.02) says the wheels are on other
+  // ground, where what the old ground taught of kappa and eta no longer holds.
+  constexpr double kGroundChange = 0.05;
+  const double mu = solver_->newest_state()(state_index_of_parameter(par::mu));
+  if (!learnt_[0].known() && !learnt_[1].known()) learnt_ground_mu_ = mu;
+  if (std::abs(mu - learnt_ground_mu_) > kGroundChange) {
+    for (LearntTraction& learnt : learnt_) learnt.reset();
+    learnt_ground_mu_ = mu;
+  }
+  const int parameters[2] = {par::kappa, par::eta};
+  const double excitation[2] = {e.kappa, e.eta};
+  for (int i = 0; i < 2; ++i) {
+    const int z = state_index_of_parameter(parameters[i]);
+    learnt_[i].observe(solver_->newest_state()(z), excitation[i]);
+  }
+}
+
 void Nmhe::hold_unexcited(const Excitation& e) noexcept {
   // Below this excitation the window's data says too little to keep a parameter where it was
   // learnt, so the arrival cost takes over the window's estimate and its confidence (the
@@ -328,7 +353,9 @@ void Nmhe::hold_unexcited(const Excitation& e) noexcept {
     if (unexcited && !held_[i]) {
       const int z = state_index_of_parameter(parameters[i]);
       const double variance = std::min(kHoldVariance, solver_->newest_covariance()(z, z));
-      solver_->anchor_arrival(z, solver_->iterate().x[0](z), variance);
+      const LearntTraction* learnt = i > 0 ? &learnt_[i - 1] : nullptr;  // kappa, eta.
+      const double value = learnt && learnt->known() ? learnt->value() : solver_->iterate().x[0](z);
+      solver_->anchor_arrival(z, value, variance);
     }
     held_[i] = unexcited;
   }
@@ -463,6 +490,7 @@ runtime::TickStatus Nmhe::prepare() noexcept {
   if (!started_ || !prepare_pending_) return runtime::TickStatus::ok();
   prepare_pending_ = false;
   const Excitation excitation = set_forgetting();
+  if (options_.hold_unexcited && solver_->window_full()) learn_traction(excitation);
   if (solver_->shift() == ocp::ArrivalUpdateStatus::kept_previous) {
     ++counters_.arrival_updates_kept;
   }

@@ -69,6 +69,7 @@ std::optional<runtime::ParameterIssue> first_issue(const NmheOptions& o) {
   if (!positive(o.excitation_yaw_rate_rad_per_s)) {
     return error(keys::kExcitationYawRate, "must be > 0");
   }
+  if (!positive(o.hold_memory_s)) return error(keys::kHoldMemory, "must be > 0");
   if (!(o.gate_probability >= 0.5 && o.gate_probability <= 0.999999)) {
     return error(keys::kGatingProbability, "must lie in [0.5, 0.999999]");
   }

@@ -83,6 +83,9 @@ runtime::ParameterSchema nmhe_parameter_schema() {
   schema.add(real_spec(keys::kExcitationYawRate, d.excitation_yaw_rate_rad_per_s, 1e-4, 10.0,
                        "rad/s",
                        "yaw rate per unit kappa (eta) from which the steering excites it fully"));
+  schema.add(real_spec(keys::kHoldMemory, d.hold_memory_s, 0.01, 1000.0, "s",
+                       "time constant of the excitation-weighted mean of each traction "
+                       "parameter at which it is held when its excitation falls"));
   schema.add(
       {.key = keys::kGatingEnabled,
        .type = runtime::ParameterType::boolean,
@@ -135,6 +138,7 @@ std::optional<runtime::ParameterIssue> read_arrival(const runtime::ParameterSet&
       real_or(parameters, keys::kExcitationSpeed, read.excitation_speed_mps);
   read.excitation_yaw_rate_rad_per_s =
       real_or(parameters, keys::kExcitationYawRate, read.excitation_yaw_rate_rad_per_s);
+  read.hold_memory_s = real_or(parameters, keys::kHoldMemory, read.hold_memory_s);
   return std::nullopt;
 }
 

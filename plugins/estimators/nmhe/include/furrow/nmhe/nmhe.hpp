@@ -18,6 +18,7 @@
 #include "furrow/model/vehicle_constants.hpp"
 #include "furrow/nmhe/arrival_forgetting.hpp"
 #include "furrow/nmhe/gnss_gate.hpp"
+#include "furrow/nmhe/learnt_traction.hpp"
 #include "furrow/nmhe/nmhe_options.hpp"
 #include "furrow/ocp/mhe_augmented_dynamics.hpp"
 #include "furrow/ocp/mhe_rti_solver.hpp"
@@ -89,8 +90,12 @@ class Nmhe {
   /// The arrival cost's process noise for the coming shift (ArrivalForgetting); returns the
   /// excitation it used (all 1 when it does not apply).
   Excitation set_forgetting() noexcept;
+  /// Before the shift: the window's kappa and eta into learnt_, as far as `excitation` says
+  /// the data showed them.
+  void learn_traction(const Excitation& excitation) noexcept;
   /// After the shift: a traction parameter whose excitation has just fallen below
-  /// kHoldExcitation is held at the window's estimate with the window's variance.
+  /// kHoldExcitation is held with the window's variance: kappa and eta at what was learnt of
+  /// them (learnt_; the window's estimate before anything was), mu at the window's estimate.
   void hold_unexcited(const Excitation& excitation) noexcept;
   void fill_node_data(const runtime::Measurement& measurement) noexcept;
   void fill_interval_data(const runtime::Measurement& measurement) noexcept;
@@ -111,6 +116,12 @@ class Nmhe {
   int consecutive_rejections_ = 0;
   Eigen::Vector4d last_refused_innovation_ = Eigen::Vector4d::Zero();
   bool held_[3] = {false, false, false};  ///< mu, kappa, eta held by hold_unexcited().
+  /// kappa, eta: what the curves taught them. mu's excitation falls only when the fixes go or
+  /// the vehicle stops, after data that showed it fully: it is held at the window's value.
+  LearntTraction learnt_[2];
+  /// The mu of the ground learnt_ describes (its first window's); a mu further than
+  /// kGroundChange from it is new ground, and learnt_ starts again.
+  double learnt_ground_mu_ = 0.0;
 
   // Which measurement feeds which residual.
   Eigen::VectorXi node_outputs_;      ///< Output index of each node residual row.

@@ -41,6 +41,7 @@ inline constexpr const char* kHoldUnexcited = "arrival.hold_unexcited";
 inline constexpr const char* kDHold = "arrival.d_hold";
 inline constexpr const char* kExcitationSpeed = "arrival.excitation_speed_mps";
 inline constexpr const char* kExcitationYawRate = "arrival.excitation_yaw_rate_rad_per_s";
+inline constexpr const char* kHoldMemory = "arrival.hold_memory_s";
 inline constexpr const char* kGatingEnabled = "gating.enabled";
 inline constexpr const char* kGatingProbability = "gating.probability";
 inline constexpr const char* kGatingModelError = "gating.model_error_m";
@@ -87,6 +88,12 @@ struct NmheOptions {
   double excitation_speed_mps = 0.3;
   /// Yaw rate per unit kappa (resp. eta) at which the steering excites kappa (eta) fully.
   double excitation_yaw_rate_rad_per_s = 0.1;
+  /// Memory of what the data taught each traction parameter while they excited it: an
+  /// exponential mean of the window's estimates weighted by excitation / variance, with this
+  /// time constant. A parameter whose excitation falls is held at this mean, not at the last
+  /// window's value, which the fading data (a curve's exit, the first metres of a straight)
+  /// bias most.
+  double hold_memory_s = 10.0;
 
   /// Chi-square innovation gate on the newest GNSS fix against the window's prediction.
   bool gating_enabled = true;
