@@ -25,7 +25,8 @@ foreach(contract
     survives_gnss_faults
     gates_gnss_outliers
     holds_traction_on_straights
-    holds_the_learnt_kappa)
+    holds_the_learnt_kappa
+    relearns_kappa_on_new_ground)
   furrow_add_test(nmhe_${contract}_test
     SOURCES nmhe_${contract}_test.cpp
     LIBRARIES furrow_nmhe_core furrow_sim_core

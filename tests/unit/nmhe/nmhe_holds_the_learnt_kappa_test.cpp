@@ -68,7 +68,7 @@ TEST(NmheHoldsTheLearntKappa, OnTheStraightAtWhatTheCurveTaught) {
   const KappaErrors e = kappa_errors(NmheOptions{});
   std::printf("|kappa - truth|: curve mean %.4f, straight mean %.4f (worst %.4f)\n", e.curve,
               e.straight, e.worst_straight);
-  // Measured: curve 0.14, straight 0.12 (the curve's own bias, docs/nmhe.md "Honest
+  // Measured: curve 0.14, straight 0.11 (the curve's own bias, docs/nmhe.md "Honest
   // limits"); the hold adds nothing to it.
   EXPECT_LT(e.straight, e.curve + 0.02);
   EXPECT_LT(e.worst_straight, 0.2);
@@ -81,7 +81,7 @@ TEST(NmheHoldsTheLearntKappa, TheLastWindowsValueIsFurtherFromTheTruth) {
   const KappaErrors held_learnt = kappa_errors(NmheOptions{});
   std::printf("straight, held at the last window's value: mean |kappa - truth| %.4f\n",
               held_last.straight);
-  // Measured 0.30 against 0.12.
+  // Measured 0.30 against 0.11.
   EXPECT_GT(held_last.straight, held_learnt.straight + 0.1);
 }
 

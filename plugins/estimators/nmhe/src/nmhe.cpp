@@ -238,6 +238,7 @@ void Nmhe::start(const runtime::Measurement& m, const runtime::Estimate* keep) n
   // A restart keeps the traction (the ground has not changed), and with it what was learnt.
   if (!keep) {
     for (LearntTraction& learnt : learnt_) learnt.reset();
+    for (bool& relearn : relearn_) relearn = false;
   }
   last_good_.time_s = m.time_s;
   last_good_.state = state_guess_.head(model::kStateSize);
@@ -319,13 +320,15 @@ Excitation Nmhe::set_forgetting() noexcept {
 
 void Nmhe::learn_traction(const Excitation& e) noexcept {
   // mu is shown wherever the vehicle moves with fixes, and the window follows it within a few
-  // periods: a change of mu larger than its noise (0.01-0.02) says the wheels are on other
-  // ground, where what the old ground taught of kappa and eta no longer holds.
-  constexpr double kGroundChange = 0.05;
+  // periods: a change of mu well beyond its noise (0.01-0.02 on average, more at walking speed)
+  // says the wheels are on other ground, where what the old ground taught of kappa and eta no
+  // longer holds.
+  constexpr double kGroundChange = 0.1;
   const double mu = solver_->newest_state()(state_index_of_parameter(par::mu));
   if (!learnt_[0].known() && !learnt_[1].known()) learnt_ground_mu_ = mu;
   if (std::abs(mu - learnt_ground_mu_) > kGroundChange) {
     for (LearntTraction& learnt : learnt_) learnt.reset();
+    for (bool& relearn : relearn_) relearn = true;
     learnt_ground_mu_ = mu;
   }
   const int parameters[2] = {par::kappa, par::eta};
@@ -356,6 +359,13 @@ void Nmhe::hold_unexcited(const Excitation& e) noexcept {
       const LearntTraction* learnt = i > 0 ? &learnt_[i - 1] : nullptr;  // kappa, eta.
       const double value = learnt && learnt->known() ? learnt->value() : solver_->iterate().x[0](z);
       solver_->anchor_arrival(z, value, variance);
+    }
+    bool* relearn = i > 0 ? &relearn_[i - 1] : nullptr;
+    if (!unexcited && relearn && *relearn) {
+      // On new ground their prior says what the old ground was (options_.relearn_variance).
+      const int z = state_index_of_parameter(parameters[i]);
+      solver_->anchor_arrival(z, solver_->iterate().x[0](z), options_.relearn_variance);
+      *relearn = false;
     }
     held_[i] = unexcited;
   }

@@ -70,6 +70,9 @@ std::optional<runtime::ParameterIssue> first_issue(const NmheOptions& o) {
     return error(keys::kExcitationYawRate, "must be > 0");
   }
   if (!positive(o.hold_memory_s)) return error(keys::kHoldMemory, "must be > 0");
+  if (!(o.relearn_variance >= 0.0 && o.relearn_variance <= 1.0)) {
+    return error(keys::kRelearnVariance, "must lie in [0, 1]");
+  }
   if (!(o.gate_probability >= 0.5 && o.gate_probability <= 0.999999)) {
     return error(keys::kGatingProbability, "must lie in [0.5, 0.999999]");
   }

@@ -86,6 +86,9 @@ runtime::ParameterSchema nmhe_parameter_schema() {
   schema.add(real_spec(keys::kHoldMemory, d.hold_memory_s, 0.01, 1000.0, "s",
                        "time constant of the excitation-weighted mean of each traction "
                        "parameter at which it is held when its excitation falls"));
+  schema.add(real_spec(keys::kRelearnVariance, d.relearn_variance, 0.0, 1.0, "",
+                       "prior variance of kappa and eta, once excited, after mu moved by more "
+                       "than 0.1 (new ground); 0: no reopening"));
   schema.add(
       {.key = keys::kGatingEnabled,
        .type = runtime::ParameterType::boolean,
@@ -139,6 +142,7 @@ std::optional<runtime::ParameterIssue> read_arrival(const runtime::ParameterSet&
   read.excitation_yaw_rate_rad_per_s =
       real_or(parameters, keys::kExcitationYawRate, read.excitation_yaw_rate_rad_per_s);
   read.hold_memory_s = real_or(parameters, keys::kHoldMemory, read.hold_memory_s);
+  read.relearn_variance = real_or(parameters, keys::kRelearnVariance, read.relearn_variance);
   return std::nullopt;
 }
 

@@ -96,6 +96,7 @@ class Nmhe {
   /// After the shift: a traction parameter whose excitation has just fallen below
   /// kHoldExcitation is held with the window's variance: kappa and eta at what was learnt of
   /// them (learnt_; the window's estimate before anything was), mu at the window's estimate.
+  /// kappa or eta excited on new ground (relearn_) get the prior variance relearn_variance.
   void hold_unexcited(const Excitation& excitation) noexcept;
   void fill_node_data(const runtime::Measurement& measurement) noexcept;
   void fill_interval_data(const runtime::Measurement& measurement) noexcept;
@@ -120,8 +121,11 @@ class Nmhe {
   /// the vehicle stops, after data that showed it fully: it is held at the window's value.
   LearntTraction learnt_[2];
   /// The mu of the ground learnt_ describes (its first window's); a mu further than
-  /// kGroundChange from it is new ground, and learnt_ starts again.
+  /// 0.1 from it is new ground, and learnt_ starts again.
   double learnt_ground_mu_ = 0.0;
+  /// kappa, eta: the ground changed since they were last excited; hold_unexcited() opens their
+  /// prior at the next shift whose data excites them.
+  bool relearn_[2] = {false, false};
 
   // Which measurement feeds which residual.
   Eigen::VectorXi node_outputs_;      ///< Output index of each node residual row.

@@ -42,6 +42,7 @@ inline constexpr const char* kDHold = "arrival.d_hold";
 inline constexpr const char* kExcitationSpeed = "arrival.excitation_speed_mps";
 inline constexpr const char* kExcitationYawRate = "arrival.excitation_yaw_rate_rad_per_s";
 inline constexpr const char* kHoldMemory = "arrival.hold_memory_s";
+inline constexpr const char* kRelearnVariance = "arrival.relearn_variance";
 inline constexpr const char* kGatingEnabled = "gating.enabled";
 inline constexpr const char* kGatingProbability = "gating.probability";
 inline constexpr const char* kGatingModelError = "gating.model_error_m";
@@ -94,6 +95,10 @@ struct NmheOptions {
   /// window's value, which the fading data (a curve's exit, the first metres of a straight)
   /// bias most.
   double hold_memory_s = 10.0;
+  /// When mu moves by more than 0.1 (other ground), the prior variance of kappa and eta at
+  /// the next shift whose data excites them: the random walk of d_update (1e-4 per period)
+  /// would take minutes of curve to forget a change of 0.3. 0: no reopening.
+  double relearn_variance = 0.0;
 
   /// Chi-square innovation gate on the newest GNSS fix against the window's prediction.
   bool gating_enabled = true;
