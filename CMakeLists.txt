@@ -28,6 +28,7 @@ set(FURROW_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/furrow/plugins")
 set(FURROW_PLUGIN_OUTPUT_DIR "${CMAKE_BINARY_DIR}/${FURROW_PLUGIN_INSTALL_DIR}")
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+include(FurrowEigenLayout)  # Eigen's alignments under these flags, for the SDK package
 find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
 find_package(PkgConfig REQUIRED)
 find_package(tomlplusplus 3.3 REQUIRED)
@@ -56,6 +57,7 @@ add_subdirectory(core/ocp)
 add_subdirectory(plugins)
 add_subdirectory(hal)
 add_subdirectory(examples/pure_pursuit)
+add_subdirectory(examples/qp_solve)
 
 if(FURROW_BUILD_TESTS OR FURROW_BUILD_BENCHMARKS)
   enable_testing()

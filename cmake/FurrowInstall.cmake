@@ -20,6 +20,12 @@ foreach(target IN LISTS FURROW_SDK_TARGETS)
   endif()
 endforeach()
 
+# The installed targets carry Eigen's layout as this build has it (FurrowEigenLayout.cmake,
+# included at the top).
+target_compile_definitions(furrow_model INTERFACE
+  "$<INSTALL_INTERFACE:EIGEN_MAX_ALIGN_BYTES=${FURROW_EIGEN_MAX_ALIGN_BYTES}>"
+  "$<INSTALL_INTERFACE:EIGEN_MAX_STATIC_ALIGN_BYTES=${FURROW_EIGEN_MAX_STATIC_ALIGN_BYTES}>")
+
 install(TARGETS ${FURROW_SDK_TARGETS}
   EXPORT furrowTargets
   LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}"

@@ -159,7 +159,8 @@ int check_command(const ParsedArguments& arguments) {
 
 int plugins_command(const ParsedArguments& arguments) {
   const PluginLoader loader = PluginLoader::standard(arguments.paths);
-  const std::vector<PluginInfo> found = loader.discover();
+  std::vector<LoadError> rejected;
+  const std::vector<PluginInfo> found = loader.discover(rejected);
   std::cout << std::left << std::setw(16) << "TYPE" << std::setw(12) << "KIND" << std::setw(10)
             << "VERSION"
             << "PATH\n";
@@ -167,6 +168,11 @@ int plugins_command(const ParsedArguments& arguments) {
     std::cout << std::setw(16) << info.type_name << std::setw(12) << plugin_kind_name(info.kind)
               << std::setw(10) << info.version << info.path.string() << "\n      " << info.summary
               << "\n";
+  }
+  // A library named like a plugin that cannot be used is listed with why, not left out.
+  if (!rejected.empty()) std::cout << "\nnot loadable:\n";
+  for (const LoadError& error : rejected) {
+    std::cout << "  " << error.message << " [" << load_error_kind_name(error.kind) << "]\n";
   }
   std::cout << "\nsearched:";
   for (const auto& path : loader.search_paths()) std::cout << "\n  " << path.string();
@@ -223,7 +229,7 @@ int describe_command(const ParsedArguments& arguments) {
             << opened.value()->path().string() << "\n\nparameters (["
             << plugin_kind_name(descriptor.kind) << "] table; type = \"" << descriptor.type_name
             << "\"):\n";
-  describe_schema(std::cout, descriptor.schema(), "");
+  describe_schema(std::cout, opened.value()->schema(), "");
   return kExitOk;
 }
 

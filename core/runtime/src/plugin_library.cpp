@@ -104,6 +104,23 @@ std::optional<LoadError> check_fields(const PluginDescriptor& descriptor, const 
   return std::nullopt;
 }
 
+/// The descriptor's schema(), called once and guarded: the plugin's code may throw.
+LoadResult<ParameterSchema> read_schema(const PluginDescriptor& descriptor,
+                                        const std::string& file) {
+  const auto failed = [&](const std::string& reason) {
+    return error(
+        LoadErrorKind::bad_descriptor,
+        file + ": plugin " + detail::quoted(descriptor.type_name) + ": schema() threw " + reason);
+  };
+  try {
+    return descriptor.schema();
+  } catch (const std::exception& failure) {
+    return failed(std::string("\"") + failure.what() + "\"");
+  } catch (...) {
+    return failed("an unknown exception (not derived from std::exception)");
+  }
+}
+
 }  // namespace
 
 std::string_view load_error_kind_name(LoadErrorKind kind) noexcept {
@@ -178,14 +195,19 @@ LoadResult<std::shared_ptr<const PluginLibrary>> PluginLibrary::open(
   }
   if (auto abi_error = check_abi(*descriptor, file)) return std::move(*abi_error);
   if (auto field_error = check_fields(*descriptor, file)) return std::move(*field_error);
+  auto schema = read_schema(*descriptor, file);
+  if (!schema) return schema.error();
 
   return std::shared_ptr<const PluginLibrary>(
-      new PluginLibrary(std::move(impl), descriptor, file_path));
+      new PluginLibrary(std::move(impl), descriptor, std::move(schema.value()), file_path));
 }
 
 PluginLibrary::PluginLibrary(std::unique_ptr<Impl> impl, const PluginDescriptor* descriptor,
-                             std::filesystem::path path)
-    : impl_(std::move(impl)), descriptor_(descriptor), path_(std::move(path)) {}
+                             ParameterSchema schema, std::filesystem::path path)
+    : impl_(std::move(impl)),
+      descriptor_(descriptor),
+      schema_(std::move(schema)),
+      path_(std::move(path)) {}
 
 PluginLibrary::~PluginLibrary() = default;
 

@@ -21,10 +21,6 @@ bool ends_with(std::string_view text, std::string_view suffix) {
   return text.size() >= suffix.size() && text.substr(text.size() - suffix.size()) == suffix;
 }
 
-bool names_a_path(std::string_view type_or_path) {
-  return type_or_path.find('/') != std::string_view::npos || ends_with(type_or_path, kFileSuffix);
-}
-
 std::string library_file_name(std::string_view type) {
   return std::string(kFilePrefix) + std::string(type) + std::string(kFileSuffix);
 }
@@ -109,15 +105,21 @@ PluginLoader PluginLoader::standard(const std::vector<std::filesystem::path>& co
   return from_locations(standard_search_locations(config_paths));
 }
 
+bool PluginLoader::names_a_path(std::string_view type_or_path) noexcept {
+  return type_or_path.find('/') != std::string_view::npos || ends_with(type_or_path, kFileSuffix);
+}
+
 LoadResult<std::shared_ptr<const PluginLibrary>> PluginLoader::open(
-    std::string_view type_or_path) const {
+    std::string_view type_or_path, const std::filesystem::path& relative_to) const {
   if (type_or_path.empty()) {
     return LoadError{LoadErrorKind::not_found,
                      "no plugin given: expected a type name such as \"ekf\" or a path to a "
                      "plugin library"};
   }
   if (names_a_path(type_or_path)) {
-    return PluginLibrary::open(std::filesystem::path(std::string(type_or_path)));
+    const std::filesystem::path written{std::string(type_or_path)};
+    if (written.is_absolute() || relative_to.empty()) return PluginLibrary::open(written);
+    return PluginLibrary::open((relative_to / written).lexically_normal());
   }
 
   const std::string file_name = library_file_name(type_or_path);
@@ -136,9 +138,10 @@ LoadResult<std::shared_ptr<const PluginLibrary>> PluginLoader::open(
                                                  describe_locations(locations_)};
 }
 
-LoadResult<std::shared_ptr<const PluginLibrary>> PluginLoader::open(std::string_view type_or_path,
-                                                                    PluginKind slot_kind) const {
-  auto library = open(type_or_path);
+LoadResult<std::shared_ptr<const PluginLibrary>> PluginLoader::open(
+    std::string_view type_or_path, PluginKind slot_kind,
+    const std::filesystem::path& relative_to) const {
+  auto library = open(type_or_path, relative_to);
   if (!library) return library;
   const PluginDescriptor& descriptor = library.value()->descriptor();
   if (descriptor.kind != slot_kind) {

@@ -45,7 +45,7 @@ void validate_slot(const ConfigDocument& document, const AssembledRun& run, cons
 /// be a readable regular file, so `check` refuses what `run` would fail on at configure.
 void resolve_path_parameters(const ConfigDocument& document, PluginSlot& slot,
                              std::vector<ConfigError>& config_errors) {
-  const ParameterSchema schema = slot.library->descriptor().schema();
+  const ParameterSchema& schema = slot.library->schema();
   for (const ParameterSpec& spec : schema.specs()) {
     const std::string& key = spec.key;
     if (spec.type != ParameterType::string || key.size() < 5 ||
@@ -90,7 +90,8 @@ bool assemble_slot(const ConfigDocument& document, const PluginLoader& loader, P
     return false;
   }
   slot.type = *type;
-  auto opened = loader.open(slot.type, slot.kind);
+  // A library path in `type` is relative to the file that sets it, as every path is.
+  auto opened = loader.open(slot.type, slot.kind, document.directory_of(type_key));
   if (!opened) {
     const SourceLocation where = document.location_of(type_key);
     ConfigError error{where, type_key, opened.error().message};
@@ -103,8 +104,8 @@ bool assemble_slot(const ConfigDocument& document, const PluginLoader& loader, P
       slot.kind == PluginKind::controller
           ? std::span<const std::string_view>(kControllerReservedKeys)
           : std::span<const std::string_view>(kSlotReservedKeys);
-  slot.parameters = document.validate(slot.instance_name, slot.library->descriptor().schema(),
-                                      config_errors, reserved);
+  slot.parameters =
+      document.validate(slot.instance_name, slot.library->schema(), config_errors, reserved);
   resolve_path_parameters(document, slot, config_errors);
   return config_errors.size() == errors_before;
 }

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "../support/percentile_statistic.hpp"
 #include "furrow/ekf/ekf.hpp"
 
 namespace {
@@ -59,7 +60,12 @@ void BM_ekf_update(benchmark::State& state) {
     next = (next + 1) % kSamples;
   }
 }
-BENCHMARK(BM_ekf_update)->Name("ekf_update")->Arg(1)->Arg(2)->ArgName("rk4_substeps");
+BENCHMARK(BM_ekf_update)
+    ->Name("ekf_update")
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("rk4_substeps")
+    ->ComputeStatistics("p99", furrow::bench::p99);
 
 // The prediction's share: one period of RK4 with its AutoDiff Jacobian.
 void BM_ekf_discrete_model_with_jacobian(benchmark::State& state) {
@@ -82,7 +88,8 @@ BENCHMARK(BM_ekf_discrete_model_with_jacobian)
     ->Name("ekf_discrete_model_with_jacobian")
     ->Arg(1)
     ->Arg(2)
-    ->ArgName("rk4_substeps");
+    ->ArgName("rk4_substeps")
+    ->ComputeStatistics("p99", furrow::bench::p99);
 
 }  // namespace
 

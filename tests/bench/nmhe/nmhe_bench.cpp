@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "../../unit/nmhe/nmhe_sim_drive.hpp"
+#include "../support/percentile_statistic.hpp"
 #include "furrow/nmhe/nmhe.hpp"
 
 namespace {
@@ -103,8 +104,15 @@ void BM_nmhe_feedback(benchmark::State& state) {
   run(state, Phase::feedback);
 }
 
-BENCHMARK(BM_nmhe_prepare)->UseManualTime()->Unit(benchmark::kMicrosecond)->Repetitions(5);
-BENCHMARK(BM_nmhe_feedback)->UseManualTime()->Unit(benchmark::kMicrosecond)->Repetitions(5);
+// Repetitions come from --benchmark_repetitions (tests/bench/figures.py passes them).
+BENCHMARK(BM_nmhe_prepare)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->ComputeStatistics("p99", furrow::bench::p99);
+BENCHMARK(BM_nmhe_feedback)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->ComputeStatistics("p99", furrow::bench::p99);
 
 }  // namespace
 

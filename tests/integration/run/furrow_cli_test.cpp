@@ -49,7 +49,7 @@ TEST(FurrowCli, HelpDocumentsEveryCommandAndTheExitCodes) {
 TEST(FurrowCli, VersionPrintsTheVersionAndTheAbiFingerprint) {
   const ProcessResult result = run_furrow({"--version"});
   EXPECT_EQ(result.exit_code, 0);
-  EXPECT_TRUE(contains(result.out, "furrow 0.1.0 (furrow-abi-5;")) << result.out;
+  EXPECT_TRUE(contains(result.out, "furrow 0.1.0 (furrow-abi-6;")) << result.out;
 }
 
 /// A private 32-byte link key for the field configs (their key_file is made on each machine).
@@ -119,6 +119,48 @@ TEST(FurrowCli, PluginsListsTheBuiltInPluginsWithKindVersionAndPath) {
     EXPECT_TRUE(contains(result.out, part)) << part << "\n" << result.out;
   }
   EXPECT_TRUE(contains(result.out, FURROW_PLUGIN_DIR)) << result.out;
+}
+
+TEST(FurrowCli, PluginsListsALibraryItCannotLoadWithWhy) {
+  const std::string directory = temporary_directory("plugins-not-loadable");
+  const std::string broken = directory + "/libfurrow_broken.so";
+  const ProcessResult clean = run_furrow({"plugins", "--path", directory});
+  EXPECT_EQ(clean.exit_code, 0) << clean.err;
+  // An empty directory adds nothing to list (negative control).
+  EXPECT_FALSE(contains(clean.out, "not loadable")) << clean.out;
+
+  std::ofstream(broken) << "not a shared library\n";
+  const ProcessResult result = run_furrow({"plugins", "--path", directory});
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_TRUE(
+      contains(result.out, "\nnot loadable:\n  " + broken + ": cannot open plugin library: "))
+      << result.out;
+  EXPECT_TRUE(contains(result.out, " [open_failed]\n")) << result.out;
+  // The loadable plugins are still listed.
+  EXPECT_TRUE(contains(result.out, "libfurrow_ekf.so")) << result.out;
+}
+
+TEST(FurrowCli, ALibraryPathInTypeIsRelativeToTheConfigFileNotTheWorkingDirectory) {
+  const std::filesystem::path directory = temporary_directory("relative-type");
+  std::filesystem::create_directories(directory / "lib");
+  std::filesystem::copy_file(std::string(FURROW_PLUGIN_DIR) + "/libfurrow_ekf.so",
+                             directory / "lib/libfurrow_ekf.so",
+                             std::filesystem::copy_options::overwrite_existing);
+  const std::filesystem::path config = directory / "config.toml";
+  std::ofstream(config) << "scenario = \"" << FURROW_SOURCE_DIR
+                        << "/configs/ekf_pure_pursuit.toml\"\n[estimator]\ntype = "
+                           "\"lib/libfurrow_ekf.so\"\n";
+  // furrow runs from the source directory, where lib/libfurrow_ekf.so does not exist.
+  const ProcessResult result = run_furrow({"check", config.string()});
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+
+  // The same value given with --set is relative to the working directory (negative control).
+  const ProcessResult from_cwd =
+      run_furrow({"check", config.string(), "--set", "estimator.type=\"lib/libfurrow_ekf.so\""});
+  EXPECT_EQ(from_cwd.exit_code, 4) << from_cwd.err;
+  EXPECT_TRUE(contains(from_cwd.err, "plugin library " + std::string(FURROW_SOURCE_DIR) +
+                                         "/lib/libfurrow_ekf.so not found"))
+      << from_cwd.err;
 }
 
 TEST(FurrowCli, DescribeDocumentsEachParameterWithTypeDefaultRangeAndUnit) {

@@ -1,4 +1,5 @@
-# tests/integration/sdk: install the build tree, build examples/pure_pursuit against it, load it.
+# tests/integration/sdk: install the build tree, build examples/pure_pursuit against it, load
+# it; build it and examples/qp_solve for the host CPU (-march=native) against the same SDK.
 if(NOT FURROW_BUILD_TESTS)
   return()
 endif()
@@ -8,6 +9,7 @@ add_test(NAME sdk.OutOfTreePluginBuildsAgainstTheInstalledSdkAndIsDescribed
   COMMAND "${CMAKE_COMMAND}"
     "-DFURROW_BUILD_DIR=${PROJECT_BINARY_DIR}"
     "-DEXAMPLE_SOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/pure_pursuit"
+    "-DPROGRAM_SOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/qp_solve"
     "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/out_of_tree"
     "-DGENERATOR=${CMAKE_GENERATOR}"
     "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"

@@ -1,10 +1,14 @@
 # Run with cmake -P. Installs the Furrow build tree into a fresh prefix, checks the SDK's
 # layout, configures and builds examples/pure_pursuit on its own against that prefix with
 # find_package(furrow), installs it into a second prefix, and has the installed `furrow`
-# describe the freshly built plugin.
+# describe the freshly built plugin. Then builds the example and examples/qp_solve for the host
+# CPU (-march=native): the package's pinned Eigen alignment makes both agree with the SDK, and
+# the same program with the pin removed is refused by its ABI check instead of crashing.
 #
-# Inputs: FURROW_BUILD_DIR, EXAMPLE_SOURCE_DIR, WORK_DIR, GENERATOR, CXX_COMPILER, BUILD_TYPE.
-foreach(input FURROW_BUILD_DIR EXAMPLE_SOURCE_DIR WORK_DIR GENERATOR CXX_COMPILER)
+# Inputs: FURROW_BUILD_DIR, EXAMPLE_SOURCE_DIR, PROGRAM_SOURCE_DIR, WORK_DIR, GENERATOR,
+# CXX_COMPILER, BUILD_TYPE.
+foreach(input FURROW_BUILD_DIR EXAMPLE_SOURCE_DIR PROGRAM_SOURCE_DIR WORK_DIR GENERATOR
+    CXX_COMPILER)
   if(NOT DEFINED ${input})
     message(FATAL_ERROR "out_of_tree_plugin_test.cmake: -D${input}=... is required")
   endif()
@@ -130,4 +134,59 @@ string(FIND "${step_output}" "pure_pursuit 1.0.0 (controller)" position)
 if(position EQUAL -1)
   message(FATAL_ERROR "describing ${installed_plugin} printed:\n${step_output}")
 endif()
-message(STATUS "SDK install, out-of-tree build and describe: ok")
+
+# 5. The package exports Eigen's alignment as the SDK was built with it.
+file(READ "${prefix}/lib/cmake/furrow/furrowTargets.cmake" targets)
+if(NOT targets MATCHES "EIGEN_MAX_ALIGN_BYTES=([0-9]+)")
+  message(FATAL_ERROR "furrowTargets.cmake carries no EIGEN_MAX_ALIGN_BYTES definition")
+endif()
+set(sdk_alignment "${CMAKE_MATCH_1}")
+if(NOT targets MATCHES "EIGEN_MAX_STATIC_ALIGN_BYTES=${sdk_alignment}")
+  message(FATAL_ERROR "furrowTargets.cmake pins EIGEN_MAX_STATIC_ALIGN_BYTES differently")
+endif()
+
+# Configures and builds `source` in `build` against the prefix with `flags` as CMAKE_CXX_FLAGS.
+function(build_against_sdk name source build flags)
+  run_step("configure ${name}"
+    "${CMAKE_COMMAND}" -S "${source}" -B "${build}" -G "${GENERATOR}"
+    "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}" "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}"
+    "-DCMAKE_PREFIX_PATH=${prefix}" "-DCMAKE_CXX_FLAGS=${flags}")
+  run_step("build ${name}" "${CMAKE_COMMAND}" --build "${build}" -j 2)
+endfunction()
+
+# 6. A plugin built for the host CPU loads into the SDK's furrow: same fingerprint.
+build_against_sdk("the example for the host CPU" "${EXAMPLE_SOURCE_DIR}"
+  "${WORK_DIR}/native_plugin" "-march=native")
+run_step("furrow describe the host-CPU example"
+  ${clean_env} "${prefix}/bin/furrow" describe "${WORK_DIR}/native_plugin/libfurrow_pure_pursuit.so")
+string(FIND "${step_output}" "pure_pursuit 1.0.0 (controller)" position)
+if(position EQUAL -1)
+  message(FATAL_ERROR "describing the host-CPU example printed:\n${step_output}")
+endif()
+
+# 7. A program built for the host CPU solves a QP whose matrices the library allocated.
+build_against_sdk("qp_solve for the host CPU" "${PROGRAM_SOURCE_DIR}"
+  "${WORK_DIR}/native_program" "-march=native")
+run_step("qp_solve for the host CPU" ${clean_env} "${WORK_DIR}/native_program/furrow_qp_solve")
+if(NOT step_output MATCHES "^status converged iterations [0-9]+ kkt ")
+  message(FATAL_ERROR "qp_solve printed:\n${step_output}")
+endif()
+
+# 8. Negative control: the same program with the pin replaced by another alignment is refused
+#    by check_sdk_abi() (exit 2, both fingerprints named) before it makes an SDK object.
+if(sdk_alignment EQUAL 16)
+  set(foreign_alignment 32)
+else()
+  set(foreign_alignment 16)
+endif()
+build_against_sdk("qp_solve with another Eigen alignment" "${PROGRAM_SOURCE_DIR}"
+  "${WORK_DIR}/foreign_program"
+  "-march=native -UEIGEN_MAX_ALIGN_BYTES -UEIGEN_MAX_STATIC_ALIGN_BYTES -DEIGEN_MAX_ALIGN_BYTES=${foreign_alignment} -DEIGEN_MAX_STATIC_ALIGN_BYTES=${foreign_alignment}")
+execute_process(COMMAND ${clean_env} "${WORK_DIR}/foreign_program/furrow_qp_solve"
+  RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE error)
+if(NOT result EQUAL 2 OR NOT error MATCHES
+    "ABI mismatch: this code was built for \"[^\"]*heap-align-${foreign_alignment}\" but the Furrow SDK is \"[^\"]*heap-align-${sdk_alignment}\"")
+  message(FATAL_ERROR "qp_solve with alignment ${foreign_alignment} was not refused "
+    "(${result}):\n${output}\n${error}")
+endif()
+message(STATUS "SDK install, out-of-tree build and describe, host-CPU builds: ok")

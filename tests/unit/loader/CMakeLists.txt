@@ -21,7 +21,8 @@ target_compile_definitions(furrow_plugin_fixture_foreign_abi PRIVATE
   FURROW_ABI_FINGERPRINT=FURROW_FIXTURE_FOREIGN_FINGERPRINT
   FIXTURE_ESTIMATOR_TYPE="fixture_foreign_abi")
 
-set(handmade_variants wrong_size wrong_version null_create misnamed null_descriptor no_destroy)
+set(handmade_variants
+  wrong_size wrong_version null_create misnamed null_descriptor no_destroy throwing_schema)
 set(variant_number 0)
 foreach(variant IN LISTS handmade_variants)
   math(EXPR variant_number "${variant_number} + 1")
@@ -54,10 +55,36 @@ add_custom_command(TARGET furrow_plugin_fixture_estimator POST_BUILD
 
 furrow_add_test(plugin_loader_test
   SOURCES plugin_library_test.cpp plugin_loader_test.cpp plugin_search_paths_test.cpp
-          plugin_instance_test.cpp
+          plugin_instance_test.cpp abi_fingerprint_test.cpp
   LIBRARIES Furrow::runtime GTest::gmock ${CMAKE_DL_LIBS}
   TIMEOUT 60)
 target_compile_definitions(plugin_loader_test PRIVATE
   FURROW_LOADER_FIXTURE_DIR="${LOADER_FIXTURE_DIR}"
   FURROW_EXPECTED_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${FURROW_PLUGIN_INSTALL_DIR}")
 add_dependencies(plugin_loader_test ${loader_fixtures})
+
+# Programs built with one ABI setting other than the SDK's: check_sdk_abi() must refuse each,
+# naming the part of the fingerprint that differs. Eigen's alignment as another instruction set
+# would make it (16 <-> 32), and libstdc++'s pre-C++11 std::string.
+if(FURROW_EIGEN_MAX_ALIGN_BYTES EQUAL 16)
+  set(foreign_alignment 32)
+else()
+  set(foreign_alignment 16)
+endif()
+set(abi_probe_alignment_defines
+  EIGEN_MAX_ALIGN_BYTES=${foreign_alignment} EIGEN_MAX_STATIC_ALIGN_BYTES=${foreign_alignment}
+  "FURROW_EXPECTED_PART=\"heap-align-${foreign_alignment}\"")
+set(abi_probe_string_defines
+  _GLIBCXX_USE_CXX11_ABI=0 "FURROW_EXPECTED_PART=\"libstdc++-cxx11-abi-0\"")
+foreach(probe alignment string)
+  set(target sdk_abi_mismatch_probe_${probe})
+  add_executable(${target} sdk_abi_mismatch_probe.cpp)
+  target_link_libraries(${target} PRIVATE Furrow::runtime)
+  target_compile_definitions(${target} PRIVATE ${abi_probe_${probe}_defines})
+  set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/tests")
+  add_dependencies(furrow_tests ${target})
+  add_test(NAME AbiFingerprint.SdkCheckRefusesAProgramBuiltWithAnother_${probe}
+    COMMAND ${target})
+  set_tests_properties(AbiFingerprint.SdkCheckRefusesAProgramBuiltWithAnother_${probe}
+    PROPERTIES LABELS "unit;loader" TIMEOUT 30)
+endforeach()

@@ -29,8 +29,10 @@ TEST(PluginLibrary, OpensAValidPluginAndReadsItsDescriptor) {
   EXPECT_EQ(info.summary, "Test fixture: scales the measured position");
   EXPECT_EQ(info.path, fixture("fixture_estimator"));
 
-  const ParameterSchema schema = library.value()->descriptor().schema();
+  // The schema read once at open is the one the descriptor declares.
+  const ParameterSchema& schema = library.value()->schema();
   ASSERT_EQ(schema.specs().size(), 1u);
+  EXPECT_EQ(library.value()->descriptor().schema().specs().size(), 1u);
   const ParameterSpec* gain = schema.find("gain");
   ASSERT_NE(gain, nullptr);
   ASSERT_TRUE(gain->default_value.has_value());
@@ -127,6 +129,18 @@ TEST(PluginLibrary, RefusesADescriptorWithoutDestroyAsBadDescriptor) {
             fixture("fixture_no_destroy").string() +
                 ": invalid plugin descriptor: plugin \"fixture_no_destroy\" has no destroy() "
                 "function");
+}
+
+TEST(PluginLibrary, RefusesALibraryWhoseSchemaThrowsAsBadDescriptorWithTheExceptionsText) {
+  const auto library = PluginLibrary::open(fixture("fixture_throwing_schema"));
+  ASSERT_FALSE(library.ok());
+  EXPECT_EQ(library.error().kind, LoadErrorKind::bad_descriptor);
+  EXPECT_EQ(library.error().message,
+            fixture("fixture_throwing_schema").string() +
+                ": plugin \"fixture_throwing_schema\": schema() threw \"schema table not "
+                "built\"");
+  // The same hand-written descriptor with a schema() that returns opens (negative control).
+  EXPECT_TRUE(PluginLibrary::open(fixture("fixture_null_create")).ok());
 }
 
 TEST(PluginLibrary, NamesEveryErrorKindDistinctly) {

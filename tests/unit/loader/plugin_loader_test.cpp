@@ -120,6 +120,28 @@ TEST(PluginLoader, TakesAValueWithASlashAsAPathRelativeToTheWorkingDirectory) {
   EXPECT_EQ(relative.value()->path(), fixture("fixture_controller"));
 }
 
+TEST(PluginLoader, TakesARelativePathFromTheDirectoryItIsGivenNotTheWorkingDirectory) {
+  const PluginLoader no_search_paths(std::vector<std::filesystem::path>{});
+  // The working directory holds no controller library; the given directory does.
+  const testing::ScopedWorkingDirectory cwd(shadow_dir());
+  const auto from_given = no_search_paths.open("libfurrow_fixture_controller.so",
+                                               PluginKind::controller, fixture_dir());
+  ASSERT_TRUE(from_given.ok()) << from_given.error().message;
+  EXPECT_EQ(from_given.value()->path(), fixture("fixture_controller"));
+
+  // Without a directory the working directory is the base (negative control).
+  const auto from_cwd =
+      no_search_paths.open("libfurrow_fixture_controller.so", PluginKind::controller);
+  ASSERT_FALSE(from_cwd.ok());
+  EXPECT_EQ(from_cwd.error().message,
+            "plugin library " + (shadow_dir() / "libfurrow_fixture_controller.so").string() +
+                " not found");
+  // An absolute path ignores the directory.
+  const auto absolute = no_search_paths.open(fixture("fixture_estimator").string(),
+                                             PluginKind::estimator, "/nonexistent");
+  EXPECT_TRUE(absolute.ok()) << absolute.error().message;
+}
+
 TEST(PluginLoader, TakesAValueEndingInSoAsAPathNotAType) {
   const testing::ScopedWorkingDirectory cwd(fixture_dir());
   // Found in the working directory although no search path contains it.
@@ -174,6 +196,7 @@ TEST(PluginLoader, DiscoverListsEveryValidFixtureWithKindAndVersion) {
       {"libfurrow_fixture_misnamed.so", LoadErrorKind::type_mismatch},
       {"libfurrow_fixture_no_destroy.so", LoadErrorKind::bad_descriptor},
       {"libfurrow_fixture_null_descriptor.so", LoadErrorKind::bad_descriptor},
+      {"libfurrow_fixture_throwing_schema.so", LoadErrorKind::bad_descriptor},
       {"libfurrow_fixture_wrong_size.so", LoadErrorKind::abi_mismatch},
       {"libfurrow_fixture_wrong_version.so", LoadErrorKind::abi_mismatch},
       {"libfurrow_garbage.so", LoadErrorKind::open_failed},
@@ -196,8 +219,8 @@ TEST(PluginLoader, DiscoverKeepsTheFirstLibraryPerTypeAndSkipsMissingDirectories
   ASSERT_FALSE(found.empty());
   EXPECT_EQ(found.front().path, shadow_dir() / "libfurrow_fixture_estimator.so");
   EXPECT_EQ(found.size(), 4u);
-  // The missing directory adds no rejection; the fixture dir's eight broken files do.
-  EXPECT_EQ(rejected.size(), 8u);
+  // The missing directory adds no rejection; the fixture dir's nine broken files do.
+  EXPECT_EQ(rejected.size(), 9u);
   for (const LoadError& error : rejected) {
     EXPECT_THAT(error.message, StartsWith(fixture_dir().string())) << error.message;
   }

@@ -12,42 +12,21 @@
 // const PluginContext&)` for the checks a schema cannot express (see PluginDescriptor). The type
 // name must match the library's name (libfurrow_my_controller.so, which
 // furrow_add_plugin(my_controller ...) produces).
+//
+// The descriptor is plain data, but what its functions return and take are C++ objects
+// (ParameterSchema, Plugin, ParameterSet): they cross the boundary safely only because the
+// fingerprint (abi_fingerprint.hpp) is compared first. Every call into the plugin is guarded:
+// schema() runs once, when the library is opened, and what it throws is a load error.
 
-#include <Eigen/Core>
 #include <boost/dll/alias.hpp>
 #include <concepts>
 #include <cstdint>
 #include <vector>
 
+#include "furrow/runtime/abi_fingerprint.hpp"
 #include "furrow/runtime/plugin.hpp"
 
-#define FURROW_ABI_STRINGIFY_IMPL(x) #x
-#define FURROW_ABI_STRINGIFY(x) FURROW_ABI_STRINGIFY_IMPL(x)
-/// Bumped whenever a public interface header changes incompatibly (2: VehicleConstants gained
-/// the hitch layout; 3: ControlRequest gained the measurement; 4: PluginContext gained the
-/// stop request; 5: the descriptor gained validate, which replaced the separate table-check
-/// symbol).
-#define FURROW_ABI_VERSION 5
-
 namespace furrow::runtime {
-
-inline constexpr std::uint32_t kAbiVersion = FURROW_ABI_VERSION;
-
-#ifndef FURROW_ABI_FINGERPRINT
-/// What must match between core and plugin for C++ objects to cross the boundary:
-/// ABI version, compiler and its version, C++ standard, Eigen version, and the two alignments
-/// that the instruction set (-march, the `native` preset) changes: that of fixed-size Eigen
-/// members (align-, the layout of every struct holding one) and that of Eigen's heap blocks
-/// (heap-align-, which must match for memory allocated on one side and freed on the other).
-#define FURROW_ABI_FINGERPRINT \
-  "furrow-abi-" FURROW_ABI_STRINGIFY(FURROW_ABI_VERSION) ";gcc-" FURROW_ABI_STRINGIFY(__GNUC__) "." FURROW_ABI_STRINGIFY( \
-      __GNUC_MINOR__) ";cxx-" FURROW_ABI_STRINGIFY(__cplusplus) ";eigen-" FURROW_ABI_STRINGIFY(    \
-      EIGEN_WORLD_VERSION) "." FURROW_ABI_STRINGIFY(EIGEN_MAJOR_VERSION) "." FURROW_ABI_STRINGIFY(  \
-      EIGEN_MINOR_VERSION) ";align-" FURROW_ABI_STRINGIFY(EIGEN_MAX_STATIC_ALIGN_BYTES)            \
-      ";heap-align-" FURROW_ABI_STRINGIFY(EIGEN_MAX_ALIGN_BYTES)
-#endif
-
-inline constexpr const char* kAbiFingerprint = FURROW_ABI_FINGERPRINT;
 
 /// The exported alias under which every plugin library publishes its descriptor function.
 inline constexpr const char* kDescriptorSymbol = "furrow_plugin_descriptor";
@@ -60,11 +39,13 @@ struct PluginDescriptor {
   std::uint32_t abi_version;    ///< kAbiVersion as the plugin saw it.
   const char* abi_fingerprint;  ///< kAbiFingerprint as the plugin saw it.
   PluginKind kind;
-  const char* type_name;        ///< "ekf", "nmpc", "sim", ...
-  const char* version;          ///< The plugin's own version, e.g. "1.0.0".
-  const char* summary;          ///< One line for `furrow plugins`.
-  ParameterSchema (*schema)();  ///< Declared parameters.
-  Plugin* (*create)();          ///< New instance of the kind above; may throw.
+  const char* type_name;  ///< "ekf", "nmpc", "sim", ...
+  const char* version;    ///< The plugin's own version, e.g. "1.0.0".
+  const char* summary;    ///< One line for `furrow plugins`.
+  /// Declared parameters. The loader calls it once, when it opens the library, and keeps the
+  /// result (PluginLibrary::schema()); an exception from it refuses the library.
+  ParameterSchema (*schema)();
+  Plugin* (*create)();  ///< New instance of the kind above; may throw.
   void (*destroy)(Plugin*) noexcept;
   /// The checks of a validated table that its schema cannot express (a horizon that must be a
   /// whole number of periods, an address, a file's content); null when there are none.

@@ -75,20 +75,24 @@ struct PluginInfo {
 class PluginLibrary {
  public:
   /// Opens `path` and validates its descriptor: struct size, ABI version and fingerprint
-  /// first, then the other fields. Does not check the type name against the file name.
+  /// first, then the other fields, then calls schema() once (guarded: an exception is a
+  /// bad_descriptor error). Does not check the type name against the file name.
   static LoadResult<std::shared_ptr<const PluginLibrary>> open(const std::filesystem::path& path);
   ~PluginLibrary();
 
   const PluginDescriptor& descriptor() const noexcept { return *descriptor_; }
   const std::filesystem::path& path() const noexcept { return path_; }
+  /// What the descriptor's schema() returned when the library was opened.
+  const ParameterSchema& schema() const noexcept { return schema_; }
   PluginInfo info() const;
 
  private:
   struct Impl;
   PluginLibrary(std::unique_ptr<Impl> impl, const PluginDescriptor* descriptor,
-                std::filesystem::path path);
+                ParameterSchema schema, std::filesystem::path path);
   std::unique_ptr<Impl> impl_;
   const PluginDescriptor* descriptor_;
+  ParameterSchema schema_;
   std::filesystem::path path_;
 };
 
@@ -121,12 +125,20 @@ class PluginLoader {
       const std::vector<std::filesystem::path>& config_paths);
 
   /// `type_or_path` is a type name ("ekf" -> libfurrow_ekf.so, first search path that has the
-  /// file wins, and the descriptor must declare that type) or, when it contains '/' or ends
-  /// in ".so", a path to a library (relative to the working directory).
-  LoadResult<std::shared_ptr<const PluginLibrary>> open(std::string_view type_or_path) const;
+  /// file wins, and the descriptor must declare that type) or, when it names a path (see
+  /// names_a_path()), a library file: a relative one is taken from `relative_to` (a config
+  /// passes the directory of the file that sets `type`), or from the working directory when
+  /// `relative_to` is empty.
+  LoadResult<std::shared_ptr<const PluginLibrary>> open(
+      std::string_view type_or_path, const std::filesystem::path& relative_to = {}) const;
   /// open() and check that the descriptor's kind matches `slot_kind`.
-  LoadResult<std::shared_ptr<const PluginLibrary>> open(std::string_view type_or_path,
-                                                        PluginKind slot_kind) const;
+  LoadResult<std::shared_ptr<const PluginLibrary>> open(
+      std::string_view type_or_path, PluginKind slot_kind,
+      const std::filesystem::path& relative_to = {}) const;
+
+  /// True when `type_or_path` is a path to a library rather than a type name: it contains '/'
+  /// or ends in ".so".
+  static bool names_a_path(std::string_view type_or_path) noexcept;
 
   /// Every valid libfurrow_*.so in the search paths (first one wins per type name), in search
   /// order and by file name within a directory. Missing directories are skipped quietly.
