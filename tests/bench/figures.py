@@ -32,8 +32,8 @@ KEY_BENCHMARKS = [
         "BM_NmpcQp/sparse_ipm_warm": "QP solve, sparse_ipm, NMPC QP N = 15, warm",
     }),
     ("nmpc_bench", "^nmpc_(feedback|prepare)", {
-        "nmpc_feedback/iterations:2000/manual_time": "`nmpc_feedback` (closed loop, RTI)",
-        "nmpc_prepare/iterations:2000/manual_time": "`nmpc_prepare`",
+        "nmpc_feedback/iterations:2000/repeats:5/manual_time": "`nmpc_feedback` (closed loop, RTI)",
+        "nmpc_prepare/iterations:2000/repeats:5/manual_time": "`nmpc_prepare`",
     }),
     ("nmhe_bench", "^BM_nmhe_(feedback|prepare)", {
         "BM_nmhe_feedback/manual_time": "`nmhe_feedback`",
@@ -78,7 +78,7 @@ def repetition_time_us(row):
     return row[field] * UNIT_TO_US[row["time_unit"]]
 
 
-def collect(rows, samples, round_medians, seen, iterations):
+def collect(binary, rows, samples, round_medians, seen, iterations):
     """Adds one run's repetitions to `samples`, or its median when it reports aggregates only;
     `seen` keeps the run names in order, `iterations` their QP iteration counters."""
     names_with_repetitions = {row["run_name"] for row in rows if row["run_type"] == "iteration"}
@@ -87,9 +87,12 @@ def collect(rows, samples, round_medians, seen, iterations):
         timed = row["run_type"] == "iteration" or row.get("aggregate_name") == "median"
         if timed and name not in seen:
             seen.append(name)
-        for counter in ("iterations", "qp_iterations"):
-            if counter in row and row["run_type"] == "iteration":
-                iterations[name] = row[counter]
+        # qp_bench's counter is "iterations" (JSON has no other key for it), the others'
+        # "qp_iterations"; every row also has Google Benchmark's own iteration count.
+        counter = "iterations" if binary == "qp_bench" else "qp_iterations"
+        if counter in row and (row["run_type"] == "iteration" or
+                               (timed and counter == "qp_iterations")):
+            iterations[name] = row[counter]
         if row["run_type"] == "iteration":
             samples.setdefault(name, []).append(repetition_time_us(row))
         elif row.get("aggregate_name") == "median" and name not in names_with_repetitions:
@@ -129,8 +132,9 @@ def rows_of(benchmark_set, seen):
 
 
 def table(builds, results, rows, iterations):
-    header = "| benchmark | clock | QP iterations |"
-    rule = "| --- | --- | --- |"
+    counted = any(name in iterations for name, _ in rows)
+    header = "| benchmark | clock |" + (" QP iterations |" if counted else "")
+    rule = "| --- | --- |" + (" --- |" if counted else "")
     for name, _ in builds:
         header += " %s median | %s p99 |" % (name, name)
         rule += " --- | --- |"
@@ -141,7 +145,9 @@ def table(builds, results, rows, iterations):
     for run_name, label in rows:
         clock = clock_of(run_name)
         count = iterations.get(run_name)
-        line = "| %s | %s | %s |" % (label, clock, "" if count is None else "%.3g" % count)
+        line = "| %s | %s |" % (label, clock)
+        if counted:
+            line += " %s |" % ("" if count is None else "%.3g" % count)
         medians = []
         for build_name, _ in builds:
             median, tail = results[build_name].get(run_name, (None, None))
@@ -182,7 +188,7 @@ def main():
                 print("round %d: %s %s" % (round_index + 1, build_name, binary), file=sys.stderr)
                 rows = run_binary(os.path.join(directory, "bench", binary), bench_filter,
                                   arguments.repetitions, arguments.min_time_s)
-                collect(rows, samples[build_name], round_medians[build_name], seen[binary],
+                collect(binary, rows, samples[build_name], round_medians[build_name], seen[binary],
                         iterations)
     load_after = load_average()
 
