@@ -1,8 +1,9 @@
 # examples/qp_solve: a program that links the SDK's QP solvers (furrow::ocp) directly.
 #
 # Builds inside the Furrow tree and on its own against an installed Furrow, with any
-# instruction set: the package pins Eigen's alignment to the SDK's, so the program and the
-# library agree on the layout of the Eigen objects they pass each other.
+# instruction set: the package pins Eigen's alignments and allocator to the SDK's, so the
+# program and the library agree on the layout of the Eigen objects they pass each other and on
+# how their memory is freed.
 #   cmake -S examples/qp_solve -B build -DCMAKE_PREFIX_PATH=<furrow prefix> \
 #         -DCMAKE_CXX_FLAGS=-march=native
 #   cmake --build build && build/furrow_qp_solve

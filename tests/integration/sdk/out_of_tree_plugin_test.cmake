@@ -144,6 +144,9 @@ set(sdk_alignment "${CMAKE_MATCH_1}")
 if(NOT targets MATCHES "EIGEN_MAX_STATIC_ALIGN_BYTES=${sdk_alignment}")
   message(FATAL_ERROR "furrowTargets.cmake pins EIGEN_MAX_STATIC_ALIGN_BYTES differently")
 endif()
+if(NOT targets MATCHES "EIGEN_MALLOC_ALREADY_ALIGNED=[01]")
+  message(FATAL_ERROR "furrowTargets.cmake carries no EIGEN_MALLOC_ALREADY_ALIGNED definition")
+endif()
 
 # Configures and builds `source` in `build` against the prefix with `flags` as CMAKE_CXX_FLAGS.
 function(build_against_sdk name source build flags)
@@ -185,8 +188,24 @@ build_against_sdk("qp_solve with another Eigen alignment" "${PROGRAM_SOURCE_DIR}
 execute_process(COMMAND ${clean_env} "${WORK_DIR}/foreign_program/furrow_qp_solve"
   RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE error)
 if(NOT result EQUAL 2 OR NOT error MATCHES
-    "ABI mismatch: this code was built for \"[^\"]*heap-align-${foreign_alignment}\" but the Furrow SDK is \"[^\"]*heap-align-${sdk_alignment}\"")
+    "ABI mismatch: this code was built for \"[^\"]*heap-align-${foreign_alignment};[^\"]*\" but the Furrow SDK is \"[^\"]*heap-align-${sdk_alignment};")
   message(FATAL_ERROR "qp_solve with alignment ${foreign_alignment} was not refused "
     "(${result}):\n${output}\n${error}")
+endif()
+
+# 9. Where the host CPU has vectors wider than 16 bytes, pinning the alignments without the
+#    allocator is not enough (Eigen then allocates aligned blocks of its own that the SDK's
+#    plain malloc'ed ones are freed as): the check refuses that program too.
+execute_process(COMMAND "${CXX_COMPILER}" -march=native -dM -E -x c++ /dev/null
+  OUTPUT_VARIABLE native_macros)
+if(native_macros MATCHES "#define __AVX__ " AND targets MATCHES "EIGEN_MALLOC_ALREADY_ALIGNED=1")
+  build_against_sdk("qp_solve without the pinned allocator" "${PROGRAM_SOURCE_DIR}"
+    "${WORK_DIR}/unpinned_allocator" "-march=native -UEIGEN_MALLOC_ALREADY_ALIGNED")
+  execute_process(COMMAND ${clean_env} "${WORK_DIR}/unpinned_allocator/furrow_qp_solve"
+    RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE error)
+  if(NOT result EQUAL 2 OR NOT error MATCHES "built for \"[^\"]*;heap-aligned-[0-9]+\" but the Furrow SDK is \"[^\"]*;heap-malloc\"")
+    message(FATAL_ERROR "qp_solve without the pinned allocator was not refused "
+      "(${result}):\n${output}\n${error}")
+  endif()
 endif()
 message(STATUS "SDK install, out-of-tree build and describe, host-CPU builds: ok")

@@ -65,7 +65,7 @@ add_dependencies(plugin_loader_test ${loader_fixtures})
 
 # Programs built with one ABI setting other than the SDK's: check_sdk_abi() must refuse each,
 # naming the part of the fingerprint that differs. Eigen's alignment as another instruction set
-# would make it (16 <-> 32), and libstdc++'s pre-C++11 std::string.
+# would make it (16 <-> 32), libstdc++'s pre-C++11 std::string, and Eigen's other allocator.
 if(FURROW_EIGEN_MAX_ALIGN_BYTES EQUAL 16)
   set(foreign_alignment 32)
 else()
@@ -76,7 +76,15 @@ set(abi_probe_alignment_defines
   "FURROW_EXPECTED_PART=\"heap-align-${foreign_alignment}\"")
 set(abi_probe_string_defines
   _GLIBCXX_USE_CXX11_ABI=0 "FURROW_EXPECTED_PART=\"libstdc++-cxx11-abi-0\"")
-foreach(probe alignment string)
+# Eigen's allocator alone: what -march=native with only the two alignments pinned gets wrong.
+if(FURROW_EIGEN_MALLOC_ALREADY_ALIGNED)
+  set(abi_probe_allocator_defines EIGEN_MALLOC_ALREADY_ALIGNED=0
+    "FURROW_EXPECTED_PART=\"heap-aligned-\"")
+else()
+  set(abi_probe_allocator_defines EIGEN_MALLOC_ALREADY_ALIGNED=1
+    "FURROW_EXPECTED_PART=\"heap-malloc\"")
+endif()
+foreach(probe alignment string allocator)
   set(target sdk_abi_mismatch_probe_${probe})
   add_executable(${target} sdk_abi_mismatch_probe.cpp)
   target_link_libraries(${target} PRIVATE Furrow::runtime)

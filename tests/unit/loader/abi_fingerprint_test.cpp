@@ -28,13 +28,15 @@ std::string compiler_identity() {
 #endif
 }
 
-TEST(AbiFingerprint, ListsVersionCompilerLibraryStandardEigenAndBothAlignments) {
-  const std::string expected = "furrow-abi-" + text(kAbiVersion) + ";" + compiler_identity() +
-                               ";libstdc++-cxx11-abi-" + text(_GLIBCXX_USE_CXX11_ABI) + ";cxx-" +
-                               text(__cplusplus) + "L;eigen-" + text(EIGEN_WORLD_VERSION) + "." +
-                               text(EIGEN_MAJOR_VERSION) + "." + text(EIGEN_MINOR_VERSION) +
-                               ";align-" + text(EIGEN_MAX_STATIC_ALIGN_BYTES) + ";heap-align-" +
-                               text(EIGEN_MAX_ALIGN_BYTES);
+TEST(AbiFingerprint, ListsVersionCompilerLibraryStandardEigenItsAlignmentsAndAllocator) {
+  const std::string expected =
+      "furrow-abi-" + text(kAbiVersion) + ";" + compiler_identity() + ";libstdc++-cxx11-abi-" +
+      text(_GLIBCXX_USE_CXX11_ABI) + ";cxx-" + text(__cplusplus) + "L;eigen-" +
+      text(EIGEN_WORLD_VERSION) + "." + text(EIGEN_MAJOR_VERSION) + "." +
+      text(EIGEN_MINOR_VERSION) + ";align-" + text(EIGEN_MAX_STATIC_ALIGN_BYTES) + ";heap-align-" +
+      text(EIGEN_MAX_ALIGN_BYTES) +
+      (EIGEN_MALLOC_ALREADY_ALIGNED ? std::string(";heap-malloc")
+                                    : ";heap-aligned-" + text(EIGEN_DEFAULT_ALIGN_BYTES));
   EXPECT_EQ(std::string(kAbiFingerprint), expected);
 }
 
@@ -58,7 +60,7 @@ TEST(AbiFingerprint, TheSdkCheckRefusesAnotherFingerprintNamingBoth) {
                 FURROW_FIXTURE_FOREIGN_FINGERPRINT + "\" but the Furrow SDK is \"" +
                 kAbiFingerprint +
                 "\"; build it with the SDK's compiler and the compile definitions of its CMake "
-                "package (find_package(furrow) pins Eigen's alignment)");
+                "package (find_package(furrow) pins Eigen's layout)");
 }
 
 }  // namespace

@@ -4,10 +4,11 @@
 // other. The loader compares a plugin's against the core's; a program that links the SDK's
 // libraries directly compares its own against the SDK's with check_sdk_abi().
 //
-// The installed CMake package pins Eigen's two alignments for its users to those the SDK was
-// built with (INTERFACE compile definitions of furrow::model), so a user built for another
-// instruction set (-march=native) still gets the SDK's layout; check_sdk_abi() is for code
-// built without the package, or with the definitions removed.
+// The installed CMake package pins Eigen's layout for its users to the SDK's (INTERFACE compile
+// definitions of furrow::model: EIGEN_MAX_ALIGN_BYTES, EIGEN_MAX_STATIC_ALIGN_BYTES,
+// EIGEN_MALLOC_ALREADY_ALIGNED), so a user built for another instruction set (-march=native)
+// still gets the SDK's layout and allocator; check_sdk_abi() is for code built without the
+// package, or with the definitions removed.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -49,17 +50,25 @@
 
 #ifndef FURROW_ABI_FINGERPRINT
 /// ABI version, compiler and its version, standard library ABI, C++ standard, Eigen version,
-/// and the two alignments that the instruction set (-march, the `native` preset) changes: that
-/// of fixed-size Eigen members (align-, the layout of every struct holding one) and that of
-/// Eigen's heap blocks (heap-align-, which must match for memory allocated on one side and
-/// freed on the other).
+/// and what the instruction set (-march, the `native` preset) changes in Eigen: the alignment
+/// of fixed-size members (align-, the layout of every struct holding one), the alignment Eigen
+/// assumes of its heap blocks (heap-align-), and how it allocates them (heap-malloc: plain
+/// malloc/free; heap-aligned-N: its own N-byte aligned blocks, which plain free() cannot
+/// release). The allocator follows the widest vector the compiler may use, not
+/// EIGEN_MAX_ALIGN_BYTES alone, so memory allocated on one side and freed on the other needs all
+/// of them to match.
 // clang-format off
 #define FURROW_ABI_EIGEN                                                                   \
   "eigen-" FURROW_ABI_STRINGIFY(EIGEN_WORLD_VERSION) "." FURROW_ABI_STRINGIFY(             \
       EIGEN_MAJOR_VERSION) "." FURROW_ABI_STRINGIFY(EIGEN_MINOR_VERSION)
+#if EIGEN_MALLOC_ALREADY_ALIGNED
+#define FURROW_ABI_HEAP_ALLOCATOR "heap-malloc"
+#else
+#define FURROW_ABI_HEAP_ALLOCATOR "heap-aligned-" FURROW_ABI_STRINGIFY(EIGEN_DEFAULT_ALIGN_BYTES)
+#endif
 #define FURROW_ABI_ALIGNMENT                                                               \
   "align-" FURROW_ABI_STRINGIFY(EIGEN_MAX_STATIC_ALIGN_BYTES)                              \
-  ";heap-align-" FURROW_ABI_STRINGIFY(EIGEN_MAX_ALIGN_BYTES)
+  ";heap-align-" FURROW_ABI_STRINGIFY(EIGEN_MAX_ALIGN_BYTES) ";" FURROW_ABI_HEAP_ALLOCATOR
 #define FURROW_ABI_FINGERPRINT                                                             \
   "furrow-abi-" FURROW_ABI_STRINGIFY(FURROW_ABI_VERSION) ";" FURROW_ABI_COMPILER           \
   ";" FURROW_ABI_STDLIB ";cxx-" FURROW_ABI_STRINGIFY(__cplusplus) ";" FURROW_ABI_EIGEN     \
@@ -89,7 +98,7 @@ inline Status check_sdk_abi(std::string_view caller_fingerprint = FURROW_ABI_FIN
                        std::string(caller_fingerprint) + "\" but the Furrow SDK is \"" +
                        std::string(sdk) +
                        "\"; build it with the SDK's compiler and the compile definitions of "
-                       "its CMake package (find_package(furrow) pins Eigen's alignment)");
+                       "its CMake package (find_package(furrow) pins Eigen's layout)");
 }
 
 }  // namespace furrow::runtime
