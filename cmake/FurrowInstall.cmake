@@ -20,6 +20,13 @@ foreach(target IN LISTS FURROW_SDK_TARGETS)
   endif()
 endforeach()
 
+# The installed targets carry Eigen's layout as this build has it (FurrowEigenLayout.cmake,
+# included at the top).
+target_compile_definitions(furrow_model INTERFACE
+  "$<INSTALL_INTERFACE:EIGEN_MAX_ALIGN_BYTES=${FURROW_EIGEN_MAX_ALIGN_BYTES}>"
+  "$<INSTALL_INTERFACE:EIGEN_MAX_STATIC_ALIGN_BYTES=${FURROW_EIGEN_MAX_STATIC_ALIGN_BYTES}>"
+  "$<INSTALL_INTERFACE:EIGEN_MALLOC_ALREADY_ALIGNED=${FURROW_EIGEN_MALLOC_ALREADY_ALIGNED}>")
+
 install(TARGETS ${FURROW_SDK_TARGETS}
   EXPORT furrowTargets
   LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}"
