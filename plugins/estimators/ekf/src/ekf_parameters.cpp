@@ -30,6 +30,9 @@ void bind_traction(Binding& b) {
             "random walk of each traction coefficient only as far as the data excite it");
   b.real(keys::kHoldBelow, &EkfOptions::hold_below_excitation, {0.0, 1.0}, "",
          "excitation below which a coefficient is also held against the updates");
+  b.real(keys::kEtaFollowsKappa, &EkfOptions::unexcited_eta_follows_kappa_s, {0.0, 3600.0}, "s",
+         "time constant with which a held eta relaxes towards a learning kappa (the same ground "
+         "under both axles); 0: off");
   b.real(keys::kExcitationSpeed, &EkfOptions::excitation_speed_mps, {.minimum = kMinStd}, "m/s",
          "ground speed from which mu is fully excited");
   b.real(keys::kExcitationYawRate, &EkfOptions::excitation_yaw_rate_rad_per_s, {.minimum = kMinStd},

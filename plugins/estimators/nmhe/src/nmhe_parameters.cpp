@@ -55,6 +55,12 @@ void bind_arrival(Binding& b) {
          "ground speed from which the track excites heading and mu fully");
   b.real(keys::kExcitationYawRate, &NmheOptions::excitation_yaw_rate_rad_per_s, {1e-4, 10.0},
          "rad/s", "yaw rate per unit kappa (eta) from which the steering excites it fully");
+  b.real(keys::kHoldMemory, &NmheOptions::hold_memory_s, {0.01, 1000.0}, "s",
+         "time constant of the excitation-weighted mean of each traction parameter at which it "
+         "is held when its excitation falls");
+  b.real(keys::kRelearnVariance, &NmheOptions::relearn_variance, {0.0, 1.0}, "",
+         "prior variance of kappa and eta, once excited, after mu moved by more than 0.1 (new "
+         "ground); 0: no reopening");
 }
 
 void bind_gating(Binding& b) {
