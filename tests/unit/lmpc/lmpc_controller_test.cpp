@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include "furrow/lmpc/state_transform.hpp"
 #include "furrow/model/adaptive_kinematic_model.hpp"
@@ -344,8 +345,16 @@ double tractor_virtual_input_miss(bool use_traction_estimates, const Traction& p
   return (realised.head<2>() - controller.last_virtual_input().head<2>()).norm();
 }
 
-/// The command for a learnt traction `learnt` on the first arc, 10 cm off.
-fm::InputVector command_with_learnt(const Traction& learnt) {
+/// One tick with the learnt traction `learnt` on the first arc, `offset_m` left of it, at wheel
+/// speed `speed_mps` (the reference's when absent): its command and the across-track
+/// input-change weight of the QP it used.
+struct FirstArcTick {
+  fm::InputVector command;
+  double steering_change_weight = 0.0;
+};
+
+FirstArcTick tick_on_first_arc(const Traction& learnt, double offset_m,
+                               std::optional<double> speed_mps = std::nullopt) {
   const fm::VehicleConstants vehicle{};
   const reference::Figure8Reference figure8(reference::Figure8Options{}, vehicle);
   fr::PluginContext context;
@@ -358,14 +367,20 @@ fm::InputVector command_with_learnt(const Traction& learnt) {
   EXPECT_TRUE(controller.activate());
   fr::Estimate estimate;
   estimate.state = figure8.at(30.0).state;
-  estimate.state(fm::state::yt) += 0.1;
+  estimate.state(fm::state::yt) += offset_m;
+  if (speed_mps) estimate.state(fm::state::v) = *speed_mps;
   estimate.parameters << learnt.mu, learnt.kappa, learnt.eta, 0.0;
   estimate.traction_estimated = true;
   fr::Command previous;
   previous.input << 0.2, 0.0, 62.0;
   fr::Command command;
   EXPECT_TRUE(controller.feedback({30.0, &estimate, &figure8, &previous}, command).usable());
-  return command.input;
+  return {command.input, controller.qp().qp().R.front()(1, 1)};
+}
+
+/// The command for a learnt traction `learnt` on the first arc, 10 cm off.
+fm::InputVector command_with_learnt(const Traction& learnt) {
+  return tick_on_first_arc(learnt, 0.1).command;
 }
 
 TEST(LmpcController, ALearntSideTractionBelowOneHalfIsTakenAsOneHalf) {
@@ -387,29 +402,9 @@ TEST(LmpcController, WithLearnedTractionTheCommandRealisesTheWantedVirtualInput)
   EXPECT_LT(tractor_virtual_input_miss(false, Traction{}), 1e-9);
 }
 
-/// The across-track input-change weight of the QP that a tick on the first arc uses, with the
-/// vehicle at wheel speed `speed_mps` and a learnt (mu, kappa, eta) = (1, kappa, 1).
+/// The across-track input-change weight at wheel speed `speed_mps` and learnt kappa `kappa`.
 double steering_change_weight(double speed_mps, double kappa) {
-  const fm::VehicleConstants vehicle{};
-  const reference::Figure8Reference figure8(reference::Figure8Options{}, vehicle);
-  fr::PluginContext context;
-  context.reference = &figure8;
-  fr::ParameterSet parameters = fr::defaults(LmpcController::schema());
-  parameters.set("use_traction_estimates", true);
-  parameters.set("start_hold_distance_m", 0.0);
-  LmpcController controller;
-  EXPECT_TRUE(controller.configure(parameters, context));
-  EXPECT_TRUE(controller.activate());
-  fr::Estimate estimate;
-  estimate.state = figure8.at(30.0).state;
-  estimate.state(fm::state::v) = speed_mps;
-  estimate.parameters << 1.0, kappa, 1.0, 0.0;
-  estimate.traction_estimated = true;
-  fr::Command previous;
-  previous.input << 0.2, 0.0, 62.0;
-  fr::Command command;
-  EXPECT_TRUE(controller.feedback({30.0, &estimate, &figure8, &previous}, command).usable());
-  return controller.qp().qp().R.front()(1, 1);
+  return tick_on_first_arc({1.0, kappa, 1.0}, 0.0, speed_mps).steering_change_weight;
 }
 
 TEST(LmpcController, PricesAChangeOfSteeringAngleTheSameAtEverySpeedAndSideTraction) {
