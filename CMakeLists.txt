@@ -28,7 +28,6 @@ set(FURROW_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/furrow/plugins")
 set(FURROW_PLUGIN_OUTPUT_DIR "${CMAKE_BINARY_DIR}/${FURROW_PLUGIN_INSTALL_DIR}")
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-include(FurrowEigenLayout)  # Eigen's alignments under these flags, for the SDK package
 find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
 find_package(PkgConfig REQUIRED)
 find_package(tomlplusplus 3.3 REQUIRED)
@@ -47,6 +46,9 @@ if(FURROW_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Eigen's alignments and allocator under these flags (the sanitizers' too: Eigen takes its own
+# aligned allocator under AddressSanitizer), for the SDK package.
+include(FurrowEigenLayout)
 
 include(FurrowPlugin)
 

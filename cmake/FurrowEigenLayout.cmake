@@ -15,9 +15,14 @@
 # Sets FURROW_EIGEN_MAX_ALIGN_BYTES, FURROW_EIGEN_MAX_STATIC_ALIGN_BYTES and
 # FURROW_EIGEN_MALLOC_ALREADY_ALIGNED.
 function(furrow_measure_eigen_layout)
+  # try_run sees CMAKE_CXX_FLAGS but not the directory's options (the sanitizers').
+  get_directory_property(compile_options COMPILE_OPTIONS)
+  get_directory_property(link_options LINK_OPTIONS)
   try_run(run_result compile_result
     "${CMAKE_BINARY_DIR}/furrow_eigen_layout"
     "${PROJECT_SOURCE_DIR}/cmake/probes/eigen_alignment.cpp"
+    COMPILE_DEFINITIONS ${compile_options}
+    LINK_OPTIONS ${link_options}
     LINK_LIBRARIES Eigen3::Eigen
     CXX_STANDARD 20
     COMPILE_OUTPUT_VARIABLE compile_output
