@@ -10,6 +10,7 @@
 
 #include "furrow/ocp/qp_solver.hpp"
 #include "furrow/ocp/rti_solver.hpp"
+#include "interior_point_yardstick.hpp"
 #include "tracking_problem.hpp"
 
 namespace furrow::ocp {
@@ -17,18 +18,7 @@ namespace {
 
 using testing::TrackingProblem;
 
-/// The RTI's QP as it stood at the last feedback, solved by riccati_ipm to a tight tolerance.
-OcpQpSolution interior_point_solution(const OcpQp& qp) {
-  QpSolverOptions options;
-  options.tolerance = 1e-11;
-  options.max_iterations = 200;
-  auto solver = make_qp_solver("riccati_ipm");
-  solver->setup(qp.dims, options);
-  OcpQpSolution solution(qp.dims);
-  const QpSolveReport report = solver->solve(qp, solution);
-  EXPECT_EQ(report.status, QpStatus::converged) << report.message;
-  return solution;
-}
+using furrow::testing::interior_point_solution;
 
 struct PathCounts {
   int prepared = 0;

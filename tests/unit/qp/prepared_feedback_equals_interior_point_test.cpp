@@ -8,6 +8,7 @@
 #include "allocation_counter.hpp"
 #include "furrow/ocp/active_set_riccati.hpp"
 #include "furrow/ocp/qp_solver.hpp"
+#include "interior_point_yardstick.hpp"
 #include "qp_test_problems.hpp"
 
 namespace furrow::ocp {
@@ -15,18 +16,7 @@ namespace {
 
 constexpr double kCheckTolerance = 1e-8;
 
-/// The QP solved by riccati_ipm to a tight tolerance: the yardstick.
-OcpQpSolution interior_point_solution(const OcpQp& qp) {
-  QpSolverOptions options;
-  options.tolerance = 1e-11;
-  options.max_iterations = 200;
-  auto solver = make_qp_solver("riccati_ipm");
-  solver->setup(qp.dims, options);
-  OcpQpSolution solution(qp.dims);
-  const QpSolveReport report = solver->solve(qp, solution);
-  EXPECT_EQ(report.status, QpStatus::converged) << report.message;
-  return solution;
-}
+using furrow::testing::interior_point_solution;
 
 int active_bounds_of(const OcpQpSolution& s) {
   int count = 0;
