@@ -228,8 +228,8 @@ void Ekf::predict(const model::InputVector& input, bool gnss) noexcept {
   AugmentedMatrix noise = process_noise_;
   if (options_.traction == TractionMode::estimated) {
     noise.diagonal().tail<kTractionSize>() = random_walk_.variance(state_, input, gnss);
+    let_unexcited_eta_follow_kappa(next, jacobian);  // after variance(), which decides held()
   }
-  if (options_.traction == TractionMode::estimated) let_unexcited_eta_follow_kappa(next, jacobian);
   state_ = next;
   const AugmentedMatrix propagated = jacobian * covariance_ * jacobian.transpose() + noise;
   covariance_ = 0.5 * (propagated + propagated.transpose());
@@ -281,16 +281,6 @@ Ekf::GroupOutcome Ekf::update_group(
       if (random_walk_.held()[i]) gain.row(augmented::mu + i).setZero();
     }
   }
-  apply_gain<Dimension>(gain, selection, selected_covariance, noise, innovation);
-  return GroupOutcome::applied;
-}
-
-template <int Dimension>
-void Ekf::apply_gain(const Eigen::Matrix<double, kAugmentedSize, Dimension>& gain,
-                     const Eigen::Matrix<double, Dimension, kAugmentedSize>& selection,
-                     const Eigen::Matrix<double, Dimension, kAugmentedSize>& selected_covariance,
-                     const Eigen::Matrix<double, Dimension, Dimension>& noise,
-                     const Eigen::Matrix<double, Dimension, 1>& innovation) noexcept {
   state_ += gain * innovation;
   // Joseph form, (I - K H) P (I - K H)^T + K R K^T, which stays symmetric positive
   // semi-definite under rounding; evaluated as M = P - K (H P), M - (M H^T) K^T + K R K^T to
@@ -300,6 +290,7 @@ void Ekf::apply_gain(const Eigen::Matrix<double, kAugmentedSize, Dimension>& gai
       left - (left * selection.transpose()) * gain.transpose() + gain * noise * gain.transpose();
   covariance_ = 0.5 * (updated + updated.transpose());
   keep_traction_bounds();
+  return GroupOutcome::applied;
 }
 
 bool Ekf::estimate_is_finite() const noexcept {

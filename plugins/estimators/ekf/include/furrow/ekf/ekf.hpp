@@ -91,13 +91,6 @@ class Ekf {
   /// time constant > 0): `next` and `jacobian` are the prediction's.
   void let_unexcited_eta_follow_kappa(AugmentedVector& next,
                                       AugmentedMatrix& jacobian) const noexcept;
-  /// x += K innovation and P by the Joseph form, exact for any gain K.
-  template <int Dimension>
-  void apply_gain(const Eigen::Matrix<double, kAugmentedSize, Dimension>& gain,
-                  const Eigen::Matrix<double, Dimension, kAugmentedSize>& selection,
-                  const Eigen::Matrix<double, Dimension, kAugmentedSize>& selected_covariance,
-                  const Eigen::Matrix<double, Dimension, Dimension>& noise,
-                  const Eigen::Matrix<double, Dimension, 1>& innovation) noexcept;
   void publish(double time_s, runtime::Estimate& estimate) const noexcept;
   template <int Dimension>
   GroupOutcome update_group(const Eigen::Matrix<double, Dimension, 1>& innovation,
