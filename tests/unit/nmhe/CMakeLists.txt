@@ -26,7 +26,8 @@ foreach(contract
     gates_gnss_outliers
     holds_traction_on_straights
     holds_the_learnt_kappa
-    relearns_kappa_on_new_ground)
+    relearns_kappa_on_new_ground
+    lets_an_unexcited_eta_follow_kappa)
   furrow_add_test(nmhe_${contract}_test
     SOURCES nmhe_${contract}_test.cpp
     LIBRARIES furrow_nmhe_core furrow_sim_core

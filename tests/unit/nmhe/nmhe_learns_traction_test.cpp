@@ -114,6 +114,11 @@ TEST(NmheLearnsTraction, PreparedRecursionGivesTheInteriorPointsEstimates) {
   // Both paths solve the same QPs to a KKT residual below qp.tolerance (1e-7), the recursion
   // exactly where it applies; the bounds of kappa and eta are active on many ticks.
   NmheOptions options;
+  // The eta-follows-kappa rule re-anchors eta's prior from the iterate on every tick eta is held
+  // and kappa excited (a threshold of the iterate's excitation), which lets the two paths'
+  // difference at the QP tolerance grow to 7e-3 in eta over the run; the rule is tested in
+  // nmhe_lets_an_unexcited_eta_follow_kappa_test, and here the two QP paths are compared.
+  options.unexcited_eta_follows_kappa_s = 0.0;
   Nmhe by_recursion(options, model::VehicleConstants{});
   options.qp_prepared_recursion = false;
   Nmhe by_backend(options, model::VehicleConstants{});

@@ -11,6 +11,12 @@
 namespace furrow::nmhe {
 
 namespace {
+
+// What weak data can still do to a held parameter: on a straight the only information on
+// kappa and eta is the response to zero-mean steering corrections, which the model's actuator
+// errors bias, so the hold is nearly a freeze (at most 0.01 of standard deviation, less when
+// the window knew the value better).
+constexpr double kHoldVariance = 1e-3;
 namespace st = model::state;
 namespace out = model::output;
 namespace par = model::param;
@@ -344,11 +350,6 @@ void Nmhe::hold_unexcited(const Excitation& e) noexcept {
   // learnt, so the arrival cost takes over the window's estimate and its confidence (the
   // window-constant parameter's variance at node N is its variance at node 0).
   constexpr double kHoldExcitation = 0.25;
-  // What weak data can still do to a held parameter: on a straight the only information on
-  // kappa and eta is the response to zero-mean steering corrections, which the model's
-  // actuator errors bias, so the hold is nearly a freeze (at most 0.01 of standard deviation,
-  // less when the window knew the value better).
-  constexpr double kHoldVariance = 1e-3;
   const int parameters[3] = {par::mu, par::kappa, par::eta};
   const double excitation[3] = {e.mu, e.kappa, e.eta};
   for (int i = 0; i < 3; ++i) {
@@ -369,6 +370,21 @@ void Nmhe::hold_unexcited(const Excitation& e) noexcept {
     }
     held_[i] = unexcited;
   }
+  let_unexcited_eta_follow_kappa();
+}
+
+void Nmhe::let_unexcited_eta_follow_kappa() noexcept {
+  const double time_constant_s = options_.unexcited_eta_follows_kappa_s;
+  if (!(time_constant_s > 0.0) || !held_[2] || held_[1]) return;
+  // A first-order relaxation of eta's prior mean towards the window's kappa over one period;
+  // the prior keeps the held variance, so eta stays as firm as the hold made it.
+  const int kappa = state_index_of_parameter(par::kappa);
+  const int eta = state_index_of_parameter(par::eta);
+  const Eigen::VectorXd& arrival = solver_->iterate().x[0];
+  const double a = 1.0 - std::exp(-options_.period_s / time_constant_s);
+  const double value = arrival(eta) + a * (arrival(kappa) - arrival(eta));
+  const double variance = std::min(kHoldVariance, solver_->newest_covariance()(eta, eta));
+  solver_->anchor_arrival(eta, value, variance);
 }
 
 void Nmhe::fill_node_data(const runtime::Measurement& m) noexcept {

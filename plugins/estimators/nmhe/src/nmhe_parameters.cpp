@@ -61,6 +61,9 @@ void bind_arrival(Binding& b) {
   b.real(keys::kRelearnVariance, &NmheOptions::relearn_variance, {0.0, 1.0}, "",
          "prior variance of kappa and eta, once excited, after mu moved by more than 0.1 (new "
          "ground); 0: no reopening");
+  b.real(keys::kEtaFollowsKappa, &NmheOptions::unexcited_eta_follows_kappa_s, {0.0, 3600.0}, "s",
+         "time constant at which an unexcited eta's prior relaxes towards an excited kappa; 0: "
+         "off");
 }
 
 void bind_gating(Binding& b) {

@@ -98,6 +98,8 @@ class Nmhe {
   /// them (learnt_; the window's estimate before anything was), mu at the window's estimate.
   /// kappa or eta excited on new ground (relearn_) get the prior variance relearn_variance.
   void hold_unexcited(const Excitation& excitation) noexcept;
+  /// A held eta's prior relaxes towards an excited kappa (unexcited_eta_follows_kappa_s).
+  void let_unexcited_eta_follow_kappa() noexcept;
   void fill_node_data(const runtime::Measurement& measurement) noexcept;
   void fill_interval_data(const runtime::Measurement& measurement) noexcept;
   void publish(runtime::Estimate& estimate, double time_s) noexcept;

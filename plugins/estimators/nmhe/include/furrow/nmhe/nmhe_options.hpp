@@ -44,6 +44,7 @@ inline constexpr const char* kExcitationSpeed = "arrival.excitation_speed_mps";
 inline constexpr const char* kExcitationYawRate = "arrival.excitation_yaw_rate_rad_per_s";
 inline constexpr const char* kHoldMemory = "arrival.hold_memory_s";
 inline constexpr const char* kRelearnVariance = "arrival.relearn_variance";
+inline constexpr const char* kEtaFollowsKappa = "arrival.unexcited_eta_follows_kappa_s";
 inline constexpr const char* kGatingEnabled = "gating.enabled";
 inline constexpr const char* kGatingProbability = "gating.probability";
 inline constexpr const char* kGatingModelError = "gating.model_error_m";
@@ -100,6 +101,10 @@ struct NmheOptions {
   /// the next shift whose data excites them: the random walk of d_update (1e-4 per period)
   /// would take minutes of curve to forget a change of 0.3. 0: no reopening.
   double relearn_variance = 0.0;
+  /// While kappa is excited and eta is not (a curve driven with the trailer's wheel nearly
+  /// straight), eta's prior relaxes towards kappa with this time constant: both axles run on
+  /// the same ground, and the data cannot say otherwise. 0: eta stays where it was held.
+  double unexcited_eta_follows_kappa_s = 3.0;
 
   /// Chi-square innovation gate on the newest GNSS fix against the window's prediction.
   bool gating_enabled = true;
