@@ -222,15 +222,15 @@ TEST(EkfLmpcRun, StaysOnTheTrackWithinThePapersErrorRange) {
 }
 
 TEST(NmheLmpcRun, StaysOnTheTrackWithTheLearntTractionAndDampedTractorInputRates) {
-  // Measured (seed 7, whole run): tractor 22.8 / 13.8 cm, trailer 25.0 / 10.5 cm, max 1.93 m,
-  // with the config's learnt traction and R = diag(10, 10, 0.01, 0.01). Below the paper's
-  // ISL-LMPC field figures on curves (tractor 37, trailer 33 cm).
+  // Measured (seed 7, whole run): tractor 20.7 / 9.5 cm, trailer 20.7 / 7.8 cm, max 1.93 m (the
+  // standing start), with the config's learnt traction, no drift observer and R = diag(3, 3,
+  // 0.01, 0.01). Below the paper's ISL-LMPC field figures on curves (tractor 37, trailer 33 cm).
   expect_tracking_within("nmhe_lmpc", "NMHE + LMPC",
-                         {.tractor_straight = 0.32,
-                          .tractor_curve = 0.22,
+                         {.tractor_straight = 0.28,
+                          .tractor_curve = 0.14,
                           .tractor_max = 2.3,
-                          .trailer_straight = 0.35,
-                          .trailer_curve = 0.16});
+                          .trailer_straight = 0.28,
+                          .trailer_curve = 0.12});
 }
 
 /// Mean tractor and trailer errors after t = 20 s (the standing start), straight and curve.
