@@ -212,6 +212,7 @@ class Kernel final : public MheRecursiveQp {
         whitened_(dims.horizon, MatZ::Zero(dims.nx, dims.nx)),
         prediction_factor_inverse_(dims.horizon, MatZ::Zero(dims.nx, dims.nx)),
         input_map_(dims.horizon, MatWZ::Zero(dims.nu, dims.nx)),
+        input_covariance_(dims.horizon, MatW::Zero(dims.nu, dims.nu)),
         info_(MatZ::Zero(nz_, nz_)),
         info_vector_(VecZ::Zero(nz_)),
         factor_(MatZ::Zero(nz_, nz_)),
@@ -223,7 +224,7 @@ class Kernel final : public MheRecursiveQp {
         last_mean_partial_(VecZ::Zero(nz_)),
         input_factor_(MatW::Zero(nw_, nw_)),
         input_factor_inverse_(MatW::Zero(nw_, nw_)),
-        input_covariance_(MatW::Zero(nw_, nw_)),
+        newest_prediction_(MatZ::Zero(nz_, nz_)),
         b_input_covariance_(MatZW::Zero(nz_, nw_)),
         unconstrained_(VecZ::Zero(nz_)),
         step_(VecZ::Zero(nz_)),
@@ -236,8 +237,9 @@ class Kernel final : public MheRecursiveQp {
 
   MheRecursiveResult prepare(const OcpQp& qp) noexcept override {
     prepared_ = false;
-    newest_predicted_ = false;
-    newest_factored_ = false;
+    interval_factored_ = false;
+    node_factored_ = false;
+    newest_solved_ = false;
     const int N = dims_.horizon;
     for (int k = 0; k < N; ++k) {
       if (!qp.S[k].isZero(0.0)) return {MheRecursiveStatus::not_applicable, "S_k is not zero"};
@@ -274,6 +276,7 @@ class Kernel final : public MheRecursiveQp {
       if (!finish_interval(k, qp)) {
         return {MheRecursiveStatus::not_applicable, "prediction covariance not positive definite"};
       }
+      finish_interval_mean(k, qp);
       info_ = prediction_inverse_;
       info_ += map_z(qp.Q[k + 1]);
       info_vector_.noalias() = -prediction_inverse_ * mean_[k];
@@ -283,66 +286,83 @@ class Kernel final : public MheRecursiveQp {
     return {MheRecursiveStatus::solved, {}};
   }
 
-  MheRecursiveResult predict_newest(const OcpQp& qp, Eigen::Ref<Eigen::VectorXd> mean,
-                                    Eigen::Ref<Eigen::MatrixXd> covariance) noexcept override {
-    if (!prepared_) return {MheRecursiveStatus::not_applicable, "predict without prepare"};
-    newest_predicted_ = false;
-    const MheRecursiveResult finished = finish_newest_interval(qp);
-    if (!finished.solved()) return finished;
-    mean = mean_[dims_.horizon - 1];
-    covariance = prediction_;
-    newest_predicted_ = true;
-    return finished;
-  }
-
-  bool newest_covariance(Eigen::Ref<Eigen::MatrixXd> covariance) const noexcept override {
-    if (!newest_factored_) return false;
-    covariance.noalias() = factor_inverse_.transpose().lazyProduct(factor_inverse_);
-    return true;
-  }
-
-  MheRecursiveResult solve(const OcpQp& qp, OcpQpSolution& solution,
-                           double feasibility_tolerance) noexcept override {
-    if (!prepared_) return {MheRecursiveStatus::not_applicable, "solve without prepare"};
-    const int N = dims_.horizon;
-    newest_factored_ = false;
-    // Interval N-1 with its newest terms (unless predict_newest() finished it), then node N.
-    if (!newest_predicted_) {
-      const MheRecursiveResult finished = finish_newest_interval(qp);
-      if (!finished.solved()) return finished;
+  MheRecursiveResult factor_newest_interval(const OcpQp& qp) noexcept override {
+    node_factored_ = false;
+    newest_solved_ = false;
+    interval_factored_ = false;
+    if (!prepared_) return {MheRecursiveStatus::not_applicable, "factor without prepare"};
+    prediction_ = last_prediction_partial_;
+    if (!finish_interval(dims_.horizon - 1, qp)) {
+      return {MheRecursiveStatus::not_applicable, "prediction covariance not positive definite"};
     }
-    newest_predicted_ = false;
+    newest_prediction_ = prediction_;
+    interval_factored_ = true;
+    return {MheRecursiveStatus::solved, {}};
+  }
+
+  MheRecursiveResult factor_newest_node(const OcpQp& qp) noexcept override {
+    node_factored_ = false;
+    newest_solved_ = false;
+    if (!interval_factored_) {
+      return {MheRecursiveStatus::not_applicable, "node N before interval N-1"};
+    }
     info_ = prediction_inverse_;
-    info_ += map_z(qp.Q[N]);
-    info_vector_.noalias() = -prediction_inverse_ * mean_[N - 1];
-    info_vector_ += qp.q[N];
+    info_ += map_z(qp.Q[dims_.horizon]);
     if (!lower_cholesky(info_, factor_)) {
       return {MheRecursiveStatus::not_applicable, "node N cost not positive definite"};
     }
     lower_inverse(factor_, factor_inverse_);
-    newest_factored_ = true;
+    covariance_.noalias() = factor_inverse_.transpose().lazyProduct(factor_inverse_);
+    node_factored_ = true;
+    return {MheRecursiveStatus::solved, {}};
+  }
+
+  MheRecursiveResult predict_newest(const OcpQp& qp, Eigen::Ref<Eigen::VectorXd> mean,
+                                    Eigen::Ref<Eigen::MatrixXd> covariance) noexcept override {
+    if (!prepared_) return {MheRecursiveStatus::not_applicable, "predict without prepare"};
+    if (!interval_factored_) {
+      const MheRecursiveResult factored = factor_newest_interval(qp);
+      if (!factored.solved()) return factored;
+    }
+    newest_mean(qp);
+    mean = mean_[dims_.horizon - 1];
+    covariance = newest_prediction_;
+    return {MheRecursiveStatus::solved, {}};
+  }
+
+  bool newest_covariance(Eigen::Ref<Eigen::MatrixXd> covariance) const noexcept override {
+    if (!node_factored_) return false;
+    covariance = covariance_;
+    return true;
+  }
+
+  MheRecursiveResult solve_newest(const OcpQp& qp, OcpQpSolution& solution,
+                                  double feasibility_tolerance) noexcept override {
+    newest_solved_ = false;
+    if (!node_factored_) return {MheRecursiveStatus::not_applicable, "solve before factor"};
+    const int N = dims_.horizon;
+    newest_mean(qp);
+    info_vector_.noalias() = -prediction_inverse_ * mean_[N - 1];
+    info_vector_ += qp.q[N];
     innovation_.noalias() = factor_inverse_ * info_vector_;
     unconstrained_.noalias() = -factor_inverse_.transpose() * innovation_;
     step_ = unconstrained_;
     multiplier_.setZero();  // Gradient of V_N at the step: nonzero only where a bound is active.
     const MheRecursiveResult boxed = apply_node_bounds(qp, feasibility_tolerance);
     if (!boxed.solved()) return boxed;
-
-    // Smoother back to node 0: y = M^-1 (d_{k+1} - m_k), d_k = dhat + P^-1 A' y =
-    // L^-T (W y - g), e_k = ehat + R^-1 B' y.
     solution.x[N] = step_;
-    for (int k = N - 1; k >= 0; --k) {
-      innovation_ = solution.x[k + 1];
-      innovation_ -= mean_[k];
-      whitened_innovation_.noalias() = prediction_factor_inverse_[k] * innovation_;
-      innovation_.noalias() = prediction_factor_inverse_[k].transpose() * whitened_innovation_;
-      whitened_innovation_.noalias() = whitened_[k] * innovation_;
-      whitened_innovation_ -= whitened_gradient_[k];
-      back_substitute_transposed(cost_factor_[k], cost_reciprocal_[k].data(), whitened_innovation_);
-      solution.x[k] = whitened_innovation_;
-      solution.u[k] = ehat_[k];
-      solution.u[k].noalias() += input_map_[k] * innovation_;
-    }
+    smooth_interval(N - 1, solution);
+    newest_solved_ = true;
+    return {MheRecursiveStatus::solved, {}};
+  }
+
+  MheRecursiveResult complete(const OcpQp& qp, OcpQpSolution& solution,
+                              double feasibility_tolerance) noexcept override {
+    if (!newest_solved_) return {MheRecursiveStatus::not_applicable, "complete before solve"};
+    newest_solved_ = false;
+    const int N = dims_.horizon;
+    solution.x[N] = step_;
+    for (int k = N - 1; k >= 0; --k) smooth_interval(k, solution);
     for (int k = 0; k <= N; ++k) {
       if (!within(solution.x[k], qp.x_lower[k], qp.x_upper[k], feasibility_tolerance)) {
         return {MheRecursiveStatus::bound_elsewhere, "a state bound before node N is active"};
@@ -353,8 +373,52 @@ class Kernel final : public MheRecursiveQp {
         return {MheRecursiveStatus::bound_elsewhere, "an input bound is active"};
       }
     }
+    set_multipliers(qp, solution);
+    return {MheRecursiveStatus::solved, {}};
+  }
 
-    // Multipliers: node N's box, then pi from stationarity in x_N .. x_1.
+  MheRecursiveResult solve(const OcpQp& qp, OcpQpSolution& solution,
+                           double feasibility_tolerance) noexcept override {
+    const MheRecursiveResult interval = factor_newest_interval(qp);
+    if (!interval.solved()) return interval;
+    const MheRecursiveResult node = factor_newest_node(qp);
+    if (!node.solved()) return node;
+    const MheRecursiveResult newest = solve_newest(qp, solution, feasibility_tolerance);
+    if (!newest.solved()) return newest;
+    return complete(qp, solution, feasibility_tolerance);
+  }
+
+ private:
+  Eigen::Map<const MatZ> map_z(const Eigen::MatrixXd& m) const noexcept {
+    return Eigen::Map<const MatZ>(m.data(), nz_, nz_);
+  }
+
+  static bool within(const Eigen::VectorXd& v, const Eigen::VectorXd& lower,
+                     const Eigen::VectorXd& upper, double tolerance) noexcept {
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      if (!(v(i) >= lower(i) - tolerance && v(i) <= upper(i) + tolerance)) return false;
+    }
+    return true;
+  }
+
+  /// The smoother's step for interval k from solution.x[k + 1]: y = M^-1 (d_{k+1} - m_k),
+  /// d_k = dhat + P^-1 A' y = L^-T (W y - g), e_k = ehat + R^-1 B' y.
+  void smooth_interval(int k, OcpQpSolution& solution) noexcept {
+    innovation_ = solution.x[k + 1];
+    innovation_ -= mean_[k];
+    whitened_innovation_.noalias() = prediction_factor_inverse_[k] * innovation_;
+    innovation_.noalias() = prediction_factor_inverse_[k].transpose() * whitened_innovation_;
+    whitened_innovation_.noalias() = whitened_[k] * innovation_;
+    whitened_innovation_ -= whitened_gradient_[k];
+    back_substitute_transposed(cost_factor_[k], cost_reciprocal_[k].data(), whitened_innovation_);
+    solution.x[k] = whitened_innovation_;
+    solution.u[k] = ehat_[k];
+    solution.u[k].noalias() += input_map_[k] * innovation_;
+  }
+
+  /// Node N's box multipliers, then pi from stationarity in x_N .. x_1.
+  void set_multipliers(const OcpQp& qp, OcpQpSolution& solution) const noexcept {
+    const int N = dims_.horizon;
     for (auto& v : solution.lam_x_lower) v.setZero();
     for (auto& v : solution.lam_x_upper) v.setZero();
     for (auto& v : solution.lam_u_lower) v.setZero();
@@ -372,48 +436,28 @@ class Kernel final : public MheRecursiveQp {
       solution.pi[k - 1].noalias() += map_z(qp.Q[k]) * solution.x[k];
       solution.pi[k - 1].noalias() += map_z(qp.A[k]).transpose() * solution.pi[k];
     }
-    return {MheRecursiveStatus::solved, {}};
   }
 
- private:
-  Eigen::Map<const MatZ> map_z(const Eigen::MatrixXd& m) const noexcept {
-    return Eigen::Map<const MatZ>(m.data(), nz_, nz_);
-  }
-
-  static bool within(const Eigen::VectorXd& v, const Eigen::VectorXd& lower,
-                     const Eigen::VectorXd& upper, double tolerance) noexcept {
-    for (Eigen::Index i = 0; i < v.size(); ++i) {
-      if (!(v(i) >= lower(i) - tolerance && v(i) <= upper(i) + tolerance)) return false;
-    }
-    return true;
-  }
-
-  /// Interval N-1 from prepare()'s partial prediction and the newest input terms.
-  MheRecursiveResult finish_newest_interval(const OcpQp& qp) noexcept {
+  /// Interval N-1's vectors from its factorisation and the current r_{N-1}.
+  void newest_mean(const OcpQp& qp) noexcept {
     const int N = dims_.horizon;
-    prediction_ = last_prediction_partial_;
     mean_[N - 1] = last_mean_partial_;
-    if (!finish_interval(N - 1, qp)) {
-      return {MheRecursiveStatus::not_applicable, "prediction covariance not positive definite"};
-    }
-    return {MheRecursiveStatus::solved, {}};
+    finish_interval_mean(N - 1, qp);
   }
 
-  /// With prediction_ = A P^-1 A' and mean_[k] = A dhat + b: adds the input's part of interval
-  /// k, factorises M_k and inverts it into prediction_inverse_.
+  /// With prediction_ = A P^-1 A': adds the input's part of interval k's covariance,
+  /// factorises M_k and inverts it into prediction_inverse_ (the matrices only: R_k, not r_k).
   bool finish_interval(int k, const OcpQp& qp) noexcept {
     if (nw_ > 0) {
       if (!lower_cholesky(Eigen::Map<const MatW>(qp.R[k].data(), nw_, nw_), input_factor_)) {
         return false;
       }
       lower_inverse(input_factor_, input_factor_inverse_);
-      input_covariance_.noalias() =
+      input_covariance_[k].noalias() =
           input_factor_inverse_.transpose().lazyProduct(input_factor_inverse_);
-      ehat_[k].noalias() = -input_covariance_ * qp.r[k];
       const auto B = Eigen::Map<const MatZW>(qp.B[k].data(), nz_, nw_);
-      b_input_covariance_.noalias() = B.lazyProduct(input_covariance_);
+      b_input_covariance_.noalias() = B.lazyProduct(input_covariance_[k]);
       prediction_.noalias() += b_input_covariance_.lazyProduct(B.transpose());
-      mean_[k].noalias() += B * ehat_[k];
       input_map_[k] = b_input_covariance_.transpose();
     }
     if (!lower_cholesky(prediction_, factor_)) return false;
@@ -421,6 +465,13 @@ class Kernel final : public MheRecursiveQp {
     lower_gram(prediction_factor_inverse_[k], prediction_inverse_);
     mirror_lower(prediction_inverse_);
     return prediction_inverse_.allFinite();
+  }
+
+  /// With mean_[k] = A dhat + b: the input's part of interval k's mean, ehat_k = -R_k^-1 r_k.
+  void finish_interval_mean(int k, const OcpQp& qp) noexcept {
+    if (nw_ == 0) return;
+    ehat_[k].noalias() = -input_covariance_[k] * qp.r[k];
+    mean_[k].noalias() += Eigen::Map<const MatZW>(qp.B[k].data(), nz_, nw_) * ehat_[k];
   }
 
   /// step_ = argmin V_N over node N's box (unconstrained_ when it lies inside); multiplier_ is
@@ -441,8 +492,8 @@ class Kernel final : public MheRecursiveQp {
     if (boxed > kMaxBoxed) {
       return {MheRecursiveStatus::not_applicable, "too many bounded components at node N"};
     }
-    // In the bounded components b, V_N reduces to 0.5 (x - c)'S (x - c) with S = (Sigma_bb)^-1.
-    covariance_.noalias() = factor_inverse_.transpose().lazyProduct(factor_inverse_);
+    // In the bounded components b, V_N reduces to 0.5 (x - c)'S (x - c) with S = (Sigma_bb)^-1
+    // (covariance_: factor_newest_node()).
     box_covariance_.resize(boxed, boxed);
     box_center_.resize(boxed);
     box_lower_.resize(boxed);
@@ -484,8 +535,9 @@ class Kernel final : public MheRecursiveQp {
   int nz_;
   int nw_;
   bool prepared_ = false;
-  bool newest_predicted_ = false;  ///< predict_newest() finished interval N-1 for solve().
-  bool newest_factored_ = false;   ///< factor_inverse_ holds node N's factor (newest_covariance).
+  bool interval_factored_ = false;  ///< Interval N-1's matrices (factor_newest_interval()).
+  bool node_factored_ = false;      ///< Node N's factor and covariance_ (factor_newest_node()).
+  bool newest_solved_ = false;      ///< step_ and multiplier_ (solve_newest()).
 
   // Per interval k: minimisers of V_k and of the input cost, the predicted mean m_k, and what
   // the smoother needs: P_k^-1 A_k' = L_k^-T W_k, the inverse Cholesky factor of M_k,
@@ -498,6 +550,7 @@ class Kernel final : public MheRecursiveQp {
   Stages<MatZ> whitened_;
   Stages<MatZ> prediction_factor_inverse_;
   Stages<MatWZ> input_map_;
+  Stages<MatW> input_covariance_;  ///< R_k^-1.
 
   MatZ info_;
   VecZ info_vector_;
@@ -510,7 +563,7 @@ class Kernel final : public MheRecursiveQp {
   VecZ last_mean_partial_;
   MatW input_factor_;
   MatW input_factor_inverse_;
-  MatW input_covariance_;
+  MatZ newest_prediction_;  ///< M_{N-1}.
   MatZW b_input_covariance_;
   VecZ unconstrained_;
   VecZ step_;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -82,6 +84,12 @@ MheRtiSolver::MheRtiSolver(DiscreteDynamics& dynamics, int horizon, Eigen::Matri
   predicted_step_ = Eigen::VectorXd::Zero(nz_);
   predicted_covariance_ = Eigen::MatrixXd::Zero(nz_, nz_);
   newest_covariance_ = Eigen::MatrixXd::Zero(nz_, nz_);
+  expected_node_weight_ = Eigen::VectorXd::Zero(ny_);
+  expected_input_weight_ = Eigen::VectorXd::Zero(nw_);
+  qp_node_weight_ = Eigen::VectorXd::Zero(ny_);
+  qp_input_weight_ = Eigen::VectorXd::Zero(nw_);
+  newest_state_before_ = Eigen::VectorXd::Zero(nz_);
+  newest_input_before_ = Eigen::VectorXd::Zero(nw_);
   output_row_start_.assign(ny_ + 1, 0);
   for (int r = 0; r < ny_; ++r) {
     for (int i = 0; i < nz_; ++i) {
@@ -115,18 +123,38 @@ void MheRtiSolver::initialize(const Eigen::Ref<const Eigen::VectorXd>& state_gue
   recursion_prepared_ = false;
   predicted_ = false;
   last_interval_linearized_ = false;
+  window_pending_ = false;
+  window_result_ = OcpSolveResult{};
+  expected_node_weight_.setZero();
+  expected_input_weight_.setZero();
   newest_covariance_.setZero();
 }
 
-void MheRtiSolver::assemble_node_cost(int node) noexcept {
-  // 0.5 dz'Q dz + q'dz with Q = 2 C'WC, q = 2 C'W (C z - y): the GN model of ||C z - y||^2_W,
-  // summed over the measured rows of C and their nonzero entries only.
+void MheRtiSolver::assemble_node_hessian(int node, const Eigen::VectorXd& weight) noexcept {
+  // Q = 2 C'WC: the GN model of ||C z - y||^2_W, over the measured rows of C and their nonzero
+  // entries only.
+  Eigen::MatrixXd& Q = qp_.Q[node];
+  Q.setZero();
+  for (int r = 0; r < ny_; ++r) {
+    if (weight(r) == 0.0) continue;
+    const int begin = output_row_start_[r];
+    const int end = output_row_start_[r + 1];
+    const double w = 2.0 * weight(r);
+    for (int e = begin; e < end; ++e) {
+      const double wc = w * output_value_[e];
+      for (int f = begin; f < end; ++f)
+        Q(output_column_[e], output_column_[f]) += wc * output_value_[f];
+    }
+  }
+  if (node == 0) qp_.Q[0] += 2.0 * arrival_.weight();
+}
+
+void MheRtiSolver::assemble_node_gradient(int node) noexcept {
+  // q = 2 C'W (C z - y).
   const Eigen::VectorXd& z = iterate_.x[node];
   const Eigen::VectorXd& weight = node_weight_[node];
   const Eigen::VectorXd& measurement = node_measurement_[node];
-  Eigen::MatrixXd& Q = qp_.Q[node];
   Eigen::VectorXd& q = qp_.q[node];
-  Q.setZero();
   q.setZero();
   for (int r = 0; r < ny_; ++r) {
     if (weight(r) == 0.0) continue;
@@ -135,35 +163,45 @@ void MheRtiSolver::assemble_node_cost(int node) noexcept {
     double residual = -measurement(r);
     for (int e = begin; e < end; ++e) residual += output_value_[e] * z(output_column_[e]);
     const double w = 2.0 * weight(r);
-    for (int e = begin; e < end; ++e) {
-      const int i = output_column_[e];
-      const double wc = w * output_value_[e];
-      q(i) += wc * residual;
-      for (int f = begin; f < end; ++f) Q(i, output_column_[f]) += wc * output_value_[f];
-    }
+    for (int e = begin; e < end; ++e) q(output_column_[e]) += w * output_value_[e] * residual;
   }
   if (node == 0) {
     arrival_gradient_ = z - arrival_.state();
-    qp_.Q[0] += 2.0 * arrival_.weight();
     qp_.q[0].noalias() += 2.0 * arrival_.weight() * arrival_gradient_;
   }
 }
 
-void MheRtiSolver::assemble_interval_cost(int interval) noexcept {
+void MheRtiSolver::assemble_node_cost(int node) noexcept {
+  assemble_node_hessian(node, node_weight_[node]);
+  assemble_node_gradient(node);
+}
+
+void MheRtiSolver::assemble_interval_hessian(int interval, const Eigen::VectorXd& weight) noexcept {
   Eigen::MatrixXd& R = qp_.R[interval];
-  Eigen::VectorXd& r = qp_.r[interval];
   qp_.S[interval].setZero();
   R.setZero();
   if (padded_interval(interval)) {
     // Before the first measurement: the input does not act (B = 0) and stays where it is.
     R.diagonal().setOnes();
+    return;
+  }
+  R.diagonal() = 2.0 * weight.array() + options_.input_regularization;
+}
+
+void MheRtiSolver::assemble_interval_gradient(int interval) noexcept {
+  Eigen::VectorXd& r = qp_.r[interval];
+  if (padded_interval(interval)) {
     r.setZero();
     return;
   }
   const Eigen::VectorXd& weight = input_weight_[interval];
-  R.diagonal() = 2.0 * weight.array() + options_.input_regularization;
   r = (2.0 * weight.array() * (iterate_.u[interval] - input_measurement_[interval]).array())
           .matrix();
+}
+
+void MheRtiSolver::assemble_interval_cost(int interval) noexcept {
+  assemble_interval_hessian(interval, input_weight_[interval]);
+  assemble_interval_gradient(interval);
 }
 
 void MheRtiSolver::linearize_interval(int k) noexcept {
@@ -185,6 +223,7 @@ void MheRtiSolver::linearize_interval(int k) noexcept {
 
 PrepareResult MheRtiSolver::prepare() noexcept {
   const auto start = std::chrono::steady_clock::now();
+  if (window_pending_) (void)complete_window();
   PrepareResult result;
   recursion_prepared_ = false;
   predicted_ = false;
@@ -206,20 +245,88 @@ PrepareResult MheRtiSolver::prepare() noexcept {
   for (int k = 0; k < horizon_; ++k) {
     finite = finite && qp_.A[k].allFinite() && qp_.B[k].allFinite() && qp_.b[k].allFinite();
   }
-  result.time_s = seconds_since(start);
   if (!finite) {
     prepared_ = false;
+    result.time_s = seconds_since(start);
     result.termination = OcpTermination::non_finite;
     result.message = "non-finite sensitivities";
     return result;
   }
   prepared_ = true;
-  // Stages the newest measurement does not touch; a recursion that does not apply leaves the
-  // QP to the backend.
-  if (recursion_) recursion_prepared_ = recursion_->prepare(qp_).solved();
+  prepare_newest_terms();
   result.time_s = seconds_since(start);
   result.termination = OcpTermination::converged;
   return result;
+}
+
+void MheRtiSolver::prepare_newest_terms() noexcept {
+  // The newest terms' matrices with the weights the last feedback had (their data are not
+  // known yet: zero gradients until feedback()), so that with the same weights feedback()
+  // does vector work only. Stages the newest measurement does not touch are eliminated; a
+  // recursion that does not apply leaves the QP to the backend.
+  qp_node_weight_ = expected_node_weight_;
+  assemble_node_hessian(horizon_, qp_node_weight_);
+  qp_.q[horizon_].setZero();
+  qp_input_weight_ = expected_input_weight_;
+  qp_interval_padded_ = padded_interval(horizon_ - 1);
+  assemble_interval_hessian(horizon_ - 1, qp_input_weight_);
+  qp_.r[horizon_ - 1].setZero();
+  interval_factored_ = false;
+  node_factored_ = false;
+  if (recursion_) recursion_prepared_ = recursion_->prepare(qp_).solved();
+  if (recursion_prepared_) {
+    interval_factored_ = recursion_->factor_newest_interval(qp_).solved();
+    node_factored_ = interval_factored_ && recursion_->factor_newest_node(qp_).solved();
+  }
+  window_bounds_carried_ = bounds_carried();
+}
+
+bool MheRtiSolver::bounds_carried() const noexcept {
+  // A bounded state whose row of every interval is z_{k+1}(i) = z_k(i) + b_k(i) takes the same
+  // value at every node after the full step, so node N's bound is every node's.
+  for (int i = 0; i < nw_; ++i) {
+    if (std::isfinite(input_lower(i)) || std::isfinite(input_upper(i))) return false;
+  }
+  for (int i = 0; i < nz_; ++i) {
+    if (!std::isfinite(state_lower(i)) && !std::isfinite(state_upper(i))) continue;
+    for (int k = 0; k < horizon_; ++k) {
+      for (int j = 0; j < nz_; ++j) {
+        if (qp_.A[k](i, j) != (i == j ? 1.0 : 0.0)) return false;
+      }
+      for (int j = 0; j < nw_; ++j) {
+        if (qp_.B[k](i, j) != 0.0) return false;
+      }
+    }
+  }
+  return true;
+}
+
+void MheRtiSolver::refresh_newest_interval() noexcept {
+  const int interval = horizon_ - 1;
+  const bool padded = padded_interval(interval);
+  if (padded != qp_interval_padded_ || (!padded && input_weight_[interval] != qp_input_weight_)) {
+    qp_input_weight_ = input_weight_[interval];
+    qp_interval_padded_ = padded;
+    assemble_interval_hessian(interval, qp_input_weight_);
+    interval_factored_ = false;
+  }
+  if (!interval_factored_ && recursion_prepared_) {
+    node_factored_ = false;
+    interval_factored_ = recursion_->factor_newest_interval(qp_).solved();
+  }
+  assemble_interval_gradient(interval);
+}
+
+void MheRtiSolver::refresh_newest_node() noexcept {
+  if (node_weight_[horizon_] != qp_node_weight_) {
+    qp_node_weight_ = node_weight_[horizon_];
+    assemble_node_hessian(horizon_, qp_node_weight_);
+    node_factored_ = false;
+  }
+  if (!node_factored_ && interval_factored_) {
+    node_factored_ = recursion_->factor_newest_node(qp_).solved();
+  }
+  assemble_node_gradient(horizon_);
 }
 
 void MheRtiSolver::set_newest_node(const Eigen::Ref<const Eigen::VectorXd>& measurement,
@@ -237,7 +344,8 @@ void MheRtiSolver::set_newest_interval(const Eigen::Ref<const Eigen::VectorXd>& 
 bool MheRtiSolver::predict_newest() noexcept {
   predicted_ = false;
   if (!prepared_ || !recursion_prepared_) return false;
-  assemble_interval_cost(horizon_ - 1);
+  refresh_newest_interval();
+  if (!interval_factored_) return false;
   if (!recursion_->predict_newest(qp_, predicted_step_, predicted_covariance_).solved()) {
     return false;
   }
@@ -257,19 +365,86 @@ OcpSolveResult MheRtiSolver::feedback() noexcept {
     return result;
   }
   prepared_ = false;
-  assemble_node_cost(horizon_);
-  assemble_interval_cost(horizon_ - 1);
-
-  last_used_backend_ = !solve_by_recursion();
+  refresh_newest_interval();
+  refresh_newest_node();
+  expected_node_weight_ = node_weight_[horizon_];
+  expected_input_weight_ = input_weight_[horizon_ - 1];
+  const bool newest_solved = solve_newest_by_recursion();
+  update_newest_covariance();
+  if (newest_solved && options_.defer_window_completion && window_bounds_carried_) {
+    return publish_newest(start);
+  }
+  last_used_backend_ = !(newest_solved && complete_by_recursion());
   if (last_used_backend_) {
     ++backend_solves_;
     last_report_ = qp_solver_->solve(qp_, qp_solution_);
   }
+  window_result_ = apply_step(false, start);
+  return window_result_;
+}
+
+void MheRtiSolver::update_newest_covariance() noexcept {
   if (!recursion_ || !recursion_->newest_covariance(newest_covariance_)) {
     if (predicted_) newest_covariance_ = predicted_covariance_;
   } else {
     newest_covariance_ *= 2.0;
   }
+}
+
+OcpSolveResult MheRtiSolver::publish_newest(std::chrono::steady_clock::time_point start) noexcept {
+  // Only node N and interval N-1 take their step now; complete_window() adds the rest. The
+  // bounds elsewhere hold (bounds_carried()), so the QP's solution at node N is this one.
+  OcpSolveResult result;
+  result.termination = OcpTermination::converged;
+  result.message = "newest node solved by the prepared recursion; the window follows";
+  result.kkt_residual = std::numeric_limits<double>::quiet_NaN();
+  result.cost = std::numeric_limits<double>::quiet_NaN();
+  const Eigen::VectorXd& dz = qp_solution_.x[horizon_];
+  const Eigen::VectorXd& dw = qp_solution_.u[horizon_ - 1];
+  if (!dz.allFinite() || !dw.allFinite()) {
+    // The completion cannot mend a non-finite step: the backend solves the QP now.
+    last_used_backend_ = true;
+    ++backend_solves_;
+    last_report_ = qp_solver_->solve(qp_, qp_solution_);
+    window_result_ = apply_step(false, start);
+    return window_result_;
+  }
+  newest_state_before_ = iterate_.x[horizon_];
+  newest_input_before_ = iterate_.u[horizon_ - 1];
+  iterate_.x[horizon_] += dz;
+  clamp_into(iterate_.x[horizon_], state_lower, state_upper);
+  iterate_.u[horizon_ - 1] += dw;
+  clamp_into(iterate_.u[horizon_ - 1], input_lower, input_upper);
+  last_used_backend_ = false;
+  window_pending_ = true;
+  result.usable = true;
+  result.time_s = seconds_since(start);
+  return result;
+}
+
+OcpSolveResult MheRtiSolver::complete_window() noexcept {
+  if (!window_pending_) return window_result_;
+  const auto start = std::chrono::steady_clock::now();
+  window_pending_ = false;
+  if (complete_by_recursion()) {
+    window_result_ = apply_step(true, start);
+    return window_result_;
+  }
+  // The recursion's step failed the acceptance test after node N was published: the backend
+  // solves the same QP from the iterate it was assembled at.
+  iterate_.x[horizon_] = newest_state_before_;
+  iterate_.u[horizon_ - 1] = newest_input_before_;
+  ++late_corrections_;
+  ++backend_solves_;
+  last_used_backend_ = true;
+  last_report_ = qp_solver_->solve(qp_, qp_solution_);
+  window_result_ = apply_step(false, start);
+  return window_result_;
+}
+
+OcpSolveResult MheRtiSolver::apply_step(bool newest_applied,
+                                        std::chrono::steady_clock::time_point start) noexcept {
+  OcpSolveResult result;
   result.iterations = last_report_.iterations;
   result.kkt_residual = last_report_.kkt_residual;
   result.termination = termination_from(last_report_.status);
@@ -286,15 +461,23 @@ OcpSolveResult MheRtiSolver::feedback() noexcept {
     result.time_s = seconds_since(start);
     return result;
   }
-  for (int k = 0; k <= horizon_; ++k) {
+  const int last_node = newest_applied ? horizon_ - 1 : horizon_;
+  for (int k = 0; k <= last_node; ++k) {
     iterate_.x[k] += qp_solution_.x[k];
     clamp_into(iterate_.x[k], state_lower, state_upper);
   }
-  for (int k = 0; k < horizon_; ++k) {
+  for (int k = 0; k < last_node; ++k) {
     iterate_.u[k] += qp_solution_.u[k];
     clamp_into(iterate_.u[k], input_lower, input_upper);
   }
-  // Objective of the new iterate, gaps aside (they are closed to first order by the step).
+  result.cost = window_cost();
+  result.usable = true;
+  result.time_s = seconds_since(start);
+  return result;
+}
+
+double MheRtiSolver::window_cost() noexcept {
+  // Objective of the iterate, gaps aside (they are closed to first order by the step).
   double cost = arrival_cost_value();
   for (int k = 0; k <= horizon_; ++k) {
     output_residual_.noalias() = output_map_ * iterate_.x[k];
@@ -305,17 +488,18 @@ OcpSolveResult MheRtiSolver::feedback() noexcept {
                   .sum();
     }
   }
-  result.cost = cost;
-  result.usable = true;
-  result.time_s = seconds_since(start);
-  return result;
+  return cost;
 }
 
-bool MheRtiSolver::solve_by_recursion() noexcept {
+bool MheRtiSolver::solve_newest_by_recursion() noexcept {
+  if (!recursion_prepared_ || !options_.prepared_recursion || !node_factored_) return false;
+  return recursion_->solve_newest(qp_, qp_solution_, qp_tolerance_).solved();
+}
+
+bool MheRtiSolver::complete_by_recursion() noexcept {
   if (!recursion_prepared_) return false;
   recursion_prepared_ = false;
-  if (!options_.prepared_recursion) return false;
-  if (!recursion_->solve(qp_, qp_solution_, qp_tolerance_).solved()) return false;
+  if (!recursion_->complete(qp_, qp_solution_, qp_tolerance_).solved()) return false;
   // The backend's acceptance test, so that both paths deliver the same accuracy.
   const double residual = kkt_residual(qp_, qp_solution_);
   if (!(residual <= qp_tolerance_)) return false;
@@ -329,6 +513,7 @@ bool MheRtiSolver::solve_by_recursion() noexcept {
 }
 
 ArrivalUpdateStatus MheRtiSolver::shift() noexcept {
+  if (window_pending_) (void)complete_window();
   ArrivalUpdateStatus status = ArrivalUpdateStatus::updated;
   if (first_measured_ == 0) {
     dynamics_.linearize(iterate_.x[0], iterate_.u[0], no_parameters_, next_state_, shift_A_,

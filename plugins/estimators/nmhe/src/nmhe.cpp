@@ -465,7 +465,8 @@ runtime::TickStatus Nmhe::feedback(const runtime::Measurement& measurement,
 runtime::TickStatus Nmhe::conclude(const ocp::OcpSolveResult& result, FixVerdict verdict,
                                    double time_s, runtime::Estimate& estimate) noexcept {
   counters_.qp_iterations = result.iterations;
-  counters_.kkt_residual = result.kkt_residual;
+  // A deferred window's residual and cost come with its completion in prepare().
+  if (!solver_->window_pending()) counters_.kkt_residual = result.kkt_residual;
   counters_.feedback_time_s = result.time_s;
   counters_.backend_qp_solves += solver_->last_solve_used_backend() ? 1 : 0;
   counters_.measured_nodes = solver_->horizon() + 1 - solver_->first_measured_node();
@@ -476,8 +477,7 @@ runtime::TickStatus Nmhe::conclude(const ocp::OcpSolveResult& result, FixVerdict
     estimate.time_s = time_s;
     return runtime::TickStatus::failed("nmhe qp failed; last good estimate kept");
   }
-  counters_.cost = result.cost;
-  counters_.arrival_cost = solver_->arrival_cost_value();
+  if (!solver_->window_pending()) record_window(result);
   const double heading_variance = solver_->newest_covariance()(st::psit, st::psit);
   counters_.heading_std_rad = std::sqrt(std::max(0.0, heading_variance));
   publish(estimate, time_s);
@@ -496,9 +496,24 @@ runtime::TickStatus Nmhe::conclude(const ocp::OcpSolveResult& result, FixVerdict
   return runtime::TickStatus::ok();
 }
 
+void Nmhe::record_window(const ocp::OcpSolveResult& window) noexcept {
+  counters_.kkt_residual = window.kkt_residual;
+  if (!window.usable) return;
+  counters_.cost = window.cost;
+  counters_.arrival_cost = solver_->arrival_cost_value();
+}
+
 runtime::TickStatus Nmhe::prepare() noexcept {
   if (!started_ || !prepare_pending_) return runtime::TickStatus::ok();
   prepare_pending_ = false;
+  if (solver_->window_pending()) {
+    // The rest of the last feedback's window, before anything below reads the iterate.
+    const ocp::OcpSolveResult window = solver_->complete_window();
+    counters_.qp_iterations += window.iterations;
+    counters_.backend_qp_solves += solver_->last_solve_used_backend() ? 1 : 0;
+    if (!window.usable) ++counters_.failed_qps;
+    record_window(window);
+  }
   const Excitation excitation = set_forgetting();
   if (options_.hold_unexcited && solver_->window_full()) learn_traction(excitation);
   if (solver_->shift() == ocp::ArrivalUpdateStatus::kept_previous) {

@@ -7,13 +7,19 @@
 //                measurement does not touch): V_k(dz) = 0.5 dz'P_k dz + p_k'dz is the cost of
 //                nodes 0..k and intervals 0..k-1 minimised over all earlier variables, and
 //                P_{k+1} = M_k^-1 + Q_{k+1},  M_k = A_k P_k^-1 A_k' + B_k R_k^-1 B_k';
-//   predict_newest(qp)  (optional, once R_{N-1}, r_{N-1} are final) completes interval N-1:
-//                node N's prediction from every term but its own, for an innovation test;
-//   solve(qp)    completes interval N-1 (unless predict_newest() did) and node N with their
-//   (newest) terms, minimises V_N over
-//                node N's box bounds exactly (an enumerated box QP in the <= kMaxBoxedStates
-//                bounded components), then runs the smoother back to node 0 and the multipliers
-//                (pi from stationarity, the box multipliers of node N).
+//   factor_newest_interval(qp), factor_newest_node(qp)  factorise interval N-1 (M_{N-1}, with
+//                R_{N-1}) and node N (P_N = M_{N-1}^-1 + Q_N and its inverse): the matrices
+//                only, which depend on the newest terms' weights but not on their data, so a
+//                caller that knows the weights can run them before the data arrive;
+//   predict_newest(qp)  (optional) node N's prediction from every term but its own, for an
+//                innovation test;
+//   solve_newest(qp)  the vector work with the newest q_N, r_{N-1}: minimises V_N over node N's
+//                box bounds exactly (an enumerated box QP in the <= kMaxBoxedStates bounded
+//                components) and takes the smoother's step for interval N-1: x_N and u_{N-1}
+//                of the QP's solution, all a real-time estimator must publish at once;
+//   complete(qp) runs the smoother back to node 0, checks the other bounds and forms the
+//                multipliers (pi from stationarity, the box multipliers of node N);
+//   solve(qp)    all four after prepare().
 //
 // The bounds of nodes 0..N-1 and of the inputs are only checked: the result is the exact QP
 // solution when they hold (a relaxation whose minimiser is feasible is optimal), and
@@ -57,22 +63,35 @@ class MheRecursiveQp {
   virtual bool fixed_size() const noexcept = 0;
   /// Uses every field of `qp` except Q_N, q_N, R_{N-1}, r_{N-1} and the bounds.
   virtual MheRecursiveResult prepare(const OcpQp& qp) noexcept = 0;
-  /// Needs prepare() on the same qp and R_{N-1}, r_{N-1} in their final values: node N's step
-  /// as predicted by every term except node N's own, `mean` (nz), and the covariance of that
-  /// prediction in the QP's units, `covariance` = M_{N-1} (nz x nz; the inverse Hessian of the
-  /// cost-to-arrive). The next solve() reuses this interval; R_{N-1}, r_{N-1} must not change.
+  /// Needs prepare() on the same qp and R_{N-1} in its final value (r_{N-1} may change until
+  /// solve_newest()); invalidates node N's factorisation.
+  virtual MheRecursiveResult factor_newest_interval(const OcpQp& qp) noexcept = 0;
+  /// Needs factor_newest_interval() and Q_N in its final value (q_N may change).
+  virtual MheRecursiveResult factor_newest_node(const OcpQp& qp) noexcept = 0;
+  /// Needs prepare() (factorises interval N-1 unless done) and r_{N-1} in its final value: node
+  /// N's step as predicted by every term except node N's own, `mean` (nz), and the covariance
+  /// of that prediction in the QP's units, `covariance` = M_{N-1} (nz x nz; the inverse
+  /// Hessian of the cost-to-arrive).
   virtual MheRecursiveResult predict_newest(const OcpQp& qp, Eigen::Ref<Eigen::VectorXd> mean,
                                             Eigen::Ref<Eigen::MatrixXd> covariance) noexcept = 0;
+  /// Needs factor_newest_node() on the current R_{N-1}, Q_N; vector work only: solution.x[N]
+  /// and solution.u[N-1] (and solution.x[N-1]) of the QP's solution, unless a bound other
+  /// than node N's is active (complete() says so). `feasibility_tolerance`: how far
+  /// (absolute) a checked bound may be exceeded.
+  virtual MheRecursiveResult solve_newest(const OcpQp& qp, OcpQpSolution& solution,
+                                          double feasibility_tolerance) noexcept = 0;
+  /// Needs solve_newest() on the same qp and solution: every other stage, the bounds check and
+  /// the multipliers.
+  virtual MheRecursiveResult complete(const OcpQp& qp, OcpQpSolution& solution,
+                                      double feasibility_tolerance) noexcept = 0;
   /// Needs prepare() on the same qp, with only Q_N, q_N, R_{N-1}, r_{N-1} and the bounds changed
-  /// since. `feasibility_tolerance`: how far (absolute) a checked bound may be exceeded.
+  /// since: factor_newest_interval(), factor_newest_node(), solve_newest() and complete().
   virtual MheRecursiveResult solve(const OcpQp& qp, OcpQpSolution& solution,
                                    double feasibility_tolerance) noexcept = 0;
-  /// After a solve() that got as far as node N (solved or bound_elsewhere): the inverse Hessian
-  /// of V_N, node N's covariance in the QP's units given every term of the window. False
-  /// otherwise.
+  /// After factor_newest_node(): the inverse Hessian of V_N, node N's covariance in the QP's
+  /// units given every term of the window. False otherwise.
   virtual bool newest_covariance(Eigen::Ref<Eigen::MatrixXd> covariance) const noexcept = 0;
 };
-
 /// Throws std::invalid_argument for horizon < 1, nx < 1, nu < 0, or sizes above kMaxStates.
 std::unique_ptr<MheRecursiveQp> make_mhe_recursive_qp(const OcpQpDimensions& dimensions);
 

@@ -11,13 +11,22 @@
 // drops out). The arrival cost is an MheArrivalCost, updated whenever a measured node leaves.
 //
 //   prepare()   integrate every interval with sensitivities, assemble the QP in deltas with
-//               every cost term except the newest node's and the newest interval's, and (with
-//               MheRtiOptions::prepared_recursion) eliminate every stage those terms do not
-//               touch by an information-filter recursion (MheRecursiveQp);
-//   set_newest_node() / set_newest_interval(), then feedback(): add those terms, solve one QP,
-//               add the full step (clamped into the bounds); z_N is the estimate at t_k. The QP
-//               is solved by completing the prepared recursion (exact unless a bound other than
-//               node N's is active) and by the QP backend only where that cannot;
+//               every cost term except the newest node's and the newest interval's data, and
+//               (MheRtiOptions::prepared_recursion) eliminate every stage those terms do not
+//               touch by an information-filter recursion (MheRecursiveQp), including the
+//               factorisations of the newest interval and node for the weights the last
+//               feedback() had;
+//   set_newest_node() / set_newest_interval(), then feedback(): add those terms and solve the
+//               QP for node N and interval N-1 (vector work; the factorisations again only
+//               where the weights changed, e.g. a GNSS fix lost or refused); z_N is the
+//               estimate at t_k. When every bounded component is one the dynamics carry
+//               unchanged from node to node (so that node N's bounds are every node's) the
+//               rest of the window is left to complete_window(), which prepare() and shift()
+//               call first: the smoother back to node 0, the multipliers, the KKT acceptance
+//               test and the full step. Otherwise (or with defer_window_completion false)
+//               feedback() does it all at once. The QP is solved by the recursion (exact
+//               unless a bound other than node N's is active) and by the QP backend only where
+//               that cannot;
 //   shift()     drop node 0 (updating the arrival cost once the window is full), move every
 //               node one interval back and predict the new last node (linearising its interval
 //               once, for the prediction and for the next prepare()).
@@ -29,6 +38,7 @@
 // Construction allocates everything; the tick calls allocate nothing and never throw.
 
 #include <Eigen/Core>
+#include <chrono>
 #include <memory>
 #include <vector>
 
@@ -50,6 +60,10 @@ struct MheRtiOptions {
   /// bound other than the newest node's is active; false: always the backend (the recursion is
   /// still prepared, for predict_newest()).
   bool prepared_recursion = true;
+  /// Let feedback() return once node N is solved and leave the rest of the window to
+  /// complete_window() where that gives the same node N (see above); false: feedback()
+  /// completes the window itself.
+  bool defer_window_completion = true;
 };
 
 class MheRtiSolver {
@@ -95,7 +109,17 @@ class MheRtiSolver {
   const Eigen::VectorXd& predicted_state() const noexcept { return predicted_state_; }
   const Eigen::MatrixXd& predicted_covariance() const noexcept { return predicted_covariance_; }
   /// Needs a prepare() since the last feedback(). A failed QP leaves the iterate untouched.
+  /// When the window's completion is deferred (window_pending() after it) only z_N and
+  /// w_{N-1} of the iterate are new, and the result's kkt_residual and cost are NaN:
+  /// complete_window() gives them.
   OcpSolveResult feedback() noexcept;
+  /// The rest of a deferred feedback(): every other node and interval of the step, the KKT
+  /// acceptance test, the objective. Should the test fail (numerical trouble, never seen on
+  /// the NMHE's data) the backend solves the QP and its step replaces the published node N's
+  /// (counted in late_corrections()). Without a pending window: the last completed result.
+  OcpSolveResult complete_window() noexcept;
+  /// A deferred feedback() has not been completed yet: iterate() is new at z_N and w_{N-1} only.
+  bool window_pending() const noexcept { return window_pending_; }
   /// Covariance of node N after the last feedback() (Gaussian units): the recursion's, given
   /// every term of the window; the prediction's when only the backend ran; zero before.
   const Eigen::MatrixXd& newest_covariance() const noexcept { return newest_covariance_; }
@@ -129,13 +153,39 @@ class MheRtiSolver {
   bool last_solve_used_backend() const noexcept { return last_used_backend_; }
   /// feedback() calls that needed the backend since construction.
   long backend_solves() const noexcept { return backend_solves_; }
+  /// complete_window() calls whose recursion step failed the acceptance test after node N was
+  /// published (each also counts as a backend solve).
+  long late_corrections() const noexcept { return late_corrections_; }
 
  private:
+  void assemble_node_hessian(int node, const Eigen::VectorXd& weight) noexcept;
+  void assemble_node_gradient(int node) noexcept;
   void assemble_node_cost(int node) noexcept;
+  void assemble_interval_hessian(int interval, const Eigen::VectorXd& weight) noexcept;
+  void assemble_interval_gradient(int interval) noexcept;
   void assemble_interval_cost(int interval) noexcept;
   void linearize_interval(int interval) noexcept;
-  /// The prepared recursion's solution into last_report_ and qp_solution_; false: use the backend.
-  bool solve_by_recursion() noexcept;
+  /// Q_N, R_{N-1} for the expected weights, the recursion and its newest factorisations.
+  void prepare_newest_terms() noexcept;
+  /// Whether node N's bounds imply every node's and no input is bounded (see above).
+  bool bounds_carried() const noexcept;
+  /// R_{N-1} (Q_N) and its factorisation for the weights set now, where they changed, and
+  /// r_{N-1} (q_N) for the data.
+  void refresh_newest_interval() noexcept;
+  void refresh_newest_node() noexcept;
+  /// Node N's and interval N-1's step by the recursion into qp_solution_; false: not solved.
+  bool solve_newest_by_recursion() noexcept;
+  /// The rest of the recursion's solution into last_report_ and qp_solution_, accepted by the
+  /// KKT residual; false: use the backend.
+  bool complete_by_recursion() noexcept;
+  void update_newest_covariance() noexcept;
+  /// The deferred feedback's step at node N and interval N-1.
+  OcpSolveResult publish_newest(std::chrono::steady_clock::time_point start) noexcept;
+  /// qp_solution_ (per last_report_) added to the iterate, clamped; node N and interval N-1
+  /// left alone when `newest_applied`.
+  OcpSolveResult apply_step(bool newest_applied,
+                            std::chrono::steady_clock::time_point start) noexcept;
+  double window_cost() noexcept;
   bool padded_interval(int interval) const noexcept { return interval < first_measured_; }
 
   DiscreteDynamics& dynamics_;
@@ -158,6 +208,14 @@ class MheRtiSolver {
   bool recursion_prepared_ = false;
   bool last_used_backend_ = false;
   long backend_solves_ = 0;
+  long late_corrections_ = 0;
+  bool window_pending_ = false;
+  bool window_bounds_carried_ = false;
+  /// The recursion holds interval N-1's / node N's factorisation for qp_'s R_{N-1} / Q_N.
+  bool interval_factored_ = false;
+  bool node_factored_ = false;
+  bool qp_interval_padded_ = false;  ///< R_{N-1} in qp_ is a padded interval's.
+  OcpSolveResult window_result_{};
   /// shift() linearised the new last interval (at the iterate prepare() sees).
   bool last_interval_linearized_ = false;
 
@@ -183,6 +241,14 @@ class MheRtiSolver {
   Eigen::VectorXd predicted_step_;
   Eigen::MatrixXd predicted_covariance_;
   Eigen::MatrixXd newest_covariance_;
+  /// Weights of the last feedback()'s newest terms, and those R_{N-1}, Q_N in qp_ were built with.
+  Eigen::VectorXd expected_node_weight_;
+  Eigen::VectorXd expected_input_weight_;
+  Eigen::VectorXd qp_node_weight_;
+  Eigen::VectorXd qp_input_weight_;
+  /// z_N, w_{N-1} before a deferred feedback's step (for a late correction).
+  Eigen::VectorXd newest_state_before_;
+  Eigen::VectorXd newest_input_before_;
   bool predicted_ = false;  ///< predict_newest() succeeded since the last prepare().
 };
 

@@ -102,6 +102,8 @@ class Nmhe {
   void fill_interval_data(const runtime::Measurement& measurement) noexcept;
   void publish(runtime::Estimate& estimate, double time_s) noexcept;
   /// Counters, the published estimate and the tick's status after the QP.
+  /// The diagnostics of a completed window (the QP's KKT residual, its cost, the arrival cost).
+  void record_window(const ocp::OcpSolveResult& window) noexcept;
   runtime::TickStatus conclude(const ocp::OcpSolveResult& result, FixVerdict verdict, double time_s,
                                runtime::Estimate& estimate) noexcept;
 
