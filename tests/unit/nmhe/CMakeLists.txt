@@ -26,7 +26,8 @@ foreach(contract
     gates_gnss_outliers
     holds_traction_on_straights
     holds_the_learnt_kappa
-    relearns_kappa_on_new_ground)
+    relearns_kappa_on_new_ground
+    deferred_window_publishes_the_full_solve)
   furrow_add_test(nmhe_${contract}_test
     SOURCES nmhe_${contract}_test.cpp
     LIBRARIES furrow_nmhe_core furrow_sim_core

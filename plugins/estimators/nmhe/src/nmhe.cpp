@@ -136,6 +136,7 @@ Nmhe::Nmhe(const NmheOptions& options, const model::VehicleConstants& constants,
   qp.tolerance = options_.qp_tolerance;
   ocp::MheRtiOptions mhe;
   mhe.prepared_recursion = options_.qp_prepared_recursion;
+  mhe.defer_window_completion = options_.qp_defer_window;
   if (!qp_backend) throw std::invalid_argument("nmhe: no QP backend for " + options_.qp_solver);
   solver_ =
       std::make_unique<ocp::MheRtiSolver>(dynamics_, options_.intervals(), std::move(output_map),

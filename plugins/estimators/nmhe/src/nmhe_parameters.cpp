@@ -24,6 +24,9 @@ void bind_window(Binding& b) {
   b.boolean(keys::kQpPreparedRecursion, &NmheOptions::qp_prepared_recursion,
             "solve each QP by the filter recursion prepared before the measurement (the backend "
             "only when a bound before the newest node is active)");
+  b.boolean(keys::kQpDeferWindow, &NmheOptions::qp_defer_window,
+            "feedback solves the newest node only and the next preparation completes the window "
+            "(where the newest node's bounds are every node's)");
 }
 
 void bind_sigmas(Binding& b) {

@@ -28,6 +28,7 @@ inline constexpr const char* kQpSolver = "qp.solver";
 inline constexpr const char* kQpMaxIterations = "qp.max_iterations";
 inline constexpr const char* kQpTolerance = "qp.tolerance";
 inline constexpr const char* kQpPreparedRecursion = "qp.prepared_recursion";
+inline constexpr const char* kQpDeferWindow = "qp.defer_window";
 inline constexpr const char* kSigmaPosition = "sigma.position_m";
 inline constexpr const char* kSigmaSpeed = "sigma.speed_mps";
 inline constexpr const char* kSigmaTractorSteering = "sigma.tractor_steering_rad";
@@ -65,6 +66,10 @@ struct NmheOptions {
   /// Solve the QP by the filter recursion prepared before the measurement arrives (the
   /// backend only when a bound before the newest node is active); false: always the backend.
   bool qp_prepared_recursion = true;
+  /// Let the feedback return once the newest node is solved and complete the rest of the
+  /// window in the next prepare(), where that gives the same newest node; false: the feedback
+  /// completes the window.
+  bool qp_defer_window = true;
 
   /// Measurement standard deviations, H = diag(sigma^-2) (paper Sec. III-A).
   double sigma_position_m = 0.03;
