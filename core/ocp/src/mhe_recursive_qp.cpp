@@ -361,8 +361,8 @@ class Kernel final : public MheRecursiveQp {
     if (!newest_solved_) return {MheRecursiveStatus::not_applicable, "complete before solve"};
     newest_solved_ = false;
     const int N = dims_.horizon;
-    solution.x[N] = step_;
-    for (int k = N - 1; k >= 0; --k) smooth_interval(k, solution);
+    // solve_newest() took interval N-1's step.
+    for (int k = N - 2; k >= 0; --k) smooth_interval(k, solution);
     for (int k = 0; k <= N; ++k) {
       if (!within(solution.x[k], qp.x_lower[k], qp.x_upper[k], feasibility_tolerance)) {
         return {MheRecursiveStatus::bound_elsewhere, "a state bound before node N is active"};
@@ -449,12 +449,10 @@ class Kernel final : public MheRecursiveQp {
   /// factorises M_k and inverts it into prediction_inverse_ (the matrices only: R_k, not r_k).
   bool finish_interval(int k, const OcpQp& qp) noexcept {
     if (nw_ > 0) {
-      if (!lower_cholesky(Eigen::Map<const MatW>(qp.R[k].data(), nw_, nw_), input_factor_)) {
+      if (!invert_input_cost(Eigen::Map<const MatW>(qp.R[k].data(), nw_, nw_),
+                             input_covariance_[k])) {
         return false;
       }
-      lower_inverse(input_factor_, input_factor_inverse_);
-      input_covariance_[k].noalias() =
-          input_factor_inverse_.transpose().lazyProduct(input_factor_inverse_);
       const auto B = Eigen::Map<const MatZW>(qp.B[k].data(), nz_, nw_);
       b_input_covariance_.noalias() = B.lazyProduct(input_covariance_[k]);
       prediction_.noalias() += b_input_covariance_.lazyProduct(B.transpose());
@@ -465,6 +463,27 @@ class Kernel final : public MheRecursiveQp {
     lower_gram(prediction_factor_inverse_[k], prediction_inverse_);
     mirror_lower(prediction_inverse_);
     return prediction_inverse_.allFinite();
+  }
+
+  /// R^-1 of a positive definite R: by its diagonal where R is diagonal (the MHE's input
+  /// weights always are), else by its Cholesky factor. False unless positive definite.
+  bool invert_input_cost(const Eigen::Map<const MatW>& R, MatW& inverse) noexcept {
+    bool diagonal = true;
+    for (int j = 0; j < nw_ && diagonal; ++j) {
+      for (int i = 0; i < nw_; ++i) diagonal = diagonal && (i == j || R(i, j) == 0.0);
+    }
+    if (!diagonal) {
+      if (!lower_cholesky(R, input_factor_)) return false;
+      lower_inverse(input_factor_, input_factor_inverse_);
+      inverse.noalias() = input_factor_inverse_.transpose().lazyProduct(input_factor_inverse_);
+      return true;
+    }
+    inverse.setZero();
+    for (int i = 0; i < nw_; ++i) {
+      if (!(R(i, i) > 0.0) || !std::isfinite(R(i, i))) return false;
+      inverse(i, i) = 1.0 / R(i, i);
+    }
+    return true;
   }
 
   /// With mean_[k] = A dhat + b: the input's part of interval k's mean, ehat_k = -R_k^-1 r_k.

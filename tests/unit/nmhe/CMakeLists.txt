@@ -11,6 +11,12 @@ furrow_add_test(nmhe_mhe_recursive_qp_test
   LABELS nmhe
   TIMEOUT 120)
 
+furrow_add_test(nmhe_mhe_factorises_before_the_data_test
+  SOURCES mhe_factorises_before_the_data_test.cpp
+  LIBRARIES Furrow::ocp
+  LABELS nmhe
+  TIMEOUT 120)
+
 furrow_add_test(nmhe_link_yaw_model_test
   SOURCES nmhe_link_yaw_model_test.cpp
   LIBRARIES Furrow::ocp

@@ -80,8 +80,8 @@ class MheRecursiveQp {
   /// (absolute) a checked bound may be exceeded.
   virtual MheRecursiveResult solve_newest(const OcpQp& qp, OcpQpSolution& solution,
                                           double feasibility_tolerance) noexcept = 0;
-  /// Needs solve_newest() on the same qp and solution: every other stage, the bounds check and
-  /// the multipliers.
+  /// Needs solve_newest() on the same qp and solution (its x[N-1], x[N], u[N-1] untouched
+  /// since): every other stage, the bounds check and the multipliers.
   virtual MheRecursiveResult complete(const OcpQp& qp, OcpQpSolution& solution,
                                       double feasibility_tolerance) noexcept = 0;
   /// Needs prepare() on the same qp, with only Q_N, q_N, R_{N-1}, r_{N-1} and the bounds changed
