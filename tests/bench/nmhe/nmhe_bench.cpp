@@ -1,8 +1,9 @@
 // nmhe_prepare / nmhe_feedback: the two halves of one NMHE real-time iteration (default
 // options: N = 15, 10 augmented states, 3 inputs) on measurements of the simulated vehicle driving
 // a slalom on wet ground with the paper's noise. Each phase is timed on its own (manual time),
-// the other runs untimed in between. The clock is the thread's CPU time, so that time the
-// process spends descheduled on a loaded machine does not count.
+// the other runs untimed in between. The feedback solves the newest node; the preparation
+// completes the last feedback's window first (qp.defer_window). The clock is the thread's CPU
+// time, so that time the process spends descheduled on a loaded machine does not count.
 
 #include <benchmark/benchmark.h>
 #include <time.h>
@@ -91,7 +92,7 @@ void run(benchmark::State& state, Phase phase) {
   if (ticks > 0) {
     state.counters["qp_iterations"] = static_cast<double>(qp_iterations) / ticks;
     // Share of QPs the prepared recursion left to the interior point (an active bound before
-    // the newest node); the rest cost one recursion completion each.
+    // the newest node, or a failed acceptance test); the rest cost no interior-point iteration.
     state.counters["backend_share"] =
         static_cast<double>(nmhe.counters().backend_qp_solves - backend_before) / ticks;
   }
