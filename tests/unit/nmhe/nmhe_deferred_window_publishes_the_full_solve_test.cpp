@@ -3,8 +3,10 @@
 // the same measurements of a wet slalom with a GNSS dropout and a burst of outliers (so that the
 // newest terms' weights change, the gate refuses fixes and the window restarts) give the same
 // estimate, status, KKT residual and cost at every tick, and after every preparation the same
-// window. The deferral is taken on (almost) every tick of the default link_yaw model, and never
-// where it would not be exact (an interval-wise drawbar angle with its bounds on the inputs).
+// window. The deferral is taken on every tick of the default link_yaw model, and never where it
+// would not be exact (an interval-wise drawbar angle with its bounds on the inputs). A window
+// whose acceptance test fails after its node N was published goes to the backend in the
+// preparation, and the runs continue from the same window.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -144,6 +146,25 @@ TEST(NmheDeferredWindowPublishesTheFullSolve, NeverDefersWithBoundedInputs) {
   EXPECT_EQ(c.deferred, 0);
   EXPECT_LE(c.estimate_gap, kRounding);
   EXPECT_LE(c.window_gap, kRounding);
+}
+
+TEST(NmheDeferredWindowPublishesTheFullSolve, AFailedAcceptanceTestHandsTheWindowToTheBackend) {
+  // A tolerance below the recursion's rounding (KKT residuals ~1e-13 .. 1e-11) fails the
+  // acceptance test of every window but the first (one measured node): the unsplit feedback
+  // then publishes the backend's node N and its status (the interior point's iteration limit
+  // at this tolerance), the split one has published the recursion's, and its completion hands
+  // the same QP to the backend, whose window both runs then continue from.
+  NmheOptions options;
+  options.qp_tolerance = 1e-14;
+  const Comparison c = compare(options, 60);
+  print("late corrections", c);
+  ASSERT_EQ(c.ticks, 60);
+  EXPECT_EQ(c.deferred, 60);
+  EXPECT_EQ(c.late_corrections, 59);
+  EXPECT_LE(c.window_gap, kRounding);
+  // The published node N: the recursion's against the interior point's, to the latter's
+  // accuracy (measured 7e-13).
+  EXPECT_LE(c.estimate_gap, 1e-9);
 }
 
 TEST(NmheDeferredWindowPublishesTheFullSolveNegativeControl, ACentimetreOnOneFixIsSeen) {
