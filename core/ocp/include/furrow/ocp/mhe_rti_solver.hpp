@@ -151,7 +151,7 @@ class MheRtiSolver {
   const QpSolveReport& last_qp_report() const noexcept { return last_report_; }
   /// Whether the last feedback() solved its QP with the backend (not the prepared recursion).
   bool last_solve_used_backend() const noexcept { return last_used_backend_; }
-  /// feedback() calls that needed the backend since construction.
+  /// QPs the backend solved since construction (in feedback() or complete_window()).
   long backend_solves() const noexcept { return backend_solves_; }
   /// complete_window() calls whose recursion step failed the acceptance test after node N was
   /// published (each also counts as a backend solve).
