@@ -32,11 +32,17 @@ foreach(contract
     gates_gnss_outliers
     holds_traction_on_straights
     holds_the_learnt_kappa
-    relearns_kappa_on_new_ground
-    deferred_window_publishes_the_full_solve)
+    relearns_kappa_on_new_ground)
   furrow_add_test(nmhe_${contract}_test
     SOURCES nmhe_${contract}_test.cpp
     LIBRARIES furrow_nmhe_core furrow_sim_core
     LABELS nmhe
     TIMEOUT 120)
 endforeach()
+
+# The split feedback against the unsplit one, on the simulated vehicle.
+furrow_add_test(nmhe_deferred_window_publishes_the_full_solve_test
+  SOURCES nmhe_deferred_window_publishes_the_full_solve_test.cpp
+  LIBRARIES furrow_nmhe_core furrow_sim_core
+  LABELS nmhe
+  TIMEOUT 120)
