@@ -11,6 +11,12 @@ furrow_add_test(nmhe_mhe_recursive_qp_test
   LABELS nmhe
   TIMEOUT 120)
 
+furrow_add_test(nmhe_mhe_factorises_before_the_data_test
+  SOURCES mhe_factorises_before_the_data_test.cpp
+  LIBRARIES Furrow::ocp
+  LABELS nmhe
+  TIMEOUT 120)
+
 furrow_add_test(nmhe_link_yaw_model_test
   SOURCES nmhe_link_yaw_model_test.cpp
   LIBRARIES Furrow::ocp
@@ -34,3 +40,10 @@ foreach(contract
     LABELS nmhe
     TIMEOUT 120)
 endforeach()
+
+# The split feedback against the unsplit one, on the simulated vehicle.
+furrow_add_test(nmhe_deferred_window_publishes_the_full_solve_test
+  SOURCES nmhe_deferred_window_publishes_the_full_solve_test.cpp
+  LIBRARIES furrow_nmhe_core furrow_sim_core
+  LABELS nmhe
+  TIMEOUT 120)
