@@ -32,8 +32,8 @@ KEY_BENCHMARKS = [
         "BM_NmpcQp/sparse_ipm_warm": "QP solve, sparse_ipm, NMPC QP N = 15, warm",
     }),
     ("nmpc_bench", "^nmpc_(feedback|prepare)", {
-        "nmpc_feedback/iterations:2000/repeats:5/manual_time": "`nmpc_feedback` (closed loop, RTI)",
-        "nmpc_prepare/iterations:2000/repeats:5/manual_time": "`nmpc_prepare`",
+        "nmpc_feedback/iterations:2000/manual_time": "`nmpc_feedback` (closed loop, RTI)",
+        "nmpc_prepare/iterations:2000/manual_time": "`nmpc_prepare`",
     }),
     ("nmhe_bench", "^BM_nmhe_(feedback|prepare)", {
         "BM_nmhe_feedback/manual_time": "`nmhe_feedback`",

@@ -79,11 +79,14 @@ ActiveSetFeedbackResult ActiveSetRiccati::correct(const OcpQp& qp,
     return result;
   }
   // prepare() reads the solution's active set before feedback() overwrites it.
-  if (!kernel_->prepare(qp, solution, true).ready()) {
+  const ActiveSetPrepareResult prepared = kernel_->prepare(qp, solution, true);
+  if (!prepared.ready()) {
     result.message = "the corrected active set could not be factorised";
     return result;
   }
-  return kernel_->feedback(qp, solution);
+  result = kernel_->feedback(qp, solution);
+  result.factorised_stages = prepared.factorised_stages;
+  return result;
 }
 
 ActiveSetFeedbackResult ActiveSetRiccati::feedback(const OcpQp& qp,

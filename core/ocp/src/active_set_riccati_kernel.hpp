@@ -15,6 +15,10 @@
 // bound exerts (its multiplier up to sign and c). The value function then has
 //   P = Hxx + Hux' L + L' Hux + L' Huu L,   p = hx + Hux' l + L' (Huu l + hu),
 // which reduces to the familiar P = Hxx - Hux' Huu^-1 Hux without active bounds.
+//
+// Stage k's factors depend on the QP, V_{k+1} and stage k's own active set only, so a correction
+// (the same QP, another active set) factorises again only the stages from the last one whose
+// active set changed down to stage 0: the stages above keep their factors exactly.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -32,7 +36,9 @@ namespace furrow::ocp {
 class ActiveSetRiccati::Kernel {
  public:
   virtual ~Kernel() = default;
-  /// `keep_structure`: the dynamics' structure of the last prepare() still holds (a correction).
+  /// `keep_structure`: the QP of the last successful prepare() is unchanged (a correction): the
+  /// dynamics' structure still holds and the stages whose active set did not change above the
+  /// last one that did keep their factors.
   virtual ActiveSetPrepareResult prepare(const OcpQp& qp, const OcpQpSolution& guess,
                                          bool keep_structure) noexcept = 0;
   virtual ActiveSetFeedbackResult feedback(const OcpQp& qp, OcpQpSolution& solution) noexcept = 0;
@@ -99,6 +105,8 @@ class Kernel final : public ActiveSetRiccati::Kernel {
     l_.assign(inputs, VecU::Zero(nu_));
     z_.assign(inputs, VecU::Zero(nu_));
     fix_.assign(inputs * static_cast<std::size_t>(nu_), Fix{});
+    previous_fix_ = fix_;
+    stage_constant_.assign(states, 0.0);
     state_fixed_.assign(states * static_cast<std::size_t>(nx_), Source::none);
     structure_.assign(kFixedSize ? inputs : 0, Structure{});
     fixed_.assign(static_cast<std::size_t>(nu_), 0);
@@ -131,6 +139,9 @@ class Kernel final : public ActiveSetRiccati::Kernel {
                                  bool keep_structure) noexcept override {
     prepared = false;
     rolled_out = rolled_out && keep_structure;
+    // Only a successful factorisation of this QP leaves factors to keep.
+    const bool keep_factors = keep_structure && factors_valid_;
+    factors_valid_ = false;
     ActiveSetPrepareResult result;
     if (!has_dimensions(qp, dims_) || !has_dimensions(guess, dims_)) {
       result.message = "QP or guess sizes differ from the dimensions given at setup";
@@ -140,6 +151,7 @@ class Kernel final : public ActiveSetRiccati::Kernel {
       result.message = "a free initial state has no affine feedback law";
       return result;
     }
+    if (keep_factors) previous_fix_ = fix_;  // Same size: a copy without allocation.
     result.active_bounds = choose_active_set(qp, guess);
     if (result.active_bounds < 0) {
       result.active_bounds = 0;
@@ -156,18 +168,24 @@ class Kernel final : public ActiveSetRiccati::Kernel {
         }
       }
     }
-    P_[n_] = qp.Q[n_];
-    p_[n_] = qp.q[n_];
-    constant_ = 0.0;
-    for (int k = n_ - 1; k >= 0; --k) {
+    const int first = keep_factors ? last_changed_stage() : n_ - 1;
+    if (first == n_ - 1) {
+      P_[n_] = qp.Q[n_];
+      p_[n_] = qp.q[n_];
+      stage_constant_[static_cast<std::size_t>(n_)] = 0.0;
+    }
+    constant_ = stage_constant_[static_cast<std::size_t>(first + 1)];
+    for (int k = first; k >= 0; --k) {
       if (!factorise_stage(qp, k)) {
         result.status = ActiveSetStatus::not_positive_definite;
         result.message = "a reduced input Hessian is not positive definite";
         return result;
       }
+      stage_constant_[static_cast<std::size_t>(k)] = constant_;
     }
+    // The kept stages were finite when they were factorised.
     double poison = (P_[0].array() * 0.0).sum() + (p_[0].array() * 0.0).sum() + constant_ * 0.0;
-    for (int k = 0; k < n_; ++k) {
+    for (int k = 0; k <= first; ++k) {
       poison += (L_[k].array() * 0.0).sum() + (l_[k].array() * 0.0).sum();
     }
     if (poison != 0.0) {
@@ -176,7 +194,9 @@ class Kernel final : public ActiveSetRiccati::Kernel {
       return result;
     }
     result.status = ActiveSetStatus::factorised;
+    result.factorised_stages = first + 1;
     prepared = true;
+    factors_valid_ = true;
     return result;
   }
 
@@ -219,6 +239,22 @@ class Kernel final : public ActiveSetRiccati::Kernel {
   }
 
  private:
+  /// The last stage whose fixed inputs differ from previous_fix_, or -1 when none does.
+  int last_changed_stage() const {
+    for (int k = n_ - 1; k >= 0; --k) {
+      for (int i = 0; i < nu_; ++i) {
+        const auto at = static_cast<std::size_t>(k * nu_ + i);
+        const Fix& now = fix_[at];
+        const Fix& before = previous_fix_[at];
+        if (now.source != before.source || now.state != before.state ||
+            now.coefficient != before.coefficient) {
+          return k;
+        }
+      }
+    }
+    return -1;
+  }
+
   Fix& fix(int k, int i) { return fix_[static_cast<std::size_t>(k * nu_ + i)]; }
   Source& state_fixed(int k, int j) { return state_fixed_[static_cast<std::size_t>(k * nx_ + j)]; }
 
@@ -491,14 +527,17 @@ class Kernel final : public ActiveSetRiccati::Kernel {
   OcpQpDimensions dims_;
   double tolerance_;
   int n_, nx_, nu_;
-  double constant_ = 0.0;  ///< Value function at x_0 = 0.
+  double constant_ = 0.0;       ///< Value function at x_0 = 0.
+  bool factors_valid_ = false;  ///< The last prepare() succeeded: its factors may be kept.
 
   Stages<MatXX> P_;
   Stages<VecX> p_;
   Stages<MatUX> L_, Z_;
   Stages<VecU> l_, z_;
-  std::vector<Fix> fix_;    ///< n x nu, per stage and input.
-  std::vector<int> fixed_;  ///< The fixed inputs of the stage being factorised.
+  std::vector<Fix> fix_;                ///< n x nu, per stage and input.
+  std::vector<Fix> previous_fix_;       ///< fix_ of the factorisation a correction starts from.
+  std::vector<double> stage_constant_;  ///< V_k(0), per node (n + 1).
+  std::vector<int> fixed_;              ///< The fixed inputs of the stage being factorised.
   int fixed_count_ = 0;
   std::vector<Source> state_fixed_;   ///< (n + 1) x nx: the active bound of x_k(j), if any.
   std::vector<Structure> structure_;  ///< Per stage, fixed-size kernels only.

@@ -23,9 +23,9 @@ void InputRateDynamics::assemble(const Eigen::MatrixXd& inner_A, const Eigen::Ma
   const int nx = model_state_size();
   const int nu = model_input_size();
   // dz_next/dz = [[A, B], [0, I]], dz_next/ddu = [[B], [I]], dz_next/dp = [[P], [0]].
-  A.setZero();
   A.topLeftCorner(nx, nx) = inner_A;
   A.topRightCorner(nx, nu) = inner_B;
+  A.bottomLeftCorner(nu, nx).setZero();
   A.bottomRightCorner(nu, nu).setIdentity();
   B.topRows(nx) = inner_B;
   B.bottomRows(nu).setIdentity();

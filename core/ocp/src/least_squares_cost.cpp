@@ -30,6 +30,8 @@ LeastSquaresCost::LeastSquaresCost(Eigen::MatrixXd state_map, Eigen::MatrixXd in
   if (!weight_.isApprox(weight_.transpose(), 1e-12)) {
     throw std::invalid_argument("LeastSquaresCost: weight must be symmetric");
   }
+  sparse_state_map_ = state_map_.sparseView(0.0, 0.0);
+  sparse_input_map_ = input_map_.sparseView(0.0, 0.0);
   diagonal_weight_ = true;
   for (Eigen::Index j = 0; j < weight_.cols(); ++j) {
     for (Eigen::Index i = 0; i < weight_.rows(); ++i) {
@@ -62,8 +64,8 @@ void LeastSquaresCost::residual(const Eigen::Ref<const Eigen::VectorXd>& x,
                                 const Eigen::Ref<const Eigen::VectorXd>& u,
                                 const Eigen::Ref<const Eigen::VectorXd>& reference,
                                 Eigen::Ref<Eigen::VectorXd> residual) const noexcept {
-  residual.noalias() = state_map_ * x;
-  if (input_map_.cols() > 0) residual.noalias() += input_map_ * u;
+  residual.noalias() = sparse_state_map_ * x;
+  if (input_map_.cols() > 0) residual.noalias() += sparse_input_map_ * u;
   residual -= reference;
 }
 

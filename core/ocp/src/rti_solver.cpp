@@ -75,14 +75,21 @@ RtiSolver::RtiSolver(ShootingOcp& ocp, std::unique_ptr<OcpQpSolver> qp_solver,
 
   const LeastSquaresCost& stage = ocp_.stage_cost();
   const LeastSquaresCost& terminal = ocp_.terminal_cost();
-  stage_gradient_x_ = 2.0 * stage.state_map().transpose() * stage.weight();
-  stage_gradient_u_ = 2.0 * stage.input_map().transpose() * stage.weight();
-  terminal_gradient_x_ = 2.0 * terminal.state_map().transpose() * terminal.weight();
-  stage_hessian_xx_ = stage_gradient_x_ * stage.state_map();
-  stage_hessian_ux_ = stage_gradient_u_ * stage.state_map();
-  stage_hessian_uu_ = stage_gradient_u_ * stage.input_map();
+  const Eigen::MatrixXd stage_gradient_x = 2.0 * stage.state_map().transpose() * stage.weight();
+  const Eigen::MatrixXd stage_gradient_u = 2.0 * stage.input_map().transpose() * stage.weight();
+  const Eigen::MatrixXd terminal_gradient_x =
+      2.0 * terminal.state_map().transpose() * terminal.weight();
+  stage_hessian_xx_ = stage_gradient_x * stage.state_map();
+  stage_hessian_ux_ = stage_gradient_u * stage.state_map();
+  stage_hessian_uu_ = stage_gradient_u * stage.input_map();
   stage_hessian_uu_.diagonal().array() += options_.input_regularization;
-  terminal_hessian_ = terminal_gradient_x_ * terminal.state_map();
+  terminal_hessian_ = terminal_gradient_x * terminal.state_map();
+  // Exact zeros only: the products below then form the same sums in the same order.
+  stage_gradient_x_ = stage_gradient_x.sparseView(0.0, 0.0);
+  stage_gradient_u_ = stage_gradient_u.sparseView(0.0, 0.0);
+  terminal_gradient_x_ = terminal_gradient_x.sparseView(0.0, 0.0);
+  constant_hessians_finite_ = stage_hessian_xx_.allFinite() && stage_hessian_ux_.allFinite() &&
+                              stage_hessian_uu_.allFinite() && terminal_hessian_.allFinite();
   for (int k = 0; k < n; ++k) {
     qp_.Q[k] = stage_hessian_xx_;
     qp_.S[k] = stage_hessian_ux_;
@@ -288,8 +295,11 @@ QpSolveReport RtiSolver::solve_qp(FeedbackPath& path) noexcept {
 }
 
 bool RtiSolver::qp_data_finite() const noexcept {
-  return all_finite(qp_.A) && all_finite(qp_.B) && all_finite(qp_.b) && all_finite(qp_.q) &&
-         all_finite(qp_.r) && all_finite(qp_.Q) && no_nan(qp_.x_lower) && no_nan(qp_.x_upper) &&
+  // Q, S, R are the constant Hessian but for a free initial state's Q_0.
+  const bool hessians_finite = constant_hessians_finite_ &&
+                               (qp_.initial_state_fixed || (qp_.Q[0].array() * 0.0).sum() == 0.0);
+  return hessians_finite && all_finite(qp_.A) && all_finite(qp_.B) && all_finite(qp_.b) &&
+         all_finite(qp_.q) && all_finite(qp_.r) && no_nan(qp_.x_lower) && no_nan(qp_.x_upper) &&
          no_nan(qp_.u_lower) && no_nan(qp_.u_upper);
 }
 

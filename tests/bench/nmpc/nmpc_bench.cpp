@@ -1,7 +1,9 @@
 // nmpc_prepare / nmpc_feedback: the two halves of one RTI tick of the paper's NMPC (nx = 13
 // with the actuator lags and the input-rate augmentation, nu = 3, N = 15, default settings) in
 // closed loop with the kinematic model on a circle. Each iteration runs a full tick; only the
-// named half is timed (manual time, steady_clock), and the mean of 2000 is one repetition.
+// named half is timed (manual time, steady_clock), and the mean of 2000 is one repetition; the
+// repetitions come from --benchmark_repetitions (tests/bench/figures.py passes them), with
+// their median and p99 (tests/bench/support/percentile_statistic.hpp).
 //
 // nmpc_tick_prepare / nmpc_tick_feedback: the same halves tick by tick, for their tail: one
 // repetition is one tick (one iteration) of a closed loop that is kicked 0.5 m sideways every
@@ -15,6 +17,7 @@
 #include <cmath>
 #include <vector>
 
+#include "../support/percentile_statistic.hpp"
 #include "closed_loop.hpp"
 #include "furrow/nmpc/nmpc_controller.hpp"
 #include "furrow/ocp/rk4_integrator.hpp"
@@ -114,8 +117,7 @@ BENCHMARK(nmpc_prepare)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond)
     ->Iterations(2000)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+    ->ComputeStatistics("p99", furrow::bench::p99);
 
 void nmpc_feedback(benchmark::State& state) {
   Loop loop;
@@ -133,15 +135,10 @@ BENCHMARK(nmpc_feedback)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond)
     ->Iterations(2000)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+    ->ComputeStatistics("p99", furrow::bench::p99);
 
-/// The p-quantile of one repetition's values (nearest rank).
-double quantile(const std::vector<double>& values, double p) {
-  std::vector<double> sorted = values;
-  std::sort(sorted.begin(), sorted.end());
-  const auto rank = static_cast<std::size_t>(std::ceil(p * static_cast<double>(sorted.size())));
-  return sorted[std::min(sorted.size() - 1, rank > 0 ? rank - 1 : 0)];
+double slowest(const std::vector<double>& values) {
+  return values.empty() ? 0.0 : *std::max_element(values.begin(), values.end());
 }
 
 constexpr int kKickEveryTicks = 50;
@@ -183,8 +180,8 @@ void per_tick(benchmark::internal::Benchmark* b) {
       ->Iterations(1)
       ->Repetitions(1000)
       ->ReportAggregatesOnly(true)
-      ->ComputeStatistics("p99", [](const std::vector<double>& v) { return quantile(v, 0.99); })
-      ->ComputeStatistics("max", [](const std::vector<double>& v) { return quantile(v, 1.0); });
+      ->ComputeStatistics("p99", furrow::bench::p99)
+      ->ComputeStatistics("max", slowest);
 }
 BENCHMARK(nmpc_tick_feedback)->Apply(per_tick);
 BENCHMARK(nmpc_tick_prepare)->Apply(per_tick);

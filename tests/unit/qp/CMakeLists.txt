@@ -17,4 +17,5 @@ furrow_add_test(furrow_qp_time_budget_test
   LIBRARIES Furrow::ocp TIMEOUT 60)
 furrow_add_test(furrow_prepared_feedback_test
   SOURCES prepared_feedback_equals_interior_point_test.cpp
+    active_set_correction_keeps_unchanged_stages_test.cpp
   LIBRARIES Furrow::ocp TIMEOUT 60)

@@ -48,7 +48,10 @@ std::string_view active_set_check_name(ActiveSetCheck check) noexcept;
 
 struct ActiveSetPrepareResult {
   ActiveSetStatus status = ActiveSetStatus::invalid_input;
-  int active_bounds = 0;       ///< Bounds the guess made active (and the recursion eliminated).
+  int active_bounds = 0;  ///< Bounds the guess made active (and the recursion eliminated).
+  /// Stages factorised by this call: all of them for a new QP; for a correction, those from the
+  /// last one whose active set changed down to stage 0 (the others keep their factors).
+  int factorised_stages = 0;
   std::string_view message{};  ///< String literal.
   bool ready() const noexcept { return status == ActiveSetStatus::factorised; }
 };
@@ -61,6 +64,8 @@ struct ActiveSetFeedbackResult {
   double bound_violation = 0.0;
   double multiplier_violation = 0.0;
   double objective = 0.0;  ///< qp_objective() of the solution, from the value function.
+  /// For correct(): the stages it factorised again (ActiveSetPrepareResult::factorised_stages).
+  int factorised_stages = 0;
   std::string_view message{};
   bool accepted() const noexcept { return check == ActiveSetCheck::accepted; }
 };
@@ -93,6 +98,8 @@ class ActiveSetRiccati {
   /// exceeds the rolled-out solution's distance from it: violated bounds enter, bounds with a
   /// negative multiplier leave), factorised again and rolled out into `solution`, with the
   /// check of feedback(). not_prepared without such a roll-out or when the factorisation fails.
+  /// Only the stages from the last one whose active set changed down to stage 0 are factorised
+  /// again; the others keep their factors, which are the same numbers.
   ActiveSetFeedbackResult correct(const OcpQp& qp, OcpQpSolution& solution) noexcept;
 
   /// Drops the factorisation: feedback() reports not_prepared until the next prepare().

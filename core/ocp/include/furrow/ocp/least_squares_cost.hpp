@@ -4,6 +4,7 @@
 // For such a cost the Gauss-Newton Hessian is exact: [Vx Vu]' 2W [Vx Vu].
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 
 namespace furrow::ocp {
 
@@ -43,6 +44,10 @@ class LeastSquaresCost {
   Eigen::MatrixXd state_map_;
   Eigen::MatrixXd input_map_;
   Eigen::MatrixXd weight_;
+  // The maps' nonzeros, for residual(): the NMPC's maps select states and inputs, so a dense
+  // product would spend nearly all of its work on zeros. Same sums in the same order.
+  Eigen::SparseMatrix<double, Eigen::RowMajor> sparse_state_map_;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> sparse_input_map_;
   bool diagonal_weight_ = false;  ///< Every off-diagonal entry of weight_ is exactly zero.
 };
 

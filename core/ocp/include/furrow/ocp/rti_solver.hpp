@@ -32,6 +32,7 @@
 // allocate nothing (if the QP backend allocates nothing), never throw, and report through
 // typed results. A failed feedback leaves the iterate untouched.
 
+#include <Eigen/SparseCore>
 #include <memory>
 
 #include "furrow/ocp/active_set_riccati.hpp"
@@ -137,9 +138,15 @@ class RtiSolver {
   Eigen::MatrixXd stage_hessian_ux_;
   Eigen::MatrixXd stage_hessian_uu_;
   Eigen::MatrixXd terminal_hessian_;
-  Eigen::MatrixXd stage_gradient_x_;     ///< 2 Vx' W.
-  Eigen::MatrixXd stage_gradient_u_;     ///< 2 Vu' W.
-  Eigen::MatrixXd terminal_gradient_x_;  ///< 2 VxN' WN.
+  // The gradient maps' nonzeros: the NMPC's (a diagonal weight on selected states and inputs)
+  // hold one per row, so prepare() multiplies 13 entries instead of 208 per stage.
+  using SparseMap = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+  SparseMap stage_gradient_x_;     ///< 2 Vx' W.
+  SparseMap stage_gradient_u_;     ///< 2 Vu' W.
+  SparseMap terminal_gradient_x_;  ///< 2 VxN' WN.
+  /// Q_k, S_k, R_k of the constant Gauss-Newton Hessian are finite (checked once, at setup);
+  /// only Q_0 changes, with a free initial state's arrival weight.
+  bool constant_hessians_finite_ = false;
 
   Eigen::VectorXd stage_residual_;
   Eigen::VectorXd terminal_residual_;
