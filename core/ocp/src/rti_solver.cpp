@@ -64,6 +64,9 @@ RtiSolver::RtiSolver(ShootingOcp& ocp, std::unique_ptr<OcpQpSolver> qp_solver,
   if (options_.active_set_corrections < 0) {
     throw std::invalid_argument("RtiSolver: active_set_corrections must be >= 0");
   }
+  if (options_.prepare_corrections < 0) {
+    throw std::invalid_argument("RtiSolver: prepare_corrections must be >= 0");
+  }
   const int n = ocp_.horizon();
   const int nx = ocp_.state_size();
   const int nu = ocp_.input_size();
@@ -251,6 +254,21 @@ void RtiSolver::prepare_active_set() noexcept {
   for (auto& dx : qp_solution_.x) dx.setZero();
   for (auto& du : qp_solution_.u) du.setZero();
   active_set_prepare_ = active_set_.prepare(qp_, qp_solution_);
+  if (active_set_prepare_.ready() && options_.prepare_corrections > 0) correct_at_prediction();
+}
+
+void RtiSolver::correct_at_prediction() noexcept {
+  // The estimate is not known yet; the iterate's x_0 is its prediction. feedback() sets the
+  // initial state again before it reads it.
+  qp_.initial_state.setZero();
+  ActiveSetFeedbackResult checked = active_set_.feedback(qp_, active_set_solution_);
+  for (int corrections = 0; (checked.check == ActiveSetCheck::bound_violated ||
+                             checked.check == ActiveSetCheck::wrong_multiplier_sign) &&
+                            corrections < options_.prepare_corrections;
+       ++corrections) {
+    checked = active_set_.correct(qp_, active_set_solution_);
+  }
+  // A failed correction leaves no factorisation: feedback() goes to the backend as without one.
 }
 
 QpSolveReport RtiSolver::solve_qp(FeedbackPath& path) noexcept {

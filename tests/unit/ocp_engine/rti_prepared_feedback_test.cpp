@@ -2,7 +2,8 @@
 // and off, every feedback the prepared active set answers (FeedbackPath::prepared_active_set)
 // is the QP's solution (the interior point's first input to 1e-9, the QP's KKT residual), and
 // every tick where a bound changes goes to the backend (qp_backend_after_check) and is solved
-// there.
+// there, or to active-set corrections in feedback, or, with prepare_corrections, to corrections
+// at the predicted initial state in prepare.
 
 #include <gtest/gtest.h>
 
@@ -32,7 +33,7 @@ struct PathCounts {
 
 /// 40 ticks from 1.2 m beside the line with the rates bounded to 0.05 rad and 2 % per stage,
 /// the plant the model itself: the bounds are active for the first seconds, then released.
-PathCounts run_loop(bool prepared_active_set, int corrections) {
+PathCounts run_loop(bool prepared_active_set, int corrections, int prepare_corrections = 0) {
   TrackingProblem problem;
   for (int k = 0; k < problem.ocp.horizon(); ++k) {
     problem.ocp.u_upper[k] << 0.05, 0.05, 2.0;
@@ -44,6 +45,7 @@ PathCounts run_loop(bool prepared_active_set, int corrections) {
   options.shift_tail = ShiftTail::zero_input;
   options.prepared_active_set = prepared_active_set;
   options.active_set_corrections = corrections;
+  options.prepare_corrections = prepare_corrections;
   RtiSolver rti(problem.ocp, make_qp_solver("riccati_ipm"), qp_options, options);
   Eigen::VectorXd x_hat = TrackingProblem::displaced_state(1.2, 0.1);
   rti.rollout_from(x_hat);
@@ -94,6 +96,21 @@ TEST(RtiPreparedFeedback, CorrectedActiveSetsAreTheQpSolutionToo) {
   const PathCounts counts = run_loop(true, 4);
   EXPECT_GE(counts.corrected, 20);
   EXPECT_LE(counts.after_check, 3);
+  std::printf("prepared %d, corrected %d, backend after the check %d\n", counts.prepared,
+              counts.corrected, counts.after_check);
+  EXPECT_LT(counts.worst_u0_difference, 1e-9);
+  EXPECT_LT(counts.worst_kkt_residual, 1e-9);
+}
+
+// The loop's estimate is the prediction (the plant is the model): corrections at the predicted
+// initial state in prepare leave feedback the prepared active set on every tick that 4 of them
+// settle (36 of 40; 2 need more and are corrected in feedback, 1 goes on to the backend), where
+// without them (the test above, the negative control) 13 are prepared and 23 corrected.
+TEST(RtiPreparedFeedback, CorrectionsInPrepareAnswerAnUnchangedEstimate) {
+  const PathCounts counts = run_loop(true, 4, 4);
+  EXPECT_LE(counts.corrected, 2);
+  EXPECT_GE(counts.prepared, 36);
+  EXPECT_LE(counts.after_check, 1);
   std::printf("prepared %d, corrected %d, backend after the check %d\n", counts.prepared,
               counts.corrected, counts.after_check);
   EXPECT_LT(counts.worst_u0_difference, 1e-9);

@@ -42,6 +42,7 @@ runtime::Status NmpcController::configure(const runtime::ParameterSet& parameter
       rti_options.shift_tail = ocp::ShiftTail::zero_input;
       rti_options.prepared_active_set = true;
       rti_options.active_set_corrections = kActiveSetCorrections;
+      rti_options.prepare_corrections = kActiveSetCorrections;
       rti = std::make_unique<ocp::RtiSolver>(problem->ocp(), std::move(qp_solver), qp_options,
                                              rti_options);
     } else {

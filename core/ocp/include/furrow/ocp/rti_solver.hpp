@@ -26,7 +26,8 @@
 // solution's distance from it; each a new factorisation and roll-out, checked in the same way:
 // FeedbackPath::corrected_active_set), and only when none passes the backend solves the QP from
 // its usual start (FeedbackPath::qp_backend_after_check). An accepted step is always the QP's
-// solution: the check is the QP's KKT conditions.
+// solution: the check is the QP's KKT conditions. With RtiOptions::prepare_corrections the same
+// steps run in prepare() first, at the predicted initial state (dx_0 = 0).
 //
 // Construction sizes all memory (QP, solution, scratch); prepare(), feedback() and shift()
 // allocate nothing (if the QP backend allocates nothing), never throw, and report through
@@ -61,6 +62,12 @@ struct RtiOptions {
   /// Primal-dual active-set steps feedback() may take when the prepared active set fails its
   /// check, before the backend takes over (>= 0).
   int active_set_corrections = 0;
+  /// Active-set steps prepare() may take at the predicted initial state (dx_0 = 0, the shifted
+  /// iterate's x_0) after factorising the shifted active set (>= 0): where the shift alone
+  /// changes the active set, feedback() then starts from the corrected one, and a feedback whose
+  /// estimate lands on the prediction needs no correction. Each costs a roll-out and the
+  /// factorisation of the stages whose active set changed.
+  int prepare_corrections = 0;
 };
 
 class RtiSolver {
@@ -111,6 +118,7 @@ class RtiSolver {
   /// The QP step: the prepared active set's when it passes its check, else the backend's.
   QpSolveReport solve_qp(FeedbackPath& path) noexcept;
   void prepare_active_set() noexcept;
+  void correct_at_prediction() noexcept;
   bool qp_data_finite() const noexcept;
   void shift_qp_multipliers() noexcept;
   void centre_qp_multipliers() noexcept;
