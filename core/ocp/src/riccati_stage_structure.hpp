@@ -8,11 +8,11 @@
 // Products with such columns are copies of products already formed. The other columns of A and
 // the columns of B are sparse (the NMPC QP's 6 general columns of A hold 35 nonzeros of 78, B 22
 // of 39: a state or input reaches only the states the model couples it to), so their products
-// with P sum P's columns over the nonzeros alone.
+// with P sum P's columns over the nonzeros alone (found as they are read: the same pattern at
+// every stage, so the branches predict).
 
 #include <Eigen/Core>
 #include <array>
-#include <bit>
 #include <cstdint>
 
 namespace furrow::ocp::riccati_detail {
@@ -23,44 +23,29 @@ struct StageStructure {
   std::uint32_t unit = 0;        ///< Bit j: A(:, j) = e_j.
   std::uint32_t from_input = 0;  ///< Bit j: A(:, j) = B(:, input[j]).
   std::array<std::int8_t, NX> input{};
-  /// Bit i of column j: A(i, j) != 0, for the columns that are neither unit nor from an input.
-  std::array<std::uint32_t, NX> a_rows{};
-  /// Bit i of column m: B(i, m) != 0 (NU <= NX).
-  std::array<std::uint32_t, NX> b_rows{};
   bool s_zero = false;  ///< S = 0: no cross term between state and input.
 
   bool is_unit(int j) const { return (unit >> j & 1u) != 0; }
   bool is_from_input(int j) const { return (from_input >> j & 1u) != 0; }
 };
 
-/// Bit i set where v(i) != 0.
-template <typename Vec>
-std::uint32_t nonzero_rows(const Vec& v) {
-  std::uint32_t rows = 0;
-  for (int i = 0; i < v.size(); ++i) rows |= (v(i) != 0.0 ? 1u : 0u) << i;
-  return rows;
-}
-
 template <int NX, int NU, typename MatA, typename MatB, typename MatS>
 StageStructure<NX> structure_of(const MatA& a, const MatB& b, const MatS& s) {
-  static_assert(NU <= NX, "b_rows holds NX columns");
   StageStructure<NX> st;
-  for (int m = 0; m < NU; ++m) st.b_rows[m] = nonzero_rows(b.col(m));
   for (int j = 0; j < NX; ++j) {
-    // The nonzero pattern first: it rules out most candidates without comparing values.
-    const std::uint32_t rows = nonzero_rows(a.col(j));
-    if (rows == 1u << j && a(j, j) == 1.0) {
+    bool unit = true;
+    for (int i = 0; i < NX; ++i) unit = unit && a(i, j) == (i == j ? 1.0 : 0.0);
+    if (unit) {
       st.unit |= 1u << j;
       continue;
     }
     for (int m = 0; m < NU; ++m) {
-      if (rows == st.b_rows[m] && a.col(j) == b.col(m)) {
+      if (a.col(j) == b.col(m)) {
         st.from_input |= 1u << j;
         st.input[j] = static_cast<std::int8_t>(m);
         break;
       }
     }
-    if (!st.is_from_input(j)) st.a_rows[j] = rows;
   }
   st.s_zero = (s.array() == 0.0).all();
   return st;
@@ -73,19 +58,13 @@ void symmetric_product(const MatP& p, const VecV& v, VecY&& y) {
   for (int i = 0; i < p.cols(); ++i) y(i) = p.col(i).dot(v);
 }
 
-/// y = P v for a v whose nonzeros are the bits of `rows`: a sum of P's columns (P symmetric or
-/// not), exact zeros skipped. Without a nonzero y is zero.
+/// y = P v as the sum of P's columns over v's nonzeros (P symmetric or not); exact zeros are
+/// skipped, so the sums are those of the dense product less its zero terms.
 template <typename MatP, typename VecV, typename VecY>
-void sparse_column_product(const MatP& p, const VecV& v, std::uint32_t rows, VecY&& y) {
-  if (rows == 0) {
-    y.setZero();
-    return;
-  }
-  int i = std::countr_zero(rows);
-  y = p.col(i) * v(i);
-  for (rows &= rows - 1; rows != 0; rows &= rows - 1) {
-    i = std::countr_zero(rows);
-    y += p.col(i) * v(i);
+void sparse_column_product(const MatP& p, const VecV& v, VecY&& y) {
+  y.setZero();
+  for (int i = 0; i < v.size(); ++i) {
+    if (v(i) != 0.0) y += p.col(i) * v(i);
   }
 }
 
@@ -95,7 +74,7 @@ template <int NX, typename MatP, typename MatA, typename MatB, typename MatPB, t
           typename MatPA, typename MatBtPA>
 void structured_products(const StageStructure<NX>& st, const MatP& p, const MatA& a, const MatB& b,
                          MatPB& pb, MatBtPB& btpb, MatPA& pa, MatBtPA& btpa) {
-  for (int m = 0; m < b.cols(); ++m) sparse_column_product(p, b.col(m), st.b_rows[m], pb.col(m));
+  for (int m = 0; m < b.cols(); ++m) sparse_column_product(p, b.col(m), pb.col(m));
   for (int j = 0; j < b.cols(); ++j) {
     for (int i = 0; i <= j; ++i) {
       btpb(i, j) = b.col(i).dot(pb.col(j));
@@ -110,7 +89,7 @@ void structured_products(const StageStructure<NX>& st, const MatP& p, const MatA
       pa.col(j) = pb.col(st.input[j]);
       btpa.col(j) = btpb.col(st.input[j]);
     } else {
-      sparse_column_product(p, a.col(j), st.a_rows[j], pa.col(j));
+      sparse_column_product(p, a.col(j), pa.col(j));
       btpa.col(j).noalias() = b.transpose().lazyProduct(pa.col(j));
     }
   }

@@ -9,9 +9,11 @@ namespace {
 using runtime::TickStatus;
 constexpr int kNx = model::kStateSize;
 constexpr int kNu = model::kInputSize;
-// Each correction costs a factorisation and a roll-out (less than an interior-point iteration);
-// on the figure-8 (configs/ekf_nmpc.toml) 51 of 55 corrected ticks needed at most 8, and 4 ticks
-// went on to the backend (docs/nmpc.md, "The RTI split").
+// Each correction costs a roll-out and the factorisation of the stages up to the last one whose
+// active set changed (less than an interior-point iteration). The same number runs in prepare, at
+// the predicted initial state, and in feedback: on the figure-8 (configs/ekf_nmpc.toml) feedback
+// then corrects 55 ticks, with at most 7, and 2 go on to the backend (docs/nmpc.md, "The RTI
+// split").
 constexpr int kActiveSetCorrections = 8;
 }  // namespace
 
