@@ -5,7 +5,11 @@
 // on (the positions of a translation-invariant vehicle model: 4 of the NMPC QP's columns); a
 // column that equals a column of B is a state that enters the dynamics as that input does (the
 // previous input of the input-rate augmentation, u = u_prev + du: the NMPC QP's last 3).
-// Products with such columns are copies of products already formed.
+// Products with such columns are copies of products already formed. The other columns of A and
+// the columns of B are sparse (the NMPC QP's 6 general columns of A hold 35 nonzeros of 78, B 22
+// of 39: a state or input reaches only the states the model couples it to), so their products
+// with P sum P's columns over the nonzeros alone (found as they are read: the same pattern at
+// every stage, so the branches predict).
 
 #include <Eigen/Core>
 #include <array>
@@ -54,13 +58,23 @@ void symmetric_product(const MatP& p, const VecV& v, VecY&& y) {
   for (int i = 0; i < p.cols(); ++i) y(i) = p.col(i).dot(v);
 }
 
+/// y = P v as the sum of P's columns over v's nonzeros (P symmetric or not); exact zeros are
+/// skipped, so the sums are those of the dense product less its zero terms.
+template <typename MatP, typename VecV, typename VecY>
+void sparse_column_product(const MatP& p, const VecV& v, VecY&& y) {
+  y.setZero();
+  for (int i = 0; i < v.size(); ++i) {
+    if (v(i) != 0.0) y += p.col(i) * v(i);
+  }
+}
+
 /// PB = P B, B'PB (its upper triangle mirrored), PA = P A and B'PA for a symmetric P, with
 /// A's structured columns taken from P, PB and B'PB.
 template <int NX, typename MatP, typename MatA, typename MatB, typename MatPB, typename MatBtPB,
           typename MatPA, typename MatBtPA>
 void structured_products(const StageStructure<NX>& st, const MatP& p, const MatA& a, const MatB& b,
                          MatPB& pb, MatBtPB& btpb, MatPA& pa, MatBtPA& btpa) {
-  for (int m = 0; m < b.cols(); ++m) symmetric_product(p, b.col(m), pb.col(m));
+  for (int m = 0; m < b.cols(); ++m) sparse_column_product(p, b.col(m), pb.col(m));
   for (int j = 0; j < b.cols(); ++j) {
     for (int i = 0; i <= j; ++i) {
       btpb(i, j) = b.col(i).dot(pb.col(j));
@@ -75,7 +89,7 @@ void structured_products(const StageStructure<NX>& st, const MatP& p, const MatA
       pa.col(j) = pb.col(st.input[j]);
       btpa.col(j) = btpb.col(st.input[j]);
     } else {
-      symmetric_product(p, a.col(j), pa.col(j));
+      sparse_column_product(p, a.col(j), pa.col(j));
       btpa.col(j).noalias() = b.transpose().lazyProduct(pa.col(j));
     }
   }

@@ -64,6 +64,9 @@ RtiSolver::RtiSolver(ShootingOcp& ocp, std::unique_ptr<OcpQpSolver> qp_solver,
   if (options_.active_set_corrections < 0) {
     throw std::invalid_argument("RtiSolver: active_set_corrections must be >= 0");
   }
+  if (options_.prepare_corrections < 0) {
+    throw std::invalid_argument("RtiSolver: prepare_corrections must be >= 0");
+  }
   const int n = ocp_.horizon();
   const int nx = ocp_.state_size();
   const int nu = ocp_.input_size();
@@ -75,14 +78,21 @@ RtiSolver::RtiSolver(ShootingOcp& ocp, std::unique_ptr<OcpQpSolver> qp_solver,
 
   const LeastSquaresCost& stage = ocp_.stage_cost();
   const LeastSquaresCost& terminal = ocp_.terminal_cost();
-  stage_gradient_x_ = 2.0 * stage.state_map().transpose() * stage.weight();
-  stage_gradient_u_ = 2.0 * stage.input_map().transpose() * stage.weight();
-  terminal_gradient_x_ = 2.0 * terminal.state_map().transpose() * terminal.weight();
-  stage_hessian_xx_ = stage_gradient_x_ * stage.state_map();
-  stage_hessian_ux_ = stage_gradient_u_ * stage.state_map();
-  stage_hessian_uu_ = stage_gradient_u_ * stage.input_map();
+  const Eigen::MatrixXd stage_gradient_x = 2.0 * stage.state_map().transpose() * stage.weight();
+  const Eigen::MatrixXd stage_gradient_u = 2.0 * stage.input_map().transpose() * stage.weight();
+  const Eigen::MatrixXd terminal_gradient_x =
+      2.0 * terminal.state_map().transpose() * terminal.weight();
+  stage_hessian_xx_ = stage_gradient_x * stage.state_map();
+  stage_hessian_ux_ = stage_gradient_u * stage.state_map();
+  stage_hessian_uu_ = stage_gradient_u * stage.input_map();
   stage_hessian_uu_.diagonal().array() += options_.input_regularization;
-  terminal_hessian_ = terminal_gradient_x_ * terminal.state_map();
+  terminal_hessian_ = terminal_gradient_x * terminal.state_map();
+  // Exact zeros only: the products below then form the same sums in the same order.
+  stage_gradient_x_ = stage_gradient_x.sparseView(0.0, 0.0);
+  stage_gradient_u_ = stage_gradient_u.sparseView(0.0, 0.0);
+  terminal_gradient_x_ = terminal_gradient_x.sparseView(0.0, 0.0);
+  constant_hessians_finite_ = stage_hessian_xx_.allFinite() && stage_hessian_ux_.allFinite() &&
+                              stage_hessian_uu_.allFinite() && terminal_hessian_.allFinite();
   for (int k = 0; k < n; ++k) {
     qp_.Q[k] = stage_hessian_xx_;
     qp_.S[k] = stage_hessian_ux_;
@@ -244,6 +254,21 @@ void RtiSolver::prepare_active_set() noexcept {
   for (auto& dx : qp_solution_.x) dx.setZero();
   for (auto& du : qp_solution_.u) du.setZero();
   active_set_prepare_ = active_set_.prepare(qp_, qp_solution_);
+  if (active_set_prepare_.ready() && options_.prepare_corrections > 0) correct_at_prediction();
+}
+
+void RtiSolver::correct_at_prediction() noexcept {
+  // The estimate is not known yet; the iterate's x_0 is its prediction. feedback() sets the
+  // initial state again before it reads it.
+  qp_.initial_state.setZero();
+  ActiveSetFeedbackResult checked = active_set_.feedback(qp_, active_set_solution_);
+  for (int corrections = 0; (checked.check == ActiveSetCheck::bound_violated ||
+                             checked.check == ActiveSetCheck::wrong_multiplier_sign) &&
+                            corrections < options_.prepare_corrections;
+       ++corrections) {
+    checked = active_set_.correct(qp_, active_set_solution_);
+  }
+  // A failed correction leaves no factorisation: feedback() goes to the backend as without one.
 }
 
 QpSolveReport RtiSolver::solve_qp(FeedbackPath& path) noexcept {
@@ -288,8 +313,11 @@ QpSolveReport RtiSolver::solve_qp(FeedbackPath& path) noexcept {
 }
 
 bool RtiSolver::qp_data_finite() const noexcept {
-  return all_finite(qp_.A) && all_finite(qp_.B) && all_finite(qp_.b) && all_finite(qp_.q) &&
-         all_finite(qp_.r) && all_finite(qp_.Q) && no_nan(qp_.x_lower) && no_nan(qp_.x_upper) &&
+  // Q, S, R are the constant Hessian but for a free initial state's Q_0.
+  const bool hessians_finite = constant_hessians_finite_ &&
+                               (qp_.initial_state_fixed || (qp_.Q[0].array() * 0.0).sum() == 0.0);
+  return hessians_finite && all_finite(qp_.A) && all_finite(qp_.B) && all_finite(qp_.b) &&
+         all_finite(qp_.q) && all_finite(qp_.r) && no_nan(qp_.x_lower) && no_nan(qp_.x_upper) &&
          no_nan(qp_.u_lower) && no_nan(qp_.u_upper);
 }
 

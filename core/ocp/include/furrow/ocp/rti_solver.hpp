@@ -26,12 +26,14 @@
 // solution's distance from it; each a new factorisation and roll-out, checked in the same way:
 // FeedbackPath::corrected_active_set), and only when none passes the backend solves the QP from
 // its usual start (FeedbackPath::qp_backend_after_check). An accepted step is always the QP's
-// solution: the check is the QP's KKT conditions.
+// solution: the check is the QP's KKT conditions. With RtiOptions::prepare_corrections the same
+// steps run in prepare() first, at the predicted initial state (dx_0 = 0).
 //
 // Construction sizes all memory (QP, solution, scratch); prepare(), feedback() and shift()
 // allocate nothing (if the QP backend allocates nothing), never throw, and report through
 // typed results. A failed feedback leaves the iterate untouched.
 
+#include <Eigen/SparseCore>
 #include <memory>
 
 #include "furrow/ocp/active_set_riccati.hpp"
@@ -60,6 +62,12 @@ struct RtiOptions {
   /// Primal-dual active-set steps feedback() may take when the prepared active set fails its
   /// check, before the backend takes over (>= 0).
   int active_set_corrections = 0;
+  /// Active-set steps prepare() may take at the predicted initial state (dx_0 = 0, the shifted
+  /// iterate's x_0) after factorising the shifted active set (>= 0): where the shift alone
+  /// changes the active set, feedback() then starts from the corrected one, and a feedback whose
+  /// estimate lands on the prediction needs no correction. Each costs a roll-out and the
+  /// factorisation of the stages whose active set changed.
+  int prepare_corrections = 0;
 };
 
 class RtiSolver {
@@ -110,6 +118,7 @@ class RtiSolver {
   /// The QP step: the prepared active set's when it passes its check, else the backend's.
   QpSolveReport solve_qp(FeedbackPath& path) noexcept;
   void prepare_active_set() noexcept;
+  void correct_at_prediction() noexcept;
   bool qp_data_finite() const noexcept;
   void shift_qp_multipliers() noexcept;
   void centre_qp_multipliers() noexcept;
@@ -137,9 +146,15 @@ class RtiSolver {
   Eigen::MatrixXd stage_hessian_ux_;
   Eigen::MatrixXd stage_hessian_uu_;
   Eigen::MatrixXd terminal_hessian_;
-  Eigen::MatrixXd stage_gradient_x_;     ///< 2 Vx' W.
-  Eigen::MatrixXd stage_gradient_u_;     ///< 2 Vu' W.
-  Eigen::MatrixXd terminal_gradient_x_;  ///< 2 VxN' WN.
+  // The gradient maps' nonzeros: the NMPC's (a diagonal weight on selected states and inputs)
+  // hold one per row, so prepare() multiplies 13 entries instead of 208 per stage.
+  using SparseMap = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+  SparseMap stage_gradient_x_;     ///< 2 Vx' W.
+  SparseMap stage_gradient_u_;     ///< 2 Vu' W.
+  SparseMap terminal_gradient_x_;  ///< 2 VxN' WN.
+  /// Q_k, S_k, R_k of the constant Gauss-Newton Hessian are finite (checked once, at setup);
+  /// only Q_0 changes, with a free initial state's arrival weight.
+  bool constant_hessians_finite_ = false;
 
   Eigen::VectorXd stage_residual_;
   Eigen::VectorXd terminal_residual_;
