@@ -2,6 +2,7 @@
 // Writes small log.csv files for the replay tests.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -26,9 +27,11 @@ inline std::string log_row(double t_s, double value, bool gnss = true) {
          v + "," + v + "," + v + "," + v + "," + v + "," + v + ",1,1,1," + v + "\n";
 }
 
+/// Writes `text` to `name` in this process's own folder: ctest runs the test cases as separate
+/// processes at once, and two of them writing one file race.
 inline std::filesystem::path write_log(const std::string& name, const std::string& text) {
-  const std::filesystem::path directory =
-      std::filesystem::path(FURROW_BINARY_DIR) / "test-output" / "replay";
+  const std::filesystem::path directory = std::filesystem::path(FURROW_BINARY_DIR) / "test-output" /
+                                          ("replay-" + std::to_string(::getpid()));
   std::filesystem::create_directories(directory);
   const std::filesystem::path path = directory / name;
   std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
