@@ -2,6 +2,7 @@
 // The checks every QP backend makes before it touches the data: the QP's sizes and values
 // (check_qp_data) and the solution's sizes, and the messages of what they find.
 
+#include <algorithm>
 #include <chrono>
 #include <string_view>
 
@@ -24,6 +25,14 @@ inline constexpr std::string_view kTimeBudgetMessage =
 /// spent once another iteration, at the mean pace of those done, would end past it. The first
 /// iteration always runs (a cold start's zero iterate is no answer). No clock is read without
 /// a budget.
+/// The dynamics and bound residual below which an unconverged iterate is usable by a controller.
+inline double usable_residual(const QpSolverOptions& options) noexcept {
+  return std::max(1e-6, 100.0 * options.tolerance);
+}
+
+/// The time budget of one solve. spent() is asked only of a usable iterate: a budget that ran
+/// out before the iterate met its dynamics and bounds lets the solve go on until it does (or to
+/// max_iterations), so that it returns the best usable iterate rather than an unusable one.
 class QpTimeBudget {
  public:
   explicit QpTimeBudget(double max_time_us) noexcept

@@ -193,7 +193,8 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
         return finish(qp, solution, report, iteration, QpStatus::max_iterations,
                       "iteration limit reached before the KKT residual met the tolerance");
       }
-      if (budget.spent(iteration)) {
+      const bool usable = std::max(dynamics_, primal_) <= usable_residual(options_);
+      if (usable && budget.spent(iteration)) {
         return finish(qp, solution, report, iteration, QpStatus::max_time_reached,
                       kTimeBudgetMessage);
       }
@@ -304,6 +305,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
     mu_ = bound_count_ > 0 ? comp_sum / bound_count_ : 0.0;
     stationarity_ = stat;
     dynamics_ = dyn;
+    primal_ = prim;
     return std::max({stat, dyn, prim, comp});
   }
 
@@ -620,7 +622,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
       const KktResiduals parts = kkt_residuals(qp, solution);
       report.kkt_residual = parts.max();
       report.objective = objective();
-      const double usable = std::max(1e-6, 100.0 * options_.tolerance);
+      const double usable = usable_residual(options_);
       report.solution_usable =
           std::isfinite(report.kkt_residual) && parts.dynamics <= usable && parts.bounds <= usable;
       return report;
@@ -638,6 +640,7 @@ class RiccatiKernel final : public RiccatiIpmSolver::Kernel {
   double mu_ = 0.0;
   double stationarity_ = 0.0;  ///< Of the last residuals() call.
   double dynamics_ = 0.0;
+  double primal_ = 0.0;  ///< Bound rows through the slacks, of the last residuals() call.
 
   // The QP of the current solve, read in place.
   std::vector<Mapped<MatXX>> A_, Q_;

@@ -159,7 +159,7 @@ class SparseIpmSolver::Impl {
         return finish(solution, report, iteration, QpStatus::max_iterations,
                       "iteration limit reached before the KKT residual met the tolerance");
       }
-      if (budget.spent(iteration)) {
+      if (primal_residual_ <= usable_residual(options_) && budget.spent(iteration)) {
         return finish(solution, report, iteration, QpStatus::max_time_reached, kTimeBudgetMessage);
       }
       hessian_ = lam_lower_.cwiseQuotient(s_lower_) + lam_upper_.cwiseQuotient(s_upper_);
@@ -357,8 +357,9 @@ class SparseIpmSolver::Impl {
     mu_ = bound_count_ > 0 ? comp_sum / bound_count_ : 0.0;
     const double comp = std::max(s_lower_.cwiseProduct(lam_lower_).maxCoeff(),
                                  s_upper_.cwiseProduct(lam_upper_).maxCoeff());
-    return std::max({rw_.cwiseAbs().maxCoeff(), rd_.cwiseAbs().maxCoeff(),
-                     res_lower_.cwiseAbs().maxCoeff(), res_upper_.cwiseAbs().maxCoeff(), comp});
+    primal_residual_ = std::max({rd_.cwiseAbs().maxCoeff(), res_lower_.cwiseAbs().maxCoeff(),
+                                 res_upper_.cwiseAbs().maxCoeff()});
+    return std::max({rw_.cwiseAbs().maxCoeff(), primal_residual_, comp});
   }
 
   /// Solves the KKT system for the right-hand side in rhs_ into step_, refined against the
@@ -500,7 +501,7 @@ class SparseIpmSolver::Impl {
       const KktResiduals parts = kkt_residuals(*qp_, solution);
       report.kkt_residual = parts.max();
       report.objective = qp_objective(*qp_, solution);
-      const double usable = std::max(1e-6, 100.0 * options_.tolerance);
+      const double usable = usable_residual(options_);
       report.solution_usable =
           std::isfinite(report.kkt_residual) && parts.dynamics <= usable && parts.bounds <= usable;
       return report;
@@ -517,6 +518,7 @@ class SparseIpmSolver::Impl {
   double rho_ = 0.0, delta_ = 0.0;
   int bound_count_ = 0;
   double mu_ = 0.0;
+  double primal_residual_ = 0.0;  ///< Dynamics and bound rows, of the last residuals() call.
   const OcpQp* qp_ = nullptr;
   std::vector<int> x_offset_, u_offset_;
 

@@ -156,6 +156,23 @@ TEST(EkfNmpcRun, TracksTheCurvesBetterThanThePapersFieldFigure) {
                           .trailer_curve = 0.12});
 }
 
+TEST(EkfNmpcRun, ATightQpTimeBudgetStillTracksAsWithoutOne) {
+  // qp.max_time_us = 60 is less than a cold start's 9-12 interior-point iterations. The QP stops
+  // at the first usable iterate past the budget, so no tick fails; the run used to end in a
+  // safe stop after 10 failed ticks (150 us) or drift 21 m off the track (60 us). Measured:
+  // tractor 22.2 / 11.3 cm, as without the budget.
+  const FrameworkRun& run = run_of("ekf_nmpc", "controller.qp.max_time_us=60");
+  ASSERT_EQ(run.result.exit_code, 0) << run.result.err;
+  const Tracking t = tracking_of(run);
+  const Tracking unbudgeted = tracking_of(run_of("ekf_nmpc"));
+  std::printf("EKF + NMPC, qp.max_time_us = 60: tractor %.3f / %.3f m (without: %.3f / %.3f)\n",
+              t.tractor_straight, t.tractor_curve, unbudgeted.tractor_straight,
+              unbudgeted.tractor_curve);
+  EXPECT_LT(t.tractor_straight, unbudgeted.tractor_straight + 0.01);
+  EXPECT_LT(t.tractor_curve, unbudgeted.tractor_curve + 0.01);
+  EXPECT_EQ(json_number(run.summary, {"controller_failures"}), 0.0);
+}
+
 /// Tracking after t = 20 s (summary.json's after_start), m.
 struct SettledTracking {
   double tractor_straight, tractor_curve, trailer_straight, trailer_curve, max, steering_share;

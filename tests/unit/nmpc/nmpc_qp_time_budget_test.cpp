@@ -1,6 +1,7 @@
-// qp.max_time_us: a tick whose QP runs out of its budget stops it (status max_time_reached,
-// counted in the qp_timeouts diagnostic) and either applies the usable iterate as a degraded
-// tick or fails the tick, leaving the command untouched.
+// qp.max_time_us: a tick whose QP runs out of its budget stops it once its iterate is usable
+// (status max_time_reached, counted in the qp_timeouts diagnostic) and applies that iterate as a
+// degraded tick. Even a budget of 1 ns fails no tick: the QP goes on until its iterate meets its
+// dynamics and bounds (with 60-150 us the figure-8 used to end in a safe stop).
 
 #include <gtest/gtest.h>
 
@@ -13,8 +14,9 @@ using runtime::defaults;
 using testing::CircleReference;
 using testing::context_for;
 
-/// Runs `ticks` ticks on the circle; returns the controller's timeout count.
-long timeouts_after(double max_time_us, int ticks, int& degraded, int& failed) {
+/// Runs `ticks` ticks on the circle; returns the controller's timeout count. `stopped` counts the
+/// ticks whose last QP status was max_time_reached.
+long timeouts_after(double max_time_us, int ticks, int& degraded, int& failed, int& stopped) {
   const CircleReference circle(8.0, 1.0);
   runtime::ParameterSet parameters = defaults(NmpcController::schema());
   parameters.set(keys::kQpMaxTime, max_time_us);
@@ -39,7 +41,7 @@ long timeouts_after(double max_time_us, int ticks, int& degraded, int& failed) {
     }
     std::array<double, 6> values{};
     controller.diagnostics(values);
-    if (max_time_us > 0.0) EXPECT_EQ(values[2], 6.0);  // QpStatus::max_time_reached
+    if (values[2] == 6.0) ++stopped;  // QpStatus::max_time_reached
     controller.prepare(time_s + 0.2);
     previous = command;
   }
@@ -49,17 +51,21 @@ long timeouts_after(double max_time_us, int ticks, int& degraded, int& failed) {
   return controller.qp_timeouts();
 }
 
-TEST(NmpcQpTimeBudget, EveryQpStoppedByTheBudgetIsCountedAndNeverSendsAnUnusableCommand) {
-  int degraded = 0, failed = 0;
-  // 1 ns: no QP gets a second iteration.
-  EXPECT_EQ(timeouts_after(1e-3, 6, degraded, failed), 6);
-  EXPECT_EQ(degraded + failed, 6);
+TEST(NmpcQpTimeBudget, EveryQpStoppedByTheBudgetIsCountedAndNoTickFails) {
+  int degraded = 0, failed = 0, stopped = 0;
+  // 1 ns: every QP stops at its first usable iterate, unless that one has converged.
+  const long timeouts = timeouts_after(1e-3, 6, degraded, failed, stopped);
+  EXPECT_GT(timeouts, 0);
+  EXPECT_EQ(timeouts, stopped);
+  EXPECT_EQ(degraded, stopped);
+  EXPECT_EQ(failed, 0);
 }
 
 // Negative control: without a budget no tick is stopped, none degraded or failed.
 TEST(NmpcQpTimeBudget, WithoutABudgetNothingIsStopped) {
-  int degraded = 0, failed = 0;
-  EXPECT_EQ(timeouts_after(0.0, 6, degraded, failed), 0);
+  int degraded = 0, failed = 0, stopped = 0;
+  EXPECT_EQ(timeouts_after(0.0, 6, degraded, failed, stopped), 0);
+  EXPECT_EQ(stopped, 0);
   EXPECT_EQ(degraded, 0);
   EXPECT_EQ(failed, 0);
 }

@@ -1,7 +1,10 @@
-// QpSolverOptions::max_time_us bounds a solve: once another iteration would end past the
-// budget, both backends stop with max_time_reached and return the iterate with its residual
-// (usable when its dynamics and bounds are met). A budget too small for any second iteration
-// makes the outcome deterministic: exactly one iteration.
+// QpSolverOptions::max_time_us bounds a solve: once its iterate is usable (its dynamics and
+// bounds met) and another iteration would end past the budget, both backends stop with
+// max_time_reached and return the iterate with its residual. A budget that runs out before the
+// iterate is usable does not stop the solve there: an unusable iterate would fail the tick, and
+// the controller would start cold again on the next one, into the same budget (with 60-150 us
+// on the figure-8 the NMPC failed 10 ticks in a row and the run ended in a safe stop). A budget
+// too small for any second iteration makes the outcome deterministic.
 
 #include <gtest/gtest.h>
 
@@ -36,7 +39,7 @@ QpSolveReport solve(const std::string& backend, const OcpQp& qp, const QpSolverO
 
 class QpTimeBudget : public ::testing::TestWithParam<const char*> {};
 
-TEST_P(QpTimeBudget, AColdStartStopsAfterOneIterationWithTheIterateAndItsResidual) {
+TEST_P(QpTimeBudget, AColdStartRunsOnUntilItsIterateIsUsableThenStops) {
   const OcpQp qp = shared_qp();
   QpSolverOptions options;
   options.tolerance = 1e-10;
@@ -46,9 +49,26 @@ TEST_P(QpTimeBudget, AColdStartStopsAfterOneIterationWithTheIterateAndItsResidua
   EXPECT_EQ(report.status, QpStatus::max_time_reached);
   EXPECT_EQ(report.message,
             "time budget (max_time_us) spent before the KKT residual met the tolerance");
-  EXPECT_EQ(report.iterations, 1);
-  EXPECT_NEAR(report.kkt_residual, kkt_residual(qp, solution), 1e-9);
-  EXPECT_GT(report.kkt_residual, 1e-3);  // one step from the cold start is far from done
+  EXPECT_TRUE(report.solution_usable);
+  EXPECT_GT(report.iterations, 1);
+  const KktResiduals parts = kkt_residuals(qp, solution);
+  EXPECT_LE(parts.dynamics, 1e-6);
+  EXPECT_LE(parts.bounds, 1e-6);
+  EXPECT_NEAR(report.kkt_residual, parts.max(), 1e-9);
+  EXPECT_GT(report.kkt_residual, 1e-10);  // stopped by the budget, not converged
+}
+
+TEST_P(QpTimeBudget, NegativeControlOneColdIterationIsNotUsable) {
+  // What the budget used to return: the iterate after the first step, whose dynamics are not
+  // met yet.
+  const OcpQp qp = shared_qp();
+  QpSolverOptions options;
+  options.tolerance = 1e-10;
+  options.max_iterations = 1;
+  OcpQpSolution solution(qp.dims);
+  const QpSolveReport report = solve(GetParam(), qp, options, solution);
+  EXPECT_EQ(report.status, QpStatus::max_iterations);
+  EXPECT_FALSE(report.solution_usable);
 }
 
 TEST_P(QpTimeBudget, AWarmStartNearTheSolutionReturnsAUsableIterate) {
@@ -57,13 +77,14 @@ TEST_P(QpTimeBudget, AWarmStartNearTheSolutionReturnsAUsableIterate) {
   QpSolverOptions options;
   options.tolerance = 1e-6;
   ASSERT_EQ(solve(GetParam(), qp, options, solution).status, QpStatus::converged);
-  // Beyond round-off (the residuals stop near 1e-13): one warm step cannot converge.
+  // Beyond round-off (the residuals stop near 1e-13): no warm step can converge. sparse_ipm
+  // takes a second step to meet its slacks' rows again.
   options.tolerance = 1e-15;
   options.warm_start = true;
   options.max_time_us = kNoTimeForASecondIteration_us;
   const QpSolveReport report = solve(GetParam(), qp, options, solution);
   EXPECT_EQ(report.status, QpStatus::max_time_reached);
-  EXPECT_EQ(report.iterations, 1);
+  EXPECT_LE(report.iterations, 2);
   EXPECT_TRUE(report.solution_usable);
   EXPECT_LE(kkt_residuals(qp, solution).dynamics, 1e-6);
 }

@@ -95,9 +95,8 @@ void bind_qp(Binding& b) {
   b.real(keys::kQpTolerance, &NmpcSettings::qp_tolerance, {1e-14, 1.0}, "",
          "QP KKT residual tolerance (max-norm)");
   b.real(keys::kQpMaxTime, &NmpcSettings::qp_max_time_us, {0.0, 1e7}, "us",
-         "wall-time budget of each tick's QP (0: none): when spent, the QP's iterate is used if "
-         "its dynamics and bounds are met (a degraded tick, status max_time_reached), otherwise "
-         "the tick fails");
+         "wall-time budget of each tick's QP (0: none): once spent and the QP's iterate meets its "
+         "dynamics and bounds, that iterate is used (a degraded tick, status max_time_reached)");
   b.boolean(keys::kQpWarmStart, &NmpcSettings::qp_warm_start,
             "start each QP from the previous QP's multipliers, shifted one interval with the "
             "guess, and a zero step (false: centred multipliers every tick, a cold interior "

@@ -30,9 +30,10 @@ struct QpSolverOptions {
   /// block of sparse_ipm's KKT matrix) so that PSD Q with zero rows stays factorisable. The
   /// iterates are corrected against the unregularised residuals, so the solution is unaffected.
   double regularization = 1e-10;
-  /// Wall-time budget of one solve in microseconds (0: none), like acados' timeout: no new
-  /// iteration starts that would, at the pace of the ones before, end past it. The first
-  /// iteration always runs; the iterate is then returned with max_time_reached.
+  /// Wall-time budget of one solve in microseconds (0: none), like acados' timeout: once the
+  /// iterate is usable (dynamics and bounds met, QpSolveReport::solution_usable), no new
+  /// iteration starts that would, at the pace of the ones before, end past it; the iterate is
+  /// then returned with max_time_reached. Before it is usable the solve goes on regardless.
   double max_time_us = 0.0;
 };
 
