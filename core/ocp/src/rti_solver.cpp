@@ -245,9 +245,12 @@ void RtiSolver::prepare_active_set() noexcept {
   active_set_prepare_ = ActiveSetPrepareResult{};
   active_set_.invalidate();
   if (!options_.prepared_active_set || !prepared_) return;
-  // An iterate stopped by the iteration limit or the time budget has no reliable active set.
-  if (!qp_guess_valid_ || last_qp_status_ != QpStatus::converged) {
-    active_set_prepare_.message = "no converged previous QP solution to take the active set from";
+  // A usable iterate stopped by the time budget is a guess of the active set too: the check in
+  // feedback() accepts it only where it is the QP's solution, and corrects it where not. Its
+  // alternative is a cold start, which the budget stops again (docs/nmpc.md "The RTI split").
+  const bool stopped_usable = last_qp_status_ == QpStatus::max_time_reached;
+  if (!qp_guess_valid_ || !(last_qp_status_ == QpStatus::converged || stopped_usable)) {
+    active_set_prepare_.message = "no usable previous QP solution to take the active set from";
     return;
   }
   // The iterate holds the last step: the guess is a zero step with the shifted multipliers.

@@ -27,13 +27,15 @@ struct PathCounts {
   int after_check = 0;
   int backend = 0;
   int prepared_with_active_bounds = 0;
+  int budget_stopped = 0;            ///< Backend solves the time budget stopped.
   double worst_u0_difference = 0.0;  ///< Over the prepared ticks, against the interior point.
   double worst_kkt_residual = 0.0;   ///< Over the prepared ticks, of the QP.
 };
 
 /// 40 ticks from 1.2 m beside the line with the rates bounded to 0.05 rad and 2 % per stage,
 /// the plant the model itself: the bounds are active for the first seconds, then released.
-PathCounts run_loop(bool prepared_active_set, int corrections, int prepare_corrections = 0) {
+PathCounts run_loop(bool prepared_active_set, int corrections, int prepare_corrections = 0,
+                    double max_time_us = 0.0) {
   TrackingProblem problem;
   for (int k = 0; k < problem.ocp.horizon(); ++k) {
     problem.ocp.u_upper[k] << 0.05, 0.05, 2.0;
@@ -41,6 +43,7 @@ PathCounts run_loop(bool prepared_active_set, int corrections, int prepare_corre
   }
   QpSolverOptions qp_options;
   qp_options.warm_start = true;
+  qp_options.max_time_us = max_time_us;
   RtiOptions options;
   options.shift_tail = ShiftTail::zero_input;
   options.prepared_active_set = prepared_active_set;
@@ -71,6 +74,7 @@ PathCounts run_loop(bool prepared_active_set, int corrections, int prepare_corre
       EXPECT_GE(result.iterations, 1);
     } else {
       ++counts.backend;
+      if (rti.last_qp_status() == QpStatus::max_time_reached) ++counts.budget_stopped;
     }
     x_hat = rti.iterate().x[1];
     rti.shift();
@@ -115,6 +119,24 @@ TEST(RtiPreparedFeedback, CorrectionsInPrepareAnswerAnUnchangedEstimate) {
               counts.corrected, counts.after_check);
   EXPECT_LT(counts.worst_u0_difference, 1e-9);
   EXPECT_LT(counts.worst_kkt_residual, 1e-9);
+}
+
+// A QP stopped by its time budget at a usable iterate leaves its active set to the next tick,
+// where the check accepts or corrects it: with a budget of 1 ns (every backend solve stops at
+// its first usable iterate) only the first QP and those the corrections do not settle go to
+// the backend, as without a budget (the test above). Negative control, measured with the
+// active set taken from converged QPs only: 37 of the 40 ticks went to the backend, 36 of them
+// stopped by the budget again.
+TEST(RtiPreparedFeedback, AQpStoppedByItsTimeBudgetLeavesItsActiveSetToTheNextTick) {
+  const PathCounts counts = run_loop(true, 4, 0, 1e-3);
+  std::printf(
+      "1 ns budget: prepared %d, corrected %d, backend %d (stopped %d), after the check "
+      "%d\n",
+      counts.prepared, counts.corrected, counts.backend, counts.budget_stopped, counts.after_check);
+  EXPECT_GE(counts.budget_stopped, 1);
+  EXPECT_GE(counts.prepared + counts.corrected, 30);
+  EXPECT_LE(counts.backend + counts.after_check, 10);
+  EXPECT_LT(counts.worst_u0_difference, 1e-9);
 }
 
 // Negative control: without the option the backend solves every QP.
