@@ -143,6 +143,31 @@ TEST(ParameterBinding, ABadValueIsRefusedAtItsKeyInTheLoadersWordingAndLeavesThe
   EXPECT_EQ(read.horizon_s, 7.0);
 }
 
+// read_checked: the relations between keys see the values read, and the struct is set only when
+// neither the schema nor the relations find an issue.
+TEST(ParameterBinding, ReadCheckedSetsTheStructOnlyWhenTheRelationsPassToo) {
+  ParameterSet parameters;
+  parameters.set("horizon_s", 0.5);
+  parameters.set("integration.steps", std::int64_t{8});
+  const auto steps_within_horizon = [](const Options& o) {
+    std::vector<ParameterIssue> issues;
+    if (o.steps > o.horizon_s * 10.0) issues.push_back({"integration.steps", "too many"});
+    return issues;
+  };
+  Options kept;
+  kept.horizon_s = 7.0;
+  const std::vector<ParameterIssue> refused =
+      binding().read_checked(parameters, kept, steps_within_horizon);
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_EQ(refused[0].key, "integration.steps");
+  EXPECT_EQ(kept.horizon_s, 7.0);  // Untouched.
+  parameters.set("integration.steps", std::int64_t{4});
+  ASSERT_TRUE(binding().read_checked(parameters, kept, steps_within_horizon).empty());
+  EXPECT_EQ(kept.horizon_s, 0.5);
+  EXPECT_EQ(kept.steps, 4);
+  EXPECT_EQ(kept.solver, "riccati_ipm");  // An absent key: its default.
+}
+
 TEST(ParameterBinding, AnUndeclaredKeyIsRefusedWithTheKeysBesideIt) {
   ParameterSet parameters;
   parameters.set("qp.solvr", std::string("sparse_ipm"));

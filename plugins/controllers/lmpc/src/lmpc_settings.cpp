@@ -125,12 +125,9 @@ fr::ParameterSchema lmpc_schema() {
 
 std::vector<fr::ParameterIssue> read_lmpc_settings(const fr::ParameterSet& parameters,
                                                    double period_s, LmpcSettings& settings) {
-  LmpcSettings read;
-  std::vector<fr::ParameterIssue> issues = lmpc_binding().read(parameters, read);
-  if (!issues.empty()) return issues;
-  issues = lmpc_settings_issues(read, period_s);
-  if (issues.empty()) settings = read;
-  return issues;
+  return lmpc_binding().read_checked(parameters, settings, [period_s](const LmpcSettings& read) {
+    return lmpc_settings_issues(read, period_s);
+  });
 }
 
 std::vector<fr::ParameterIssue> lmpc_settings_issues(const LmpcSettings& s, double period_s) {

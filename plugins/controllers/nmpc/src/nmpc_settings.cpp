@@ -216,12 +216,9 @@ std::vector<runtime::ParameterIssue> settings_issues(const NmpcSettings& s, doub
 
 std::vector<runtime::ParameterIssue> read_settings_issues(const runtime::ParameterSet& parameters,
                                                           double period_s, NmpcSettings& settings) {
-  NmpcSettings read;
-  std::vector<runtime::ParameterIssue> issues = nmpc_binding().read(parameters, read);
-  if (!issues.empty()) return issues;
-  issues = settings_issues(read, period_s);
-  if (issues.empty()) settings = read;
-  return issues;
+  return nmpc_binding().read_checked(parameters, settings, [period_s](const NmpcSettings& read) {
+    return settings_issues(read, period_s);
+  });
 }
 
 runtime::Status read_settings(const runtime::ParameterSet& parameters, double period_s,

@@ -94,13 +94,10 @@ runtime::ParameterSchema ekf_parameter_schema() {
 
 std::vector<runtime::ParameterIssue> read_options(const runtime::ParameterSet& parameters,
                                                   double period_s, EkfOptions& options) {
-  EkfOptions read;
-  std::vector<runtime::ParameterIssue> issues = ekf_binding().read(parameters, read);
-  if (!issues.empty()) return issues;
-  read.period_s = period_s;
-  issues = relation_issues(read);
-  if (issues.empty()) options = read;
-  return issues;
+  return ekf_binding().read_checked(parameters, options, [period_s](EkfOptions& read) {
+    read.period_s = period_s;
+    return relation_issues(read);
+  });
 }
 
 }  // namespace furrow::ekf

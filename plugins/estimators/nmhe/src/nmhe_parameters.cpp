@@ -115,13 +115,10 @@ runtime::ParameterSchema nmhe_parameter_schema() {
 
 std::vector<runtime::ParameterIssue> read_options(const runtime::ParameterSet& parameters,
                                                   double period_s, NmheOptions& options) {
-  NmheOptions read;
-  std::vector<runtime::ParameterIssue> issues = nmhe_binding().read(parameters, read);
-  if (!issues.empty()) return issues;
-  read.period_s = period_s;
-  issues = relation_issues(read);
-  if (issues.empty()) options = read;
-  return issues;
+  return nmhe_binding().read_checked(parameters, options, [period_s](NmheOptions& read) {
+    read.period_s = period_s;
+    return relation_issues(read);
+  });
 }
 
 }  // namespace furrow::nmhe

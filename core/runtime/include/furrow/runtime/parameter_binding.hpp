@@ -162,6 +162,19 @@ class ParameterBinding {
     return issues;
   }
 
+  /// read() into default settings, then `relations(read)`: the checks between keys (and anything
+  /// the caller sets from outside the table, such as the period). `settings` is set only when
+  /// both find no issue.
+  template <class Relations>
+  std::vector<ParameterIssue> read_checked(const ParameterSet& parameters, Settings& settings,
+                                           Relations&& relations) const {
+    Settings read_settings = defaults_;
+    std::vector<ParameterIssue> issues = read(parameters, read_settings);
+    if (issues.empty()) issues = relations(read_settings);
+    if (issues.empty()) settings = std::move(read_settings);
+    return issues;
+  }
+
   /// The bound values of `settings` as a parameter set that reads back as them.
   ParameterSet write(const Settings& settings) const {
     ParameterSet values;
